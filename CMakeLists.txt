@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(usolver VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(USOLVER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(USOLVER_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Every executable lands in build/bin as usolver-<verb>.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Threads REQUIRED)
+find_package(FlatBuffers CONFIG REQUIRED)
+find_package(cppzmq CONFIG REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+
+# moodycamel ships headers only, without a CMake config.
+find_path(CONCURRENTQUEUE_INCLUDE_DIR concurrentqueue/blockingconcurrentqueue.h REQUIRED)
+add_library(usolver_concurrentqueue INTERFACE)
+target_include_directories(usolver_concurrentqueue SYSTEM INTERFACE ${CONCURRENTQUEUE_INCLUDE_DIR})
+add_library(usolver::concurrentqueue ALIAS usolver_concurrentqueue)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# The source tree's root, so tools and tests find the shipped profile and demo capture.
+set(USOLVER_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(transport)
+add_subdirectory(solver)
+add_subdirectory(plugin)
+add_subdirectory(replay)
+if(USOLVER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(USOLVER_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

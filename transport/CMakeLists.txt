@@ -1,0 +1,30 @@
+# Wire contract: flatbuffers schemas, codecs, ZeroMQ endpoints and the small shared utilities.
+set(SCHEMAS common marker_frame skeleton_definition pose_frame status)
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(GENERATED)
+foreach(s ${SCHEMAS})
+  list(APPEND GENERATED ${GEN_DIR}/${s}_generated.h)
+endforeach()
+set(SCHEMA_FILES)
+foreach(s ${SCHEMAS})
+  list(APPEND SCHEMA_FILES ${CMAKE_CURRENT_SOURCE_DIR}/schema/${s}.fbs)
+endforeach()
+add_custom_command(
+  OUTPUT ${GENERATED}
+  COMMAND flatbuffers::flatc --cpp --scoped-enums -o ${GEN_DIR} ${SCHEMA_FILES}
+  DEPENDS ${SCHEMA_FILES}
+  COMMENT "Generating flatbuffers headers")
+add_custom_target(usolver_schemas DEPENDS ${GENERATED})
+
+add_library(usolver_transport
+  src/codec.cpp src/message_kind.cpp src/timecode.cpp src/skeleton_definition.cpp
+  src/clock.cpp src/latency_summary.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp)
+add_library(usolver::transport ALIAS usolver_transport)
+add_dependencies(usolver_transport usolver_schemas)
+target_include_directories(usolver_transport
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${GEN_DIR})
+target_link_libraries(usolver_transport
+  PUBLIC Threads::Threads spdlog::spdlog cppzmq CLI11::CLI11
+  PRIVATE flatbuffers::flatbuffers)
+target_compile_definitions(usolver_transport PUBLIC USOLVER_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,16 @@
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace usolver {
+
+/// p50 / p99 / max of a set of samples, in the samples' own unit.
+struct LatencySummary {
+  double p50 = 0, p99 = 0, max = 0;
+  std::size_t count = 0;
+};
+
+/// Nearest-rank percentiles; sorts a copy, so call it off the hot path.
+LatencySummary summarize(std::vector<double> samples);
+
+}  // namespace usolver

@@ -1,0 +1,18 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace usolver {
+
+/// Health of a live pipeline, published about once per second (see status.fbs).
+struct StatusReport {
+  std::uint64_t time_ns = 0;
+  std::string solver;
+  std::string model;
+  float rate_in_hz = 0.f, rate_out_hz = 0.f;
+  std::uint64_t frames_in = 0, frames_out = 0;
+  std::uint64_t dropped = 0, skipped = 0, rejected = 0, duplicates = 0;
+  float latency_p50_us = 0.f, latency_p99_us = 0.f;
+};
+
+}  // namespace usolver
