@@ -198,15 +198,19 @@ C3dTake read_c3d(const std::string& path) {
   C3dTake take;
   take.path = path;
   take.processor = proc == 84 ? "Intel" : proc == 85 ? "DEC" : "MIPS";
+  // The section ends where its block count says, or at the data when that lies further: some
+  // writers (SGI samples) understate the count.
+  const std::size_t header_data_block = b.u16(16);
   const std::size_t param_blocks = std::max<std::size_t>(data[param_start + 2], 1);
-  const std::size_t param_end = std::min(data.size(), param_start + param_blocks * 512);
+  std::size_t param_end = param_start + param_blocks * 512;
+  if (header_data_block > 0) param_end = std::max(param_end, (header_data_block - 1) * 512);
+  param_end = std::min(data.size(), param_end);
   ParameterTable params(b, param_start, param_end, take.warnings);
 
   const int header_points = b.u16(2);
   const int analog_per_frame = b.u16(4);
   const std::int64_t header_first = b.u16(6), header_last = b.u16(8);
   const float header_scale = b.f32(12);
-  const std::size_t header_data_block = b.u16(16);
   const float header_rate = b.f32(20);
 
   take.point_count = static_cast<int>(params.count("POINT:USED").value_or(header_points));
@@ -215,8 +219,9 @@ C3dTake read_c3d(const std::string& path) {
   take.rate_hz = params.number("POINT:RATE").value_or(header_rate);
   if (!(take.rate_hz > 0) || !std::isfinite(take.rate_hz))
     b.fail("expected a positive POINT:RATE, got " + std::to_string(take.rate_hz));
-  const std::size_t data_block = static_cast<std::size_t>(params.count("POINT:DATA_START").value_or(header_data_block));
-  if (data_block == 0) b.fail("data section starts at block 0");
+  std::size_t data_block = static_cast<std::size_t>(params.count("POINT:DATA_START").value_or(0));
+  if (data_block == 0) data_block = header_data_block;  // some writers leave the parameter at 0
+  if (data_block == 0) b.fail("data section starts at block 0 in both the header and POINT:DATA_START");
 
   // Frame range: 16-bit in the header; longer takes put it in TRIAL:ACTUAL_*_FIELD or POINT:FRAMES.
   take.first_frame = header_first;
@@ -229,7 +234,7 @@ C3dTake read_c3d(const std::string& path) {
   if (auto s = field("TRIAL:ACTUAL_START_FIELD"), e = field("TRIAL:ACTUAL_END_FIELD"); s && e && *e >= *s) {
     take.first_frame = *s;
     frames = *e - *s + 1;
-  } else if (auto f = params.count("POINT:FRAMES"); f && *f > frames) {
+  } else if (auto f = params.count("POINT:FRAMES"); header_last == 65535 && f && *f > frames) {
     frames = static_cast<std::int64_t>(*f);
   }
   if (frames < 0) b.fail("header says last frame " + std::to_string(header_last) + " before first frame " + std::to_string(header_first));
@@ -260,10 +265,12 @@ C3dTake read_c3d(const std::string& path) {
   const auto units = params.strings("POINT:UNITS");
   take.units = units.empty() ? "mm" : units[0];
   const std::string u = upper_trimmed(take.units);
+  // Writers spell units freely and fixed-width fields cut them short ("mete" for metres).
+  auto starts = [&](const char* prefix) { return u.rfind(prefix, 0) == 0; };
   double to_mm = 1;
-  if (u == "MM" || u.empty()) to_mm = 1;
-  else if (u == "CM") to_mm = 10;
-  else if (u == "M") to_mm = 1000;
+  if (u.empty() || starts("MM") || starts("MILLI")) to_mm = 1;
+  else if (starts("CM") || starts("CENTI")) to_mm = 10;
+  else if (u == "M" || starts("METE") || starts("METR")) to_mm = 1000;
   else b.fail("expected POINT:UNITS mm, cm or m, got '" + take.units + "'");
 
   const auto n = static_cast<std::size_t>(take.frame_count) * static_cast<std::size_t>(take.point_count);

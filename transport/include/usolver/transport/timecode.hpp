@@ -15,7 +15,7 @@ struct Timecode {
 
 /// Non-drop timecode of a capture frame, counted from 00:00:00:00 at frame 0. The timecode rate
 /// is the capture rate when it is at most 30 Hz, otherwise the largest of 30, 25, 24 that divides
-/// it (120 Hz -> 30 fps with 4 subframes). nullopt when no such rate exists (e.g. 175 Hz).
+/// it (120 Hz -> 30 fps with 4 subframes). nullopt when no such rate exists (e.g. 173 Hz).
 std::optional<Timecode> timecode_for_frame(std::int64_t frame_index, double capture_rate_hz);
 
 }  // namespace usolver

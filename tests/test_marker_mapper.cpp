@@ -1,0 +1,58 @@
+#include "usolver/plugin/marker_mapper.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace usolver;
+
+namespace {
+MarkerFrame frame(std::vector<std::string> names) {
+  MarkerFrame f;
+  f.names = std::move(names);
+  for (std::size_t i = 0; i < f.names.size(); ++i) f.positions_mm.push_back({float(i + 1), 0, 0});
+  f.validity.assign(f.names.size(), MarkerValidity::valid);
+  return f;
+}
+}  // namespace
+
+TEST(MarkerMapper, StripsSubjectPrefixes) {
+  EXPECT_EQ(strip_subject_prefix("Bastian:LFHD"), "LFHD");
+  EXPECT_EQ(strip_subject_prefix("male:RFHD"), "RFHD");
+  EXPECT_EQ(strip_subject_prefix("*0"), "*0");
+}
+
+TEST(MarkerMapper, MapsByNameInAnyOrderAndCase) {
+  MarkerMapper m({"LFHD", "RFHD", "C7"});
+  float p[9];
+  std::uint8_t o[3];
+  const auto r = m.map(frame({"Male:C7", "male:lfhd", "RBAC-1", "*0"}), p, o);
+  EXPECT_EQ(r.observed, 2);
+  EXPECT_EQ(r.unknown, 2);
+  EXPECT_EQ(o[0], 1);
+  EXPECT_FLOAT_EQ(p[0], 2.f);  // lfhd was the second label
+  EXPECT_EQ(o[1], 0);          // RFHD missing = unobserved, zeros
+  EXPECT_FLOAT_EQ(p[3], 0.f);
+  EXPECT_FLOAT_EQ(p[6], 1.f);
+  auto unknown = m.take_new_unknown_labels();
+  EXPECT_EQ(unknown, (std::vector<std::string>{"RBAC-1", "*0"}));
+  m.map(frame({"Male:C7", "male:lfhd", "RBAC-1", "*0", "extra"}), p, o);
+  EXPECT_EQ(m.take_new_unknown_labels(), std::vector<std::string>{"extra"});  // reported once each
+}
+
+TEST(MarkerMapper, DuplicatesOccludedAndNanAreNotObserved) {
+  MarkerMapper m({"A", "B", "C"});
+  auto f = frame({"A", "A", "B", "C"});
+  f.validity[2] = MarkerValidity::occluded;
+  f.positions_mm[3].y = std::numeric_limits<float>::infinity();
+  float p[9];
+  std::uint8_t o[3];
+  const auto r = m.map(f, p, o);
+  EXPECT_EQ(r.duplicates, 1);
+  EXPECT_EQ(r.non_finite, 1);
+  EXPECT_EQ(r.observed, 1);
+  EXPECT_FLOAT_EQ(p[0], 1.f);  // the first A wins
+  EXPECT_EQ(o[1], 0);
+  EXPECT_EQ(o[2], 0);
+  EXPECT_FLOAT_EQ(p[7], 0.f);
+}
