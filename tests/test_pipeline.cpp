@@ -1,1 +1,191 @@
+#include "usolver/plugin/pipeline.hpp"
+
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <zmq.hpp>
+
+#include "test_paths.hpp"
+#include "usolver/transport/codec.hpp"
+#include "usolver/transport/message_kind.hpp"
+#include "usolver/transport/publisher.hpp"
+#include "usolver/transport/subscriber.hpp"
+
+using namespace usolver;
+using namespace std::chrono_literals;
+
+namespace {
+
+// Test double: one joint at the mean of the newest frame's observed markers; optionally slow.
+class MeanSolver final : public PoseSolver {
+ public:
+  explicit MeanSolver(std::chrono::milliseconds delay = 0ms) : delay_(delay) {
+    skeleton_.joint_names = {"root"};
+    skeleton_.parents = {-1};
+    skeleton_.rest_offsets_mm = {{0, 0, 0}};
+  }
+  const SolverInfo& info() const override { return info_; }
+  const std::vector<std::string>& marker_slots() const override { return slots_; }
+  int window_frames() const override { return 8; }
+  const SkeletonDefinition& skeleton() const override { return skeleton_; }
+  bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
+    std::this_thread::sleep_for(delay_);
+    float sum = 0;
+    int n = 0;
+    for (int m = 0; m < w.markers; ++m)
+      if (w.is_observed(target, m)) sum += w.position(target, m)[0], ++n;
+    if (n == 0) return false;
+    out.joints.assign(1, JointPose{});
+    out.joints[0].global_translation_mm.x = sum / n;
+    out.confidence.assign(1, 1.f);
+    out.quality = float(n) / float(w.markers);
+    return true;
+  }
+
+ private:
+  std::chrono::milliseconds delay_;
+  SolverInfo info_{"mean", "test double", "test double"};
+  std::vector<std::string> slots_{"A", "B"};
+  SkeletonDefinition skeleton_;
+};
+
+MarkerFrame marker_frame(std::int64_t n, float x) {
+  MarkerFrame f;
+  f.subject = "Bastian";
+  f.frame_number = n;
+  f.names = {"Bastian:A", "Bastian:B", "RBAC-1"};
+  f.positions_mm = {{x, 0, 0}, {x, 0, 0}, {0, 0, 0}};
+  f.validity.assign(3, MarkerValidity::valid);
+  return f;
+}
+
+struct Rig {
+  test::ScratchDir dir;
+  std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  zmq::context_t ctx{1};
+  Publisher source{ctx, in};
+  std::unique_ptr<Pipeline> pipeline;
+  std::unique_ptr<Subscriber> receiver;
+  Encoder enc;
+
+  explicit Rig(std::unique_ptr<PoseSolver> solver) {
+    PipelineOptions o;
+    o.in_endpoint = in;
+    o.out_endpoint = out;
+    o.status_period_ns = 100'000'000;
+    pipeline = std::make_unique<Pipeline>(std::move(solver), o);
+    pipeline->start();
+    receiver = std::make_unique<Subscriber>(ctx, out);
+    // Wait until the pipeline subscribed to the source and the receiver is connected.
+    for (int i = 0; i < 400 && source.take_new_subscriptions() == 0; ++i) std::this_thread::sleep_for(5ms);
+    std::this_thread::sleep_for(200ms);
+  }
+  // Sends one frame, then pauses so the solve stage sees frames one at a time (no skipping).
+  void send(const MarkerFrame& f, std::chrono::milliseconds pause = 5ms) {
+    ASSERT_TRUE(source.send(topic(MessageKind::marker_frame, f.subject), enc.encode(f)));
+    std::this_thread::sleep_for(pause);
+  }
+  void send_raw(const std::vector<std::uint8_t>& b) { ASSERT_TRUE(source.send("marker/Bastian", {b.data(), b.size()})); }
+
+  std::vector<PoseFrame> receive_poses(std::size_t expected, std::chrono::milliseconds patience = 3000ms) {
+    std::vector<PoseFrame> poses;
+    ReceivedMessage m;
+    PoseFrame p;
+    const auto deadline = std::chrono::steady_clock::now() + patience;
+    while (poses.size() < expected && std::chrono::steady_clock::now() < deadline)
+      if (receiver->receive(m, 50ms) && identify(m.payload.data(), m.payload.size()) == MessageKind::pose_frame &&
+          decode(m.bytes(), p) == DecodeError::none)
+        poses.push_back(p);
+    return poses;
+  }
+};
+
+}  // namespace
+
+TEST(Pipeline, SolvesEveryFrameInOrderAndStampsIt) {
+  Rig rig(std::make_unique<MeanSolver>());
+  for (int n = 1; n <= 50; ++n) rig.send(marker_frame(n, float(n)));
+  const auto poses = rig.receive_poses(50);
+  ASSERT_EQ(poses.size(), 50u);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(poses[i].frame_number, std::int64_t(i + 1));
+    EXPECT_FLOAT_EQ(poses[i].joints[0].global_translation_mm.x, float(i + 1));
+    EXPECT_EQ(poses[i].subject, "Bastian");
+    EXPECT_GE(poses[i].publish_time_ns, poses[i].solve_start_ns);
+    EXPECT_GE(poses[i].solve_start_ns, poses[i].receive_time_ns);
+  }
+  rig.pipeline->stop();
+  const auto c = rig.pipeline->counters();
+  EXPECT_EQ(c.frames_in, 50u);
+  EXPECT_EQ(c.frames_out, 50u);
+  EXPECT_EQ(c.unknown_labels, 50u);  // RBAC-1 in every frame, ignored
+}
+
+TEST(Pipeline, BadBuffersAreCountedAndTheStreamGoesOn) {
+  Rig rig(std::make_unique<MeanSolver>());
+  rig.send(marker_frame(1, 1));
+  rig.send_raw({1, 2, 3});                                  // garbage
+  auto good = rig.enc.encode(marker_frame(2, 2));
+  rig.send_raw(std::vector<std::uint8_t>(good.data, good.data + good.size / 2));  // truncated
+  PoseFrame not_markers;
+  auto pose_bytes = rig.enc.encode(not_markers);
+  rig.send_raw(std::vector<std::uint8_t>(pose_bytes.data, pose_bytes.data + pose_bytes.size));  // wrong kind
+  auto nan_frame = marker_frame(3, 3);
+  nan_frame.positions_mm[1].x = std::nanf("");
+  rig.send(nan_frame);
+  rig.send(marker_frame(3, 9));  // repeated frame number
+  rig.send(marker_frame(6, 6));  // gap of two
+  const auto poses = rig.receive_poses(3);
+  ASSERT_EQ(poses.size(), 3u);
+  EXPECT_FLOAT_EQ(poses[1].joints[0].global_translation_mm.x, 3.f);  // NaN marker left out
+  EXPECT_FLOAT_EQ(poses[1].quality, 0.5f);
+  EXPECT_EQ(poses[2].frame_number, 6);
+  rig.pipeline->stop();
+  const auto c = rig.pipeline->counters();
+  EXPECT_EQ(c.rejected, 3u);
+  EXPECT_EQ(c.non_finite, 1u);
+  EXPECT_EQ(c.duplicates, 1u);
+  EXPECT_EQ(c.dropped, 3u);  // frame 2 (its buffer was truncated), 4 and 5
+}
+
+TEST(Pipeline, LatestWinsWhenTheSolverFallsBehind) {
+  Rig rig(std::make_unique<MeanSolver>(20ms));
+  for (int n = 1; n <= 100; ++n) rig.send(marker_frame(n, float(n)), 0ms);
+  std::this_thread::sleep_for(500ms);
+  rig.pipeline->stop();
+  const auto c = rig.pipeline->counters();
+  EXPECT_EQ(c.frames_in, 100u);
+  EXPECT_GT(c.skipped, 50u);
+  EXPECT_EQ(c.frames_out + c.skipped, 100u);  // every frame is accounted for
+  const auto poses = rig.receive_poses(c.frames_out, 1000ms);
+  ASSERT_FALSE(poses.empty());
+  EXPECT_EQ(poses.back().frame_number, 100);  // the newest frame was solved
+}
+
+TEST(Pipeline, PublishesSkeletonAndStatus) {
+  Rig rig(std::make_unique<MeanSolver>());
+  rig.send(marker_frame(1, 1));
+  ReceivedMessage m;
+  bool skeleton = false, status = false;
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (!(skeleton && status) && std::chrono::steady_clock::now() < deadline) {
+    if (!rig.receiver->receive(m, 50ms)) continue;
+    if (m.topic == "skeleton/Bastian") {
+      SkeletonDefinition d;
+      ASSERT_EQ(decode(m.bytes(), d), DecodeError::none);
+      EXPECT_EQ(d.version, skeleton_version(d));
+      EXPECT_EQ(d.solver, "mean");
+      skeleton = true;
+    }
+    if (m.topic == "status/live") {
+      StatusReport s;
+      ASSERT_EQ(decode(m.bytes(), s), DecodeError::none);
+      EXPECT_EQ(s.solver, "mean");
+      status = true;
+    }
+  }
+  EXPECT_TRUE(skeleton);
+  EXPECT_TRUE(status);
+}
