@@ -1,1 +1,135 @@
+// End-to-end tests of the real executables over loopback, on real captures.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+#include "test_paths.hpp"
+#include "usolver/replay/recording.hpp"
+#include "usolver/transport/codec.hpp"
+
+using namespace usolver;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tool(const std::string& verb) { return (test::bin_dir() / ("usolver-" + verb)).string(); }
+std::string demo_capture() { return (test::source_dir() / "replay/data/cmu_01_01.c3d").string(); }
+
+struct Run {
+  int rc;
+  std::string out, err;
+};
+
+Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::string> args,
+        std::chrono::milliseconds timeout = 60s) {
+  test::Process p(tool(verb), std::move(args), dir / (verb + ".out"), dir / (verb + ".err"));
+  const int rc = p.wait(timeout);
+  return {rc, p.out(), p.err()};
+}
+
+}  // namespace
+
+TEST(Tools, HelpVersionAndBadUsage) {
+  test::ScratchDir dir;
+  for (const char* verb : {"live", "replay", "record", "listen"}) {
+    SCOPED_TRACE(verb);
+    const auto help = run(dir, verb, {"--help"});
+    EXPECT_EQ(help.rc, 0);
+    EXPECT_NE(help.out.find("Usage"), std::string::npos);
+    const auto version = run(dir, verb, {"--version"});
+    EXPECT_EQ(version.rc, 0);
+    EXPECT_NE(version.out.find(USOLVER_VERSION), std::string::npos);
+    EXPECT_EQ(run(dir, verb, {"--no-such-flag"}).rc, 2);
+  }
+}
+
+TEST(Tools, ReplayLiveListenStreamsARealCaptureInOrder) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(1s);  // both connected before the take starts
+  // 600 frames at 4x real time: 1.25 s.
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--rate", "4", "--start", "40", "--end", "639"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  EXPECT_NE(live.err().find("solver: cluster"), std::string::npos);  // says plainly which solver
+  EXPECT_NE(live.err().find("RBAC-1"), std::string::npos);           // unknown label reported
+  const auto summary = nlohmann::json::parse(listen.out());
+  const auto frames = summary["frames"].get<int>();
+  EXPECT_GE(frames, 590);  // latest wins may skip a frame when two arrive together
+  EXPECT_LE(frames, 600);
+  EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
+  EXPECT_EQ(summary["rejected"].get<int>(), 0);
+  EXPECT_EQ(frames + summary["dropped"].get<int>(), 600);  // every frame arrived or is counted
+  EXPECT_EQ(summary["subjects"][0], "cmu_01_01");
+  for (const char* key : {"pipeline_latency_ms", "end_to_end_latency_ms"})
+    for (const char* q : {"p50", "p99", "max"}) EXPECT_GE(summary[key][q].get<double>(), 0.0) << key << q;
+  EXPECT_GT(summary["rate_hz"].get<double>(), 200.0);
+}
+
+TEST(Tools, RecordThenReplayIsMessageIdentical) {
+  test::ScratchDir dir;
+  const std::string a = "ipc://" + (dir / "a.ipc"), b = "ipc://" + (dir / "b.ipc");
+  // Record a replayed capture...
+  test::Process rec1(tool("record"), {"--from", a, "-o", dir / "first.urec", "--idle", "2"}, dir / "r1.out", dir / "r1.err");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(run(dir, "replay", {demo_capture(), "--to", a, "--rate", "8", "--end", "339"}).rc, 0);
+  ASSERT_EQ(rec1.wait(30s), 0) << rec1.err();
+  // ...then replay the recording and record it again.
+  test::Process rec2(tool("record"), {"--from", b, "-o", dir / "second.urec", "--idle", "2"}, dir / "r2.out", dir / "r2.err");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(run(dir, "replay", {dir / "first.urec", "--to", b, "--rate", "8"}).rc, 0);
+  ASSERT_EQ(rec2.wait(30s), 0) << rec2.err();
+  RecordingReader first(dir / "first.urec"), second(dir / "second.urec");
+  RecordedMessage m1, m2;
+  int n = 0;
+  while (first.next(m1)) {
+    ASSERT_TRUE(second.next(m2)) << "second recording ends after " << n << " messages";
+    EXPECT_EQ(m1.topic, m2.topic);
+    ASSERT_EQ(m1.payload, m2.payload) << "message " << n;
+    ++n;
+  }
+  EXPECT_FALSE(second.next(m2));
+  EXPECT_EQ(n, 300);
+  MarkerFrame f;
+  ASSERT_EQ(decode({m1.payload.data(), m1.payload.size()}, f), DecodeError::none);
+  EXPECT_EQ(f.frame_number, 339);  // original C3D frame numbers
+}
+
+TEST(Tools, BadInputFilesGetExitCode3AndTheirName) {
+  test::ScratchDir dir;
+  std::vector<std::string> files = {dir / "absent.c3d"};
+  std::ofstream(dir / "junk.c3d") << std::string(2000, 'j');
+  files.push_back(dir / "junk.c3d");
+  if (fs::exists(test::shared_dir() / "data")) {
+    files.push_back((test::shared_dir() / "data/c3d/btk/Input/C3DSamples/others/Empty.c3d").string());
+    files.push_back((test::shared_dir() / "data/c3d/ezc3d/Optotrak.c3d").string());
+  }
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    const auto r = run(dir, "replay", {f, "--to", "ipc://" + (dir / "x.ipc"), "--wait", "0"});
+    EXPECT_EQ(r.rc, 3);
+    EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+  }
+  std::ofstream(dir / "bad.json") << "{";
+  EXPECT_EQ(run(dir, "live", {"--profile", dir / "bad.json"}).rc, 3);
+  EXPECT_EQ(run(dir, "live", {"--model", dir / "none.pt"}).rc, 3);
+}
+
+TEST(Tools, BindFailureGetsExitCode4) {
+  test::ScratchDir dir;
+  const std::string ep = "ipc://" + (dir / "busy.ipc");
+  test::Process first(tool("live"), {"--in", "ipc://" + (dir / "i.ipc"), "--out", ep}, dir / "1.out", dir / "1.err");
+  std::this_thread::sleep_for(500ms);
+  const auto second = run(dir, "live", {"--in", "ipc://" + (dir / "i.ipc"), "--out", "tcp://999.0.0.1:1"});
+  EXPECT_EQ(second.rc, 4) << second.err;
+  EXPECT_NE(second.err.find("tcp://999.0.0.1:1"), std::string::npos);
+  first.signal(SIGTERM);
+  EXPECT_EQ(first.wait(10s), 0);
+}
