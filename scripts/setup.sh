@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs usolver's build and run dependencies from Debian 12 packages. Idempotent: does
+# nothing when everything is already there.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libtorch-dev libopenblas0-openmp
+  libzmq3-dev cppzmq-dev
+  libflatbuffers-dev flatbuffers-compiler flatbuffers-compiler-dev
+  libeigen3-dev libconcurrentqueue-dev
+  libgtest-dev libbenchmark-dev
+  libcli11-dev libspdlog-dev nlohmann-json3-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all dependencies are installed"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then
+  sudo=""
+elif command -v sudo >/dev/null 2>&1; then
+  sudo="sudo"
+else
+  echo "setup: these Debian packages are missing: ${missing[*]}" >&2
+  echo "setup: you are not root and sudo is not available; ask an administrator to run:" >&2
+  echo "  apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+$sudo apt-get update -q
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
