@@ -52,8 +52,8 @@ TEST(Tools, ReplayLiveListenStreamsARealCaptureInOrder) {
   test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
                        dir / "listen.out", dir / "listen.err");
   std::this_thread::sleep_for(1s);  // both connected before the take starts
-  // 600 frames at 4x real time: 1.25 s.
-  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--rate", "4", "--start", "40", "--end", "639"});
+  // 600 frames at twice real time (240 Hz): 2.5 s.
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--rate", "2", "--start", "40", "--end", "639"});
   ASSERT_EQ(replay.rc, 0) << replay.err;
   ASSERT_EQ(listen.wait(30s), 0) << listen.err();
   live.signal(SIGINT);
