@@ -73,6 +73,15 @@ void write_c3d(const std::string& path, int points, std::int64_t frames, bool lo
       out.write(reinterpret_cast<const char*>(v), sizeof v);
     }
 }
+// The BadInputError message reading `path` gives; empty if it read without one.
+std::string read_error(const std::string& path) {
+  try {
+    read_c3d(path);
+  } catch (const BadInputError& e) {
+    return e.what();
+  }
+  return "";
+}
 }  // namespace
 
 TEST(C3dReader, ReadsThePairedCmuTake) {
@@ -140,13 +149,8 @@ TEST(C3dReader, EveryShippedSampleReadsOrFailsClearly) {
 
 TEST(C3dReader, EmptyFileIsAClearError) {
   USOLVER_REQUIRE_SHARED();
-  const auto path = (samples() / "others/Empty.c3d").string();
-  try {
-    read_c3d(path);
-    FAIL() << "expected BadInputError";
-  } catch (const BadInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("0 bytes"), std::string::npos) << e.what();
-  }
+  const auto error = read_error((samples() / "others/Empty.c3d").string());
+  EXPECT_NE(error.find("0 bytes"), std::string::npos) << error;
 }
 
 TEST(C3dReader, BrokenSamplesNeverCrash) {
@@ -187,12 +191,8 @@ TEST(C3dReader, TruncatedDataIsAClearError) {
   const auto path = dir / "cut.c3d";
   write_c3d(path, 3, 100, false);
   fs::resize_file(path, fs::file_size(path) - 100);
-  try {
-    read_c3d(path);
-    FAIL() << "expected BadInputError";
-  } catch (const BadInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
-  }
+  const auto error = read_error(path);
+  EXPECT_NE(error.find("truncated"), std::string::npos) << error;
 }
 
 TEST(C3dReader, NotAC3dFile) {
