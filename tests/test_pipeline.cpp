@@ -83,7 +83,7 @@ struct Rig {
     std::this_thread::sleep_for(200ms);
   }
   // Sends one frame, then pauses so the solve stage sees frames one at a time (no skipping).
-  void send(const MarkerFrame& f, std::chrono::milliseconds pause = 5ms) {
+  void send(const MarkerFrame& f, std::chrono::milliseconds pause = 20ms) {
     ASSERT_TRUE(source.send(topic(MessageKind::marker_frame, f.subject), enc.encode(f)));
     std::this_thread::sleep_for(pause);
   }
