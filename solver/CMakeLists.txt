@@ -1,4 +1,18 @@
-# Skeletons, marker profiles and the solvers behind the PoseSolver interface (Eigen only here).
+# Motion data and kinematics (Eigen and nlohmann-json only, so the trainer builds anywhere):
+# skeletons, rotations, motion readers, marker layouts, data synthesis, metrics.
+add_library(usolver_motion
+  src/motion/rotation.cpp src/motion/skeleton.cpp src/motion/world_frame.cpp
+  src/motion/asf_amc.cpp src/motion/bvh.cpp src/motion/take_comparison.cpp
+  src/motion/skeleton_profile.cpp src/motion/marker_layout.cpp src/motion/layout_calibration.cpp)
+add_library(usolver::motion ALIAS usolver_motion)
+target_include_directories(usolver_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_motion
+  PUBLIC Eigen3::Eigen usolver::errors Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver_motion PUBLIC
+  USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
+
+# Marker profiles and the solvers behind the PoseSolver interface.
 add_library(usolver_solver src/marker_profile.cpp src/cluster_solver.cpp)
 add_library(usolver::solver ALIAS usolver_solver)
 target_include_directories(usolver_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -7,3 +21,6 @@ target_link_libraries(usolver_solver
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(usolver_solver PRIVATE
   USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
+
+add_executable(usolver-data src/data_main.cpp)
+target_link_libraries(usolver-data PRIVATE usolver::motion usolver::replay)

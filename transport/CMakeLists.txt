@@ -28,3 +28,8 @@ target_link_libraries(usolver_transport
   PUBLIC Threads::Threads spdlog::spdlog cppzmq CLI11::CLI11
   PRIVATE flatbuffers::flatbuffers)
 target_compile_definitions(usolver_transport PUBLIC USOLVER_VERSION="${PROJECT_VERSION}")
+
+# The error types alone (header-only, no dependencies), for libraries below the transport.
+add_library(usolver_errors INTERFACE)
+target_include_directories(usolver_errors INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(usolver::errors ALIAS usolver_errors)

@@ -1,0 +1,20 @@
+#pragma once
+// Labelled marker positions over a take (what a C3D file holds), independent of the file format.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace usolver::motion {
+
+struct MarkerTrajectories {
+  std::vector<std::string> labels;
+  int frame_count = 0;
+  std::vector<float> positions_mm;  ///< p_WM, frame * labels * 3, world (C3D) frame
+  std::vector<std::uint8_t> valid;  ///< frame * labels
+
+  int marker_count() const { return static_cast<int>(labels.size()); }
+  /// Index of a label, ignoring case and any "subject:" prefix; -1 when absent.
+  int find(const std::string& label) const;
+};
+
+}  // namespace usolver::motion
