@@ -6,7 +6,9 @@
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/layout_calibration.hpp"
 #include "usolver/motion/take_comparison.hpp"
+#include "usolver/motion/window_generator.hpp"
 #include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/c3d_writer.hpp"
 #include "usolver/transport/tool_main.hpp"
 
 namespace {
@@ -78,10 +80,86 @@ int crosscheck(const std::string& asf_path, const std::string& amc_path, const s
   return exit_ok;
 }
 
+int summary(const std::string& data_dir, const std::string& split_path, int frames, int stride) {
+  const DataSplit split = load_data_split(split_path);
+  const auto manifest = read_manifest(data_dir + "/motion/manifest.csv");
+  const auto lib = MotionLibrary::load(data_dir, load_skeleton_profile(default_skeleton_profile_path()), split,
+                                       {Split::train, Split::validation, Split::test}, 2);
+  std::printf("data: %s (%zu takes); split file: %s\n", data_dir.c_str(), manifest.size(), split_path.c_str());
+  std::printf("solved skeleton: %s, %d joints; windows of T = %d frames every %d frames\n\n", lib.profile.name.c_str(),
+              lib.profile.size(), frames, stride);
+  std::printf("| split | subjects | takes | frames | minutes | windows |\n|---|---|---:|---:|---:|---:|\n");
+  for (Split s : {Split::train, Split::validation, Split::test}) {
+    int takes = 0;
+    long n = 0, windows = 0;
+    for (const auto& t : lib.takes) {
+      if (t.split != s) continue;
+      ++takes;
+      n += t.frame_count();
+      if (t.frame_count() >= frames) windows += (t.frame_count() - frames) / stride + 1;
+    }
+    std::string subjects;
+    for (const auto& sub : split.subjects[static_cast<int>(s)]) subjects += (subjects.empty() ? "" : " ") + sub;
+    std::printf("| %s | %s | %d | %ld | %.1f | %ld |\n", to_string(s), subjects.c_str(), takes, n, n / 120.0 / 60.0, windows);
+  }
+  int short_takes = 0;
+  for (const auto& t : lib.takes) short_takes += t.frame_count() < frames;
+  std::printf("\n%d takes are shorter than %d frames and give no window.\n", short_takes, frames);
+  return exit_ok;
+}
+
+CorruptionConfig parse_noise(const std::string& noise) {
+  CorruptionConfig c;
+  c.sigma_occlusion = c.sigma_shift = c.beta_mm = 0;
+  if (noise.empty()) return c;
+  double so, ss, beta;
+  char tail;
+  if (std::sscanf(noise.c_str(), "%lf,%lf,%lf%c", &so, &ss, &beta, &tail) != 3 || so < 0 || ss < 0 || beta < 0 ||
+      so > 0.5 || ss > 0.5)
+    throw BadInputError("--noise: expected SIGMA_O,SIGMA_S,BETA_M with sigmas in [0, 0.5] and BETA_M >= 0 (e.g. 0.1,0.1,0.3), got '" + noise + "'");
+  c.sigma_occlusion = so, c.sigma_shift = ss, c.beta_mm = beta * 1000.0;
+  return c;
+}
+
+int synth(const std::string& asf_path, const std::string& amc_path, const std::string& out_path,
+          const std::string& noise, std::uint64_t seed, bool randomize) {
+  const AsfSkeleton asf = read_asf(asf_path);
+  const Take take = read_amc(asf, amc_path);
+  MotionLibrary lib;
+  lib.profile = load_skeleton_profile(default_skeleton_profile_path());
+  lib.profile.bind(take.skeleton);
+  lib.takes.push_back(to_profile_take(take, lib.profile));
+  // The whole take as one window, through the same code that makes training windows.
+  WindowConfig config;
+  config.frames = take.motion.frame_count();
+  config.seed = seed;
+  config.shuffle = false;
+  config.randomize = randomize;
+  config.corruption = parse_noise(noise);
+  const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
+  const WindowGenerator gen(lib, Split::train, layout, config);
+  WindowSample s;
+  gen.generate(0, s);
+  C3dTake c3d;
+  c3d.labels = layout.names();
+  c3d.rate_hz = take.motion.rate_hz;
+  c3d.first_frame = take.motion.first_frame;
+  c3d.frame_count = s.frames;
+  c3d.point_count = s.markers;
+  c3d.positions_mm = s.x;
+  c3d.valid = s.observed;
+  write_c3d(out_path, c3d);
+  std::size_t occluded = 0;
+  for (auto o : s.observed) occluded += o == 0;
+  spdlog::info("wrote {}: {} frames of {} markers at {} Hz ({} layout, {:.1f} % occluded)", out_path, s.frames, s.markers,
+               c3d.rate_hz, randomize ? "randomised" : "reference", 100.0 * occluded / s.observed.size());
+  return exit_ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"usolver-data: skeletal motion, marker layouts and synthetic training windows"};
+  CLI::App app{"Skeletal motion, marker layouts and synthetic training windows", "usolver-data"};
   app.require_subcommand(1);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(i ? argv[i] : "usolver-data");
@@ -106,7 +184,28 @@ int main(int argc, char** argv) {
   cc->add_option("--bvh-unit-mm", bvh_mm, "mm per BVH unit (default: the ASF's unit)");
   cc->add_option("--shift", shift, "BVH frame of AMC frame 1, minus 1 (1 when the BVH starts with a T-pose)");
 
+  auto* sum = app.add_subcommand("summary", "print the motion data and its train / validation / test split");
+  std::string data_dir = USOLVER_SOURCE_DIR "/../shared/data", split_path = default_data_split_path();
+  int frames = 64, stride = 8;
+  sum->add_option("--data", data_dir, "the shared data folder")->check(CLI::ExistingDirectory);
+  sum->add_option("--split", split_path, "split file")->check(CLI::ExistingFile);
+  sum->add_option("--frames", frames, "window length T")->check(CLI::Range(2, 100000));
+  sum->add_option("--stride", stride, "window stride")->check(CLI::Range(1, 100000));
+
+  auto* syn = app.add_subcommand("synth", "write a take's synthetic markers as a C3D (41 CMU labels, mm)");
+  std::string out, noise;
+  std::uint64_t seed = 1;
+  bool randomize = false;
+  syn->add_option("--asf", asf, "skeleton")->required()->check(CLI::ExistingFile);
+  syn->add_option("--amc", amc, "motion")->required()->check(CLI::ExistingFile);
+  syn->add_option("-o,--output", out, "C3D to write")->required();
+  syn->add_option("--noise", noise, "SIGMA_O,SIGMA_S,BETA_M: Holden occlusion / shift noise (paper: 0.1,0.1,0.3)");
+  syn->add_option("--seed", seed, "random seed");
+  syn->add_flag("--randomize", randomize, "a random subject (proportions, layout, placement) instead of the reference");
+
   return tool_main(app, argc, argv, [&] {
+    if (*sum) return summary(data_dir, split_path, frames, stride);
+    if (*syn) return synth(asf, amc, out, noise, seed, randomize);
     if (*cal) return calibrate(c3d, asf, amc, amc_first_c3d_frame, layout_in, layout_out, command_line);
     if (bvh_mm <= 0) bvh_mm = asf_to_c3d(read_asf(asf).length_unit).mm_per_unit;
     return crosscheck(asf, amc, bvh, bvh_mm, shift);
