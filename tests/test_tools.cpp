@@ -5,10 +5,14 @@
 
 #include "process.hpp"
 #include "test_paths.hpp"
+#include "usolver/motion/marker_layout.hpp"
+#include "usolver/replay/c3d_reader.hpp"
 #include "usolver/replay/recording.hpp"
 #include "usolver/transport/codec.hpp"
 
 using namespace usolver;
+using usolver::motion::default_marker_layout_path;
+using usolver::motion::load_marker_layout;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
@@ -33,7 +37,7 @@ Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::s
 
 TEST(Tools, HelpVersionAndBadUsage) {
   test::ScratchDir dir;
-  for (const char* verb : {"live", "replay", "record", "listen"}) {
+  for (const char* verb : {"live", "replay", "record", "listen", "data"}) {
     SCOPED_TRACE(verb);
     const auto help = run(dir, verb, {"--help"});
     EXPECT_EQ(help.rc, 0);
@@ -132,4 +136,67 @@ TEST(Tools, BindFailureGetsExitCode4) {
   EXPECT_NE(second.err.find("tcp://999.0.0.1:1"), std::string::npos);
   first.signal(SIGTERM);
   EXPECT_EQ(first.wait(10s), 0);
+}
+
+// usolver-data synth: a take's synthetic markers as a standard C3D that the reader takes back and
+// the live pipeline streams like any capture.
+TEST(Tools, DataSynthWritesAC3dThatReplaysThroughLive) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto motion = test::shared_dir() / "data/motion/cmu/16";
+  const std::string c3d = dir / "synth.c3d";
+  const auto synth = run(dir, "data", {"synth", "--asf", motion / "16.asf", "--amc", motion / "16_15.amc", "-o", c3d,
+                                       "--noise", "0.1,0.1,0.3", "--seed", "4", "--randomize"});
+  ASSERT_EQ(synth.rc, 0) << synth.err;
+  const C3dTake take = read_c3d(c3d);
+  EXPECT_EQ(take.point_count, 41);
+  EXPECT_EQ(take.labels.front(), "LFHD");
+  EXPECT_EQ(take.frame_count, 471);
+  EXPECT_EQ(take.first_frame, 1);  // C3D frame k = AMC frame k
+  EXPECT_EQ(take.rate_hz, 120);
+  std::size_t occluded = 0;
+  for (auto v : take.valid) occluded += v == 0;
+  EXPECT_GT(occluded, 0u);
+  EXPECT_LT(occluded, take.valid.size() / 4);
+  EXPECT_EQ(run(dir, "data", {"synth", "--asf", motion / "16.asf", "--amc", motion / "16_15.amc", "-o", c3d, "--noise", "0.1,x"}).rc, 2);
+
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"}, dir / "listen.out",
+                       dir / "listen.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {c3d, "--to", in, "--rate", "2"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  EXPECT_GE(summary["frames"].get<int>(), 460);
+  EXPECT_EQ(summary["subjects"][0], "synth");
+}
+
+TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto summary = run(dir, "data", {"summary"});
+  ASSERT_EQ(summary.rc, 0) << summary.err;
+  EXPECT_NE(summary.out.find("| test | 13 14 hdm05-mm |"), std::string::npos) << summary.out;
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  const auto cal = run(dir, "data", {"calibrate", "--c3d", real / "01_01.c3d", "--asf", real / "01.asf", "--amc",
+                                     real / "01_01.amc", "--amc-frame-1-is-c3d-frame", "40", "-o", dir / "layout.json"});
+  ASSERT_EQ(cal.rc, 0) << cal.err;
+  EXPECT_NE(cal.out.find("mean per-marker RMS residual"), std::string::npos);
+  EXPECT_NE(cal.out.find("FK root vs waist-marker centroid (2751 frames)"), std::string::npos);
+  // The shipped layout is exactly what this command writes.
+  EXPECT_EQ(load_marker_layout(dir / "layout.json").markers.size(), 41u);
+  const auto shipped = load_marker_layout(default_marker_layout_path());
+  const auto fresh = load_marker_layout(dir / "layout.json");
+  for (std::size_t i = 0; i < shipped.markers.size(); ++i)
+    EXPECT_LT((shipped.markers[i].offset_mm - fresh.markers[i].offset_mm).norm(), 0.01) << shipped.markers[i].name;
+  const auto motion = test::shared_dir() / "data/motion";
+  const auto cc = run(dir, "data", {"crosscheck", "--asf", motion / "cmu/131/131.asf", "--amc", motion / "cmu/131/131_01.amc",
+                                    "--bvh", motion / "bvh/131_01.bvh"});
+  ASSERT_EQ(cc.rc, 0) << cc.err;
+  EXPECT_NE(cc.out.find("| ltibia | yes |"), std::string::npos) << cc.out;
+  EXPECT_EQ(run(dir, "data", {"calibrate", "--c3d", dir / "layout.json", "--asf", real / "01.asf", "--amc", real / "01_01.amc"}).rc, 3);
 }

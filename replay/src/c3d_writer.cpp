@@ -53,8 +53,9 @@ class Parameters {
   /// The finished section, padded to whole 512-byte blocks; the last record links to 0.
   std::vector<std::uint8_t> finish() {
     close_link(true);
-    std::vector<std::uint8_t> section{1, 0x50, 0, 84};  // first block, key, block count, Intel
-    section.insert(section.end(), out_.b.begin(), out_.b.end());
+    std::vector<std::uint8_t> section(4 + out_.b.size());
+    section[0] = 1, section[1] = 0x50, section[3] = 84;  // first block, key, (block count), Intel
+    std::copy(out_.b.begin(), out_.b.end(), section.begin() + 4);
     section.resize((section.size() + 511) / 512 * 512, 0);
     section[2] = static_cast<std::uint8_t>(section.size() / 512);
     return section;

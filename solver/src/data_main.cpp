@@ -116,7 +116,7 @@ CorruptionConfig parse_noise(const std::string& noise) {
   char tail;
   if (std::sscanf(noise.c_str(), "%lf,%lf,%lf%c", &so, &ss, &beta, &tail) != 3 || so < 0 || ss < 0 || beta < 0 ||
       so > 0.5 || ss > 0.5)
-    throw BadInputError("--noise: expected SIGMA_O,SIGMA_S,BETA_M with sigmas in [0, 0.5] and BETA_M >= 0 (e.g. 0.1,0.1,0.3), got '" + noise + "'");
+    throw std::invalid_argument("expected SIGMA_O,SIGMA_S,BETA_M with sigmas in [0, 0.5] and BETA_M >= 0 (e.g. 0.1,0.1,0.3), got '" + noise + "'");
   c.sigma_occlusion = so, c.sigma_shift = ss, c.beta_mm = beta * 1000.0;
   return c;
 }
@@ -199,7 +199,15 @@ int main(int argc, char** argv) {
   syn->add_option("--asf", asf, "skeleton")->required()->check(CLI::ExistingFile);
   syn->add_option("--amc", amc, "motion")->required()->check(CLI::ExistingFile);
   syn->add_option("-o,--output", out, "C3D to write")->required();
-  syn->add_option("--noise", noise, "SIGMA_O,SIGMA_S,BETA_M: Holden occlusion / shift noise (paper: 0.1,0.1,0.3)");
+  syn->add_option("--noise", noise, "SIGMA_O,SIGMA_S,BETA_M: Holden occlusion / shift noise (paper: 0.1,0.1,0.3)")
+      ->check([](const std::string& v) {
+        try {
+          parse_noise(v);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
   syn->add_option("--seed", seed, "random seed");
   syn->add_flag("--randomize", randomize, "a random subject (proportions, layout, placement) instead of the reference");
 

@@ -124,22 +124,23 @@ namespace usolver::motion {
 
 std::vector<std::string> asf_bone_names(const Skeleton& bvh) {
   using Table = std::vector<std::pair<std::string, std::string>>;
+  // Names only one family uses, then the three that mean different bones in each.
   static const Table kCommon = {
       {"Hips", "root"}, {"LHipJoint", "lhipjoint"}, {"RHipJoint", "rhipjoint"}, {"LowerBack", "lowerback"},
-      {"Head", "head"}, {"LFingers", "lfingers"}, {"RFingers", "rfingers"}, {"LThumb", "lthumb"}, {"RThumb", "rthumb"}};
-  static const Table kCgspeed = {
+      {"Head", "head"}, {"LFingers", "lfingers"}, {"RFingers", "rfingers"}, {"LThumb", "lthumb"}, {"RThumb", "rthumb"},
       {"LeftHip", "lfemur"}, {"LeftKnee", "ltibia"}, {"LeftAnkle", "lfoot"}, {"LeftToe", "ltoes"},
       {"RightHip", "rfemur"}, {"RightKnee", "rtibia"}, {"RightAnkle", "rfoot"}, {"RightToe", "rtoes"},
-      {"Chest", "upperback"}, {"Chest2", "thorax"}, {"Neck", "upperneck"}, {"LeftCollar", "lclavicle"},
-      {"LeftShoulder", "lhumerus"}, {"LeftElbow", "lradius"}, {"LeftWrist", "lwrist"}, {"RightCollar", "rclavicle"},
-      {"RightShoulder", "rhumerus"}, {"RightElbow", "rradius"}, {"RightWrist", "rwrist"}};
-  static const Table kMotionBuilder = {
+      {"Chest", "upperback"}, {"Chest2", "thorax"}, {"LeftCollar", "lclavicle"}, {"RightCollar", "rclavicle"},
+      {"LeftElbow", "lradius"}, {"LeftWrist", "lwrist"}, {"RightElbow", "rradius"}, {"RightWrist", "rwrist"},
       {"LeftUpLeg", "lfemur"}, {"LeftLeg", "ltibia"}, {"LeftFoot", "lfoot"}, {"LeftToeBase", "ltoes"},
       {"RightUpLeg", "rfemur"}, {"RightLeg", "rtibia"}, {"RightFoot", "rfoot"}, {"RightToeBase", "rtoes"},
-      {"Spine", "upperback"}, {"Spine1", "thorax"}, {"Neck", "lowerneck"}, {"Neck1", "upperneck"},
-      {"LeftShoulder", "lclavicle"}, {"LeftArm", "lhumerus"}, {"LeftForeArm", "lradius"}, {"LeftHand", "lwrist"},
-      {"LeftFingerBase", "lhand"}, {"RightShoulder", "rclavicle"}, {"RightArm", "rhumerus"},
-      {"RightForeArm", "rradius"}, {"RightHand", "rwrist"}, {"RightFingerBase", "rhand"}};
+      {"Spine", "upperback"}, {"Spine1", "thorax"}, {"Neck1", "upperneck"}, {"LeftArm", "lhumerus"},
+      {"LeftForeArm", "lradius"}, {"LeftFingerBase", "lhand"}, {"RightArm", "rhumerus"}, {"RightForeArm", "rradius"},
+      {"RightFingerBase", "rhand"}};
+  static const Table kCgspeed = {{"Neck", "upperneck"}, {"LeftShoulder", "lhumerus"}, {"RightShoulder", "rhumerus"},
+                                 {"LeftHand", "lhand"}, {"RightHand", "rhand"}};
+  static const Table kMotionBuilder = {{"Neck", "lowerneck"}, {"LeftShoulder", "lclavicle"},
+                                       {"RightShoulder", "rclavicle"}, {"LeftHand", "lwrist"}, {"RightHand", "rwrist"}};
   const bool cgspeed = bvh.find("LeftCollar") >= 0 || bvh.find("Chest2") >= 0;
   const Table& family = cgspeed ? kCgspeed : kMotionBuilder;
   std::vector<std::string> out;

@@ -52,7 +52,7 @@ double mpmpe_mm(const float* yp, const float* yt, int frames, int joints, const 
 double acceleration_error_mm(const float* yp, const float* yt, int frames, int joints) {
   if (frames < 3) return 0;
   return mean_over(frames - 2, joints, [&](int t, int j) {
-    auto accel = [&](const float* y) {
+    auto accel = [&](const float* y) -> Vec3 {
       return position(y, t + 2, joints, j) - 2 * position(y, t + 1, joints, j) + position(y, t, joints, j);
     };
     return (accel(yp) - accel(yt)).norm();

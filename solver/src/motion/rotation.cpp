@@ -59,6 +59,10 @@ Mat3 sixd_to_matrix(const Rot6& r) {
 }
 
 double geodesic_angle(const Mat3& A, const Mat3& B) {
+  // |A - B|_F = 2 sqrt(2) sin(theta / 2) is well conditioned for small angles, where arccos of
+  // the trace loses half the digits (float inputs would floor it at ~0.03 degrees).
+  const double d = (A - B).norm() / (2.0 * std::sqrt(2.0));
+  if (d < 0.7) return 2.0 * std::asin(d);
   const double c = ((A.transpose() * B).trace() - 1.0) / 2.0;
   return std::acos(std::clamp(c, -1.0, 1.0));
 }

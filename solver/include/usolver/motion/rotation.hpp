@@ -31,7 +31,7 @@ Rot6 matrix_to_6d(const Mat3& R);
 /// rotation; the first column keeps its direction.
 Mat3 sixd_to_matrix(const Rot6& r);
 
-/// The geodesic distance arccos((tr(A^T B) - 1) / 2), in radians, clamped against rounding.
+/// The geodesic distance arccos((tr(A^T B) - 1) / 2), in radians, computed stably for small angles.
 double geodesic_angle(const Mat3& A, const Mat3& B);
 
 }  // namespace usolver::motion
