@@ -12,10 +12,17 @@ target_compile_definitions(usolver_test_support INTERFACE
   USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
 target_link_libraries(usolver_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
+# usolver_test(name [SERIAL] libs...): SERIAL keeps other tests off the cores while it runs
+# (end-to-end runs of the real-time tools, whose frame counts depend on getting the CPU).
 function(usolver_test name)
+  cmake_parse_arguments(T "SERIAL" "" "" ${ARGN})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE usolver_test_support ${ARGN})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  target_link_libraries(${name} PRIVATE usolver_test_support ${T_UNPARSED_ARGUMENTS})
+  if(T_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 usolver_test(test_codec usolver::transport)
@@ -45,6 +52,6 @@ usolver_test(test_cluster_solver usolver::solver)
 usolver_test(test_marker_mapper usolver::plugin)
 usolver_test(test_window_ring usolver::plugin)
 usolver_test(test_pipeline usolver::plugin)
-usolver_test(test_tools usolver::replay usolver::motion nlohmann_json::nlohmann_json)
+usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json)
 # The end-to-end tests run the real executables.
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data)

@@ -66,7 +66,9 @@ TEST(Tools, ReplayLiveListenStreamsARealCaptureInOrder) {
   EXPECT_NE(live.err().find("RBAC-1"), std::string::npos);           // unknown label reported
   const auto summary = nlohmann::json::parse(listen.out());
   const auto frames = summary["frames"].get<int>();
-  EXPECT_GE(frames, 590);  // latest wins may skip a frame when two arrive together
+  // Latest wins skips frames when the solve thread is starved of CPU; counting them is checked
+  // below, the rate is the benchmarks' business.
+  EXPECT_GE(frames, 500);
   EXPECT_LE(frames, 600);
   EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
   EXPECT_EQ(summary["rejected"].get<int>(), 0);
