@@ -15,16 +15,44 @@ target_link_libraries(usolver_motion
 target_compile_definitions(usolver_motion PUBLIC
   USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 
-# Marker profiles and the solvers behind the PoseSolver interface.
-add_library(usolver_solver src/marker_profile.cpp src/cluster_solver.cpp)
-add_library(usolver::solver ALIAS usolver_solver)
-target_include_directories(usolver_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(usolver_solver
-  PUBLIC usolver::transport
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_definitions(usolver_solver PRIVATE
-  USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 
 add_executable(usolver-data src/data_main.cpp)
 target_link_libraries(usolver-data PRIVATE usolver::motion usolver::replay)
 target_compile_definitions(usolver-data PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
+
+# The U-Solver network (LibTorch, private to this target: nothing above it sees torch headers).
+find_package(Torch CONFIG REQUIRED)
+add_library(usolver_network
+  src/network/network_config.cpp src/network/safetensors.cpp src/network/unet.cpp
+  src/network/model_io.cpp src/network/usolver_model.cpp src/network/trainer.cpp src/network/take_solver.cpp)
+add_library(usolver::network ALIAS usolver_network)
+target_include_directories(usolver_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_network
+  PUBLIC usolver::motion usolver::errors
+  PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+# Torch's headers warn under -Wpedantic; they are not ours to fix.
+target_compile_options(usolver_network PRIVATE -Wno-pedantic -Wno-unused-parameter)
+
+add_executable(usolver-train src/train_main.cpp)
+target_link_libraries(usolver-train PRIVATE usolver::network usolver::transport nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver-train PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
+
+add_executable(usolver-eval src/eval_main.cpp)
+target_link_libraries(usolver-eval PRIVATE usolver::network usolver::replay nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver-eval PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
+
+# The shipped default model (trained by usolver-train; see solver/models/README.md).
+set(USOLVER_DEFAULT_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41.safetensors")
+
+# The solvers behind the PoseSolver interface: U-Solver and the classical cluster solver.
+add_library(usolver_solver src/marker_profile.cpp src/cluster_solver.cpp src/network_solver.cpp)
+add_library(usolver::solver ALIAS usolver_solver)
+target_include_directories(usolver_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_solver
+  PUBLIC usolver::transport
+  PRIVATE usolver::network Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver_solver PRIVATE
+  USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles" USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
+add_executable(usolver-solve src/solve_main.cpp)
+target_link_libraries(usolver-solve PRIVATE usolver::network usolver::replay)
+target_compile_definitions(usolver-solve PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")

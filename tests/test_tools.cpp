@@ -5,7 +5,9 @@
 
 #include "process.hpp"
 #include "test_paths.hpp"
+#include "usolver/motion/bvh.hpp"
 #include "usolver/motion/marker_layout.hpp"
+#include "usolver/motion/skeleton_profile.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/replay/recording.hpp"
 #include "usolver/transport/codec.hpp"
@@ -37,7 +39,7 @@ Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::s
 
 TEST(Tools, HelpVersionAndBadUsage) {
   test::ScratchDir dir;
-  for (const char* verb : {"live", "replay", "record", "listen", "data"}) {
+  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve"}) {
     SCOPED_TRACE(verb);
     const auto help = run(dir, verb, {"--help"});
     EXPECT_EQ(help.rc, 0);
@@ -52,7 +54,9 @@ TEST(Tools, HelpVersionAndBadUsage) {
 TEST(Tools, ReplayLiveListenStreamsARealCaptureInOrder) {
   test::ScratchDir dir;
   const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  test::Process live(tool("live"), {"--in", in, "--out", out}, dir / "live.out", dir / "live.err");
+  // The streaming backbone at 240 Hz, with the cheap classical solver so the solve cannot be what
+  // limits the frame count (the network's rate is the benchmarks' business).
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster"}, dir / "live.out", dir / "live.err");
   test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
                        dir / "listen.out", dir / "listen.err");
   std::this_thread::sleep_for(1s);  // both connected before the take starts
@@ -124,7 +128,8 @@ TEST(Tools, BadInputFilesGetExitCode3AndTheirName) {
     EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
   }
   std::ofstream(dir / "bad.json") << "{";
-  EXPECT_EQ(run(dir, "live", {"--profile", dir / "bad.json"}).rc, 3);
+  EXPECT_EQ(run(dir, "live", {"--solver", "cluster", "--profile", dir / "bad.json"}).rc, 3);
+  EXPECT_EQ(run(dir, "live", {"--model", dir / "bad.json"}).rc, 3);
   EXPECT_EQ(run(dir, "live", {"--model", dir / "none.pt"}).rc, 3);
 }
 
@@ -163,7 +168,7 @@ TEST(Tools, DataSynthWritesAC3dThatReplaysThroughLive) {
   EXPECT_EQ(run(dir, "data", {"synth", "--asf", motion / "16.asf", "--amc", motion / "16_15.amc", "-o", c3d, "--noise", "0.1,x"}).rc, 2);
 
   const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  test::Process live(tool("live"), {"--in", in, "--out", out}, dir / "live.out", dir / "live.err");
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster"}, dir / "live.out", dir / "live.err");
   test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"}, dir / "listen.out",
                        dir / "listen.err");
   std::this_thread::sleep_for(1s);
@@ -201,4 +206,90 @@ TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
   ASSERT_EQ(cc.rc, 0) << cc.err;
   EXPECT_NE(cc.out.find("| ltibia | yes |"), std::string::npos) << cc.out;
   EXPECT_EQ(run(dir, "data", {"calibrate", "--c3d", dir / "layout.json", "--asf", real / "01.asf", "--amc", real / "01_01.amc"}).rc, 3);
+}
+
+// usolver-live runs the shipped U-Solver model by default, on a real capture at its real rate.
+TEST(Tools, LiveRunsTheShippedNetworkOnARealCapture) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  EXPECT_NE(live.err().find("solver: usolver"), std::string::npos) << live.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  const int frames = summary["frames"].get<int>();
+  EXPECT_GE(frames, 100);  // latest wins skips frames when a solve takes longer than a frame period
+  EXPECT_EQ(frames + summary["dropped"].get<int>(), 240);
+  EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
+}
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char c : line) {
+    if (c == ',') out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+// usolver-solve on a real capture: the CSV contract (header, one row per frame and joint, C3D
+// frame numbers, ASF names, mm in the C3D frame, unit quaternions) and a BVH that reads back.
+TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
+  test::ScratchDir dir;
+  const auto csv = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv"}, 120s);
+  ASSERT_EQ(csv.rc, 0) << csv.err;
+  std::ifstream in(dir / "take.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "frame,joint,x,y,z,qw,qx,qy,qz");
+  const C3dTake take = read_c3d(demo_capture());
+  const auto joints = usolver::motion::load_skeleton_profile(usolver::motion::default_skeleton_profile_path()).joints;
+  int lfwt = -1, rbwt = -1;
+  for (int i = 0; i < take.point_count; ++i) {
+    if (take.labels[i] == "LFWT") lfwt = i;
+    if (take.labels[i] == "RBWT") rbwt = i;
+  }
+  std::size_t rows = 0;
+  double root_to_waist = 0;
+  int waist_frames = 0;
+  while (std::getline(in, line)) {
+    const auto f = split_csv(line);
+    ASSERT_EQ(f.size(), 9u) << line;
+    const std::int64_t frame = std::stoll(f[0]);
+    ASSERT_EQ(frame, take.first_frame + static_cast<std::int64_t>(rows / joints.size()));
+    ASSERT_EQ(f[1], joints[rows % joints.size()]);
+    double norm = 0;
+    for (int k = 5; k < 9; ++k) norm += std::stod(f[k]) * std::stod(f[k]);
+    ASSERT_NEAR(norm, 1.0, 2e-4);
+    const auto t = frame - take.first_frame;
+    if (f[1] == "root" && take.is_valid(t, lfwt) && take.is_valid(t, rbwt)) {
+      const float* a = take.position(t, lfwt);
+      const float* b = take.position(t, rbwt);
+      root_to_waist += std::hypot(std::stod(f[2]) - (a[0] + b[0]) / 2, std::stod(f[3]) - (a[1] + b[1]) / 2, std::stod(f[4]) - (a[2] + b[2]) / 2);
+      ++waist_frames;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<std::size_t>(take.frame_count) * joints.size());
+  ASSERT_GT(waist_frames, 1000);
+  EXPECT_LT(root_to_waist / waist_frames, 500.0);  // the solved pelvis is where the capture's waist is
+
+  const auto bvh = run(dir, "solve", {demo_capture(), "-o", dir / "take.bvh"}, 120s);
+  ASSERT_EQ(bvh.rc, 0) << bvh.err;
+  const auto read = usolver::motion::read_bvh(dir / "take.bvh", usolver::motion::WorldFrame{});
+  EXPECT_EQ(read.skeleton.names, joints);
+  EXPECT_EQ(read.motion.frame_count(), take.frame_count);
+  EXPECT_NEAR(read.motion.rate_hz, 120.0, 0.01);
+  EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "take.txt"}).rc, 3);
+  EXPECT_EQ(run(dir, "solve", {dir / "take.csv", "-o", dir / "x.csv"}).rc, 3);
 }

@@ -6,6 +6,7 @@
 
 #include "usolver/plugin/pipeline.hpp"
 #include "usolver/solver/cluster_solver.hpp"
+#include "usolver/solver/network_solver.hpp"
 #include "usolver/transport/clock.hpp"
 #include "usolver/transport/tool_main.hpp"
 
@@ -15,24 +16,23 @@ int main(int argc, char** argv) {
                "and Status messages.", "usolver-live"};
   PipelineOptions options;
   std::string profile_path = default_profile_path();
-  std::string model_path;
+  std::string model_path = default_model_path(), solver_name = "usolver";
   int threads = 1;
   double duration_s = 0;
   app.add_option("--in", options.in_endpoint, "endpoint to connect for MarkerFrames")->capture_default_str();
   app.add_option("--out", options.out_endpoint, "endpoint to bind for poses")->capture_default_str();
-  app.add_option("--profile", profile_path, "marker profile JSON")->capture_default_str();
-  app.add_option("--model", model_path,
-                 "U-Solver model file (not available in this build: the network is not built yet)");
-  app.add_option("--threads", threads, "solver threads (the cluster solver uses one)")
+  app.add_option("--solver", solver_name, "usolver (the network) or cluster (classical, approximate)")
+      ->check(CLI::IsMember({"usolver", "cluster"}))->capture_default_str();
+  app.add_option("--model", model_path, "U-Solver model file")->capture_default_str();
+  app.add_option("--profile", profile_path, "marker profile JSON of the cluster solver")->capture_default_str();
+  app.add_option("--threads", threads, "LibTorch threads of the network solver")
       ->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--lookahead", options.lookahead_frames, "frames of lookahead (0 = causal)")
       ->check(CLI::Range(0, 63))->capture_default_str();
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
   return tool_main(app, argc, argv, [&] {
-    if (!model_path.empty())
-      throw BadInputError("--model " + model_path +
-                          ": this build has no U-Solver network yet; only the cluster solver runs");
-    auto solver = make_cluster_solver(load_marker_profile(profile_path));
+    auto solver = solver_name == "cluster" ? make_cluster_solver(load_marker_profile(profile_path))
+                                           : make_network_solver(model_path, threads);
     const auto info = solver->info();
     spdlog::info("solver: {} - {} ({}, {} markers, {} joints)", info.name, info.description,
                  info.model, solver->marker_slots().size(), solver->skeleton().joint_names.size());

@@ -1,0 +1,59 @@
+#pragma once
+// One U-Solver training run's state: the network, Adam, the learning-rate schedule, checkpoints.
+// LibTorch stays behind this header.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "usolver/motion/window_stream.hpp"
+#include "usolver/network/model_info.hpp"
+
+namespace usolver::network {
+
+struct TrainOptions {
+  double learning_rate = 1e-3;
+  double lr_decay = 0.9;           ///< multiplied in every decay_every_epochs epochs
+  int decay_every_epochs = 5;
+  std::int64_t epoch_windows = 1;  ///< windows per epoch (on-the-fly data: the catalogue size)
+  double acc_weight = 0.05;        ///< L = (1 - w) L1(Y) + w L1(Y'')
+  std::string device = "cpu";      ///< "cpu" or "cuda"
+  std::uint64_t seed = 1;          ///< weight initialisation
+};
+
+struct StepLoss {
+  double total = 0, l1 = 0, acc = 0;
+};
+
+class Trainer {
+ public:
+  /// Throws BadInputError for an unavailable device or an invalid configuration.
+  Trainer(const ModelInfo& info, const TrainOptions& options);
+  Trainer(Trainer&&) noexcept;
+  Trainer& operator=(Trainer&&) noexcept;
+  ~Trainer();
+
+  /// One Adam step on a batch (positions in world mm, as the window generator makes them).
+  StepLoss step(const motion::WindowBatch& batch);
+  /// Predictions for a batch, in the generator's Y layout (world mm), without gradients.
+  void predict(const motion::WindowBatch& batch, std::vector<float>& y);
+
+  double learning_rate() const;
+  std::int64_t steps() const;
+  std::int64_t windows_seen() const;
+  std::int64_t parameter_count() const;
+  std::vector<double> alphas() const;          ///< every DeST block's mixing weight
+  std::vector<std::string> parameters_without_gradient() const;  ///< after the last step
+
+  void save_model(const std::string& path, const ModelInfo& info) const;
+  /// dir/model.safetensors, dir/optimizer.pt, dir/state.json; each written then renamed.
+  void save_checkpoint(const std::string& dir) const;
+  /// Throws BadInputError when the checkpoint is missing, partial or of another architecture.
+  void load_checkpoint(const std::string& dir);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usolver::network

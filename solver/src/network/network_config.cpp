@@ -1,0 +1,39 @@
+#include "usolver/network/network_config.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "usolver/transport/errors.hpp"
+
+namespace usolver::network {
+
+std::string NetworkConfig::to_json() const {
+  return nlohmann::json{{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
+                        {"heads", heads},   {"stages", stages},   {"blocks", blocks}, {"ffn_factor", ffn_factor}}
+      .dump();
+}
+
+NetworkConfig NetworkConfig::from_json(const std::string& text) {
+  NetworkConfig c;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    for (auto [name, field] : {std::pair{"frames", &c.frames}, {"markers", &c.markers}, {"joints", &c.joints},
+                               {"d_model", &c.d_model}, {"heads", &c.heads}, {"stages", &c.stages},
+                               {"blocks", &c.blocks}, {"ffn_factor", &c.ffn_factor}})
+      *field = j.at(name).get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw BadInputError(std::string("network config: expected frames, markers, joints, d_model, heads, stages, blocks, ffn_factor: ") + e.what());
+  }
+  c.validate();
+  return c;
+}
+
+void NetworkConfig::validate() const {
+  for (auto [name, v] : {std::pair{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
+                         {"heads", heads}, {"stages", stages}, {"blocks", blocks}, {"ffn_factor", ffn_factor}})
+    if (v <= 0 || v > 100000) throw BadInputError(std::string("network config: expected a positive ") + name + ", got " + std::to_string(v));
+  if (frames < 3) throw BadInputError("network config: expected frames >= 3 (the acceleration loss), got " + std::to_string(frames));
+  if (d_model % heads != 0)
+    throw BadInputError("network config: expected d_model a multiple of heads, got " + std::to_string(d_model) + " and " + std::to_string(heads));
+}
+
+}  // namespace usolver::network

@@ -1,0 +1,71 @@
+#include "usolver/network/take_solver.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace usolver::network {
+
+motion::MarkerTrajectories to_model_slots(const motion::MarkerTrajectories& capture,
+                                          const std::vector<std::string>& slots, std::vector<std::string>* missing) {
+  motion::MarkerTrajectories out;
+  out.labels = slots;
+  out.frame_count = capture.frame_count;
+  const int M = static_cast<int>(slots.size());
+  out.positions_mm.assign(static_cast<std::size_t>(capture.frame_count) * M * 3, 0.f);
+  out.valid.assign(static_cast<std::size_t>(capture.frame_count) * M, 0);
+  for (int m = 0; m < M; ++m) {
+    const int c = capture.find(slots[m]);
+    if (c < 0) {
+      if (missing) missing->push_back(slots[m]);
+      continue;
+    }
+    for (int t = 0; t < capture.frame_count; ++t) {
+      const std::size_t from = static_cast<std::size_t>(t) * capture.marker_count() + c;
+      const std::size_t to = static_cast<std::size_t>(t) * M + m;
+      out.valid[to] = capture.valid[from];
+      if (capture.valid[from]) std::memcpy(&out.positions_mm[to * 3], &capture.positions_mm[from * 3], 3 * sizeof(float));
+    }
+  }
+  return out;
+}
+
+std::vector<float> solve_take(UsolverModel& model, const motion::MarkerTrajectories& s, Protocol protocol, int batch) {
+  const int T = model.frames(), M = s.marker_count(), J = model.info().config.joints, F = s.frame_count;
+  std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
+  if (F == 0) return y;
+  // Window starts (may be negative: padded with unobserved frames) and which of its frames to keep.
+  std::vector<int> starts;
+  if (protocol == Protocol::offline) {
+    for (int s0 = 0; s0 < F; s0 += T) starts.push_back(std::min(s0, std::max(0, F - T)));
+  } else {
+    for (int t = 0; t < F; ++t) starts.push_back(t - T + 1);
+  }
+  std::vector<float> x(static_cast<std::size_t>(batch) * T * M * 3), out(static_cast<std::size_t>(batch) * T * J * 9);
+  std::vector<std::uint8_t> observed(static_cast<std::size_t>(batch) * T * M);
+  for (std::size_t first = 0; first < starts.size(); first += static_cast<std::size_t>(batch)) {
+    const int n = static_cast<int>(std::min<std::size_t>(batch, starts.size() - first));
+    std::fill(x.begin(), x.end(), 0.f);
+    std::fill(observed.begin(), observed.end(), 0);
+    for (int b = 0; b < n; ++b)
+      for (int k = 0; k < T; ++k) {
+        const int t = starts[first + b] + k;
+        if (t < 0 || t >= F) continue;
+        std::memcpy(&x[((static_cast<std::size_t>(b) * T + k) * M) * 3], &s.positions_mm[static_cast<std::size_t>(t) * M * 3], M * 3 * sizeof(float));
+        std::memcpy(&observed[(static_cast<std::size_t>(b) * T + k) * M], &s.valid[static_cast<std::size_t>(t) * M], M);
+      }
+    model.solve(n, x.data(), observed.data(), out.data());
+    for (int b = 0; b < n; ++b) {
+      const int start = starts[first + b];
+      auto keep = [&](int k) {
+        const int t = start + k;
+        if (t < 0 || t >= F) return;
+        std::memcpy(&y[static_cast<std::size_t>(t) * J * 9], &out[((static_cast<std::size_t>(b) * T + k) * J) * 9], J * 9 * sizeof(float));
+      };
+      if (protocol == Protocol::live) keep(T - 1);
+      else for (int k = 0; k < T; ++k) keep(k);
+    }
+  }
+  return y;
+}
+
+}  // namespace usolver::network

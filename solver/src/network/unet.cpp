@@ -1,0 +1,127 @@
+#include "unet.hpp"
+
+#include <cmath>
+
+namespace usolver::network {
+
+namespace nn = torch::nn;
+
+SelfAttentionImpl::SelfAttentionImpl(int d, int h)
+    : qkv(register_module("qkv", nn::Linear(d, 3 * d))), out(register_module("out", nn::Linear(d, d))), heads(h) {}
+
+torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x) {
+  const auto B = x.size(0), S = x.size(1), D = x.size(2), dh = D / heads;
+  const auto parts = qkv->forward(x).view({B, S, 3, heads, dh}).permute({2, 0, 3, 1, 4});  // [3, B, H, S, dh]
+  const auto q = parts[0], k = parts[1], v = parts[2];
+  const auto weights = torch::softmax(torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(static_cast<double>(dh)), -1);
+  return out->forward(torch::matmul(weights, v).permute({0, 2, 1, 3}).reshape({B, S, D}));
+}
+
+MotionAwareImpl::MotionAwareImpl(int frames)
+    : fc1(register_module("fc1", nn::Linear(frames, 2 * frames))), fc2(register_module("fc2", nn::Linear(2 * frames, frames))) {}
+
+torch::Tensor MotionAwareImpl::forward(const torch::Tensor& x) {
+  const auto y = x.permute({0, 2, 3, 1});  // [B, N, D, T]
+  return (y + fc2->forward(torch::gelu(fc1->forward(y)))).permute({0, 3, 1, 2});
+}
+
+DestBlockImpl::DestBlockImpl(const NetworkConfig& c)
+    : norm1(register_module("norm1", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
+      norm2(register_module("norm2", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
+      spatial(register_module("spatial", SelfAttention(c.d_model, c.heads))),
+      temporal(register_module("temporal", SelfAttention(c.d_model, c.heads))),
+      man(register_module("man", MotionAware(c.frames))),
+      ffn(register_module("ffn", nn::Sequential(nn::Linear(c.d_model, c.ffn_factor * c.d_model), nn::GELU(),
+                                                nn::Linear(c.ffn_factor * c.d_model, c.d_model)))),
+      alpha_logit(register_parameter("alpha_logit", torch::zeros({1}))) {}
+
+torch::Tensor DestBlockImpl::forward(const torch::Tensor& x) {
+  const auto B = x.size(0), T = x.size(1), N = x.size(2), D = x.size(3);
+  const auto h = norm1->forward(x);
+  const auto s = spatial->forward(h.reshape({B * T, N, D})).view({B, T, N, D});
+  auto t = temporal->forward(h.permute({0, 2, 1, 3}).reshape({B * N, T, D})).view({B, N, T, D}).permute({0, 2, 1, 3});
+  t = man->forward(t);
+  const auto a = alpha();
+  const auto mixed = x + (1 - a) * s + a * t;
+  return mixed + ffn->forward(norm2->forward(mixed));
+}
+
+UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c)
+    : config(c),
+      embed(register_module("embed", nn::Linear(4, c.d_model))),
+      marker_embedding(register_parameter("marker_embedding", torch::randn({c.markers, c.d_model}) * 0.02)),
+      time_embedding(register_parameter("time_embedding", torch::randn({c.frames, 1, c.d_model}) * 0.02)),
+      encoder(register_module("encoder", nn::ModuleList())),
+      decoder(register_module("decoder", nn::ModuleList())),
+      skips(register_module("skips", nn::ModuleList())),
+      bottom_tokens(register_module("bottom_tokens", nn::Linear(c.markers, c.joints))),
+      bottom_mlp(register_module("bottom_mlp", nn::Sequential(nn::Linear(c.d_model, 2 * c.d_model), nn::GELU(),
+                                                              nn::Linear(2 * c.d_model, c.d_model)))),
+      head(register_module("head", nn::Linear(c.d_model, 9))) {
+  for (int l = 0; l < c.stages * c.blocks; ++l) {
+    encoder->push_back(DestBlock(c));
+    decoder->push_back(DestBlock(c));
+  }
+  for (int l = 0; l < c.stages; ++l) skips->push_back(nn::Linear(c.markers, c.joints));
+}
+
+torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input) {
+  const int L = config.stages, blocks = config.blocks;
+  auto h = embed->forward(input) + marker_embedding + time_embedding;  // [B, T, M, D]
+  std::vector<torch::Tensor> stage_out;
+  for (int l = 0; l < L; ++l) {
+    for (int b = 0; b < blocks; ++b) h = encoder[l * blocks + b]->as<DestBlockImpl>()->forward(h);
+    stage_out.push_back(h);
+  }
+  // Token axis marker -> joint: [B, T, M, D] -> [B, T, D, M] -> Linear -> [B, T, J, D].
+  auto to_joints = [](nn::LinearImpl& lin, const torch::Tensor& t) { return lin.forward(t.transpose(2, 3)).transpose(2, 3); };
+  auto g = to_joints(*bottom_tokens, h);
+  g = g + bottom_mlp->forward(g);
+  for (int l = L - 1; l >= 0; --l) {
+    g = g + to_joints(*skips[l]->as<nn::LinearImpl>(), stage_out[l]);
+    for (int b = 0; b < blocks; ++b) g = decoder[l * blocks + b]->as<DestBlockImpl>()->forward(g);
+  }
+  return head->forward(g);
+}
+
+std::vector<torch::Tensor> UsolverNetImpl::alphas() const {
+  std::vector<torch::Tensor> out;
+  for (const auto& list : {encoder, decoder})
+    for (const auto& m : *list) out.push_back(m->as<DestBlockImpl>()->alpha());
+  return out;
+}
+
+Centred centre_window(const torch::Tensor& x_mm, const torch::Tensor& observed) {
+  const auto mask = observed.to(torch::kFloat).unsqueeze(-1);  // [B, T, M, 1]
+  const auto count = mask.sum({1, 2}).clamp_min(1.0);          // [B, 1]
+  const auto centre = (x_mm * mask).sum({1, 2}) / count;        // [B, 3]
+  const auto rel = (x_mm - centre.view({-1, 1, 1, 3})) * mask / 1000.0;
+  return {torch::cat({rel, mask}, -1), centre};
+}
+
+torch::Tensor to_centred(const torch::Tensor& y_mm, const torch::Tensor& centre) {
+  using torch::indexing::Slice;
+  auto y = y_mm.clone();
+  y.index_put_({"...", Slice(6, 9)}, (y_mm.index({"...", Slice(6, 9)}) - centre.view({-1, 1, 1, 3})) / 1000.0);
+  return y;
+}
+
+torch::Tensor from_centred(const torch::Tensor& y, const torch::Tensor& centre) {
+  using torch::indexing::Slice;
+  return torch::cat({y.index({"...", Slice(0, 6)}), y.index({"...", Slice(6, 9)}) * 1000.0 + centre.view({-1, 1, 1, 3})}, -1);
+}
+
+Loss usolver_loss(const torch::Tensor& y, const torch::Tensor& target, double acc_weight) {
+  using torch::indexing::Slice;
+  auto accel = [](const torch::Tensor& v) {
+    return v.index({Slice(), Slice(2, torch::indexing::None)}) - 2 * v.index({Slice(), Slice(1, -1)}) +
+           v.index({Slice(), Slice(0, -2)});
+  };
+  Loss l;
+  l.l1 = torch::l1_loss(y, target);
+  l.acc = torch::l1_loss(accel(y), accel(target));
+  l.total = (1 - acc_weight) * l.l1 + acc_weight * l.acc;
+  return l;
+}
+
+}  // namespace usolver::network

@@ -1,0 +1,76 @@
+#pragma once
+// The U-Solver network in LibTorch (internal: only the network's own .cpp files include torch).
+#include <torch/torch.h>
+
+#include "usolver/network/network_config.hpp"
+
+namespace usolver::network {
+
+/// Multi-head self-attention over the middle axis of [B, S, D] (batched matmuls; 1.13's
+/// nn::MultiheadAttention has no batch_first).
+struct SelfAttentionImpl : torch::nn::Module {
+  SelfAttentionImpl(int d_model, int heads);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Linear qkv{nullptr}, out{nullptr};
+  int heads;
+};
+TORCH_MODULE(SelfAttention);
+
+/// The motion-aware network: an MLP over the time axis (T -> 2T -> T) with a residual.
+struct MotionAwareImpl : torch::nn::Module {
+  explicit MotionAwareImpl(int frames);
+  torch::Tensor forward(const torch::Tensor& x);  ///< [B, T, N, D] -> same
+  torch::nn::Linear fc1{nullptr}, fc2{nullptr};
+};
+TORCH_MODULE(MotionAware);
+
+/// DeST: spatial attention among a frame's N tokens, temporal attention across T frames of each
+/// token followed by MAN, mixed as (1 - a) S + a MAN(T) with a = sigmoid(alpha_logit) in [0, 1];
+/// then a feed-forward layer; pre-norm residuals.
+struct DestBlockImpl : torch::nn::Module {
+  DestBlockImpl(const NetworkConfig& c);
+  torch::Tensor forward(const torch::Tensor& x);  ///< [B, T, N, D] -> same
+  torch::Tensor alpha() const { return torch::sigmoid(alpha_logit); }
+  torch::nn::LayerNorm norm1{nullptr}, norm2{nullptr};
+  SelfAttention spatial{nullptr}, temporal{nullptr};
+  MotionAware man{nullptr};
+  torch::nn::Sequential ffn{nullptr};
+  torch::Tensor alpha_logit;
+};
+TORCH_MODULE(DestBlock);
+
+/// The U-Net: marker tokens through L encoder stages, projected (marker axis -> joint axis) into
+/// the bottom MLP and into every matching decoder stage (skips), joint tokens through L decoder
+/// stages, then a head to 9 values per joint.
+struct UsolverNetImpl : torch::nn::Module {
+  explicit UsolverNetImpl(const NetworkConfig& c);
+  /// input [B, T, M, 4] (centred metres + observed flag) -> [B, T, J, 9] (6D, centred metres)
+  torch::Tensor forward(const torch::Tensor& input);
+  std::vector<torch::Tensor> alphas() const;
+  NetworkConfig config;
+  torch::nn::Linear embed{nullptr};
+  torch::Tensor marker_embedding, time_embedding;
+  torch::nn::ModuleList encoder{nullptr}, decoder{nullptr}, skips{nullptr};
+  torch::nn::Linear bottom_tokens{nullptr};
+  torch::nn::Sequential bottom_mlp{nullptr};
+  torch::nn::Linear head{nullptr};
+};
+TORCH_MODULE(UsolverNet);
+
+/// Window centring (the one normalisation: a translation, no pose or skeleton normalisation).
+struct Centred {
+  torch::Tensor input;   ///< [B, T, M, 4]: (p_WM - c) / 1000 where observed, else 0; observed flag
+  torch::Tensor centre;  ///< [B, 3] mm: mean of the observed markers of each window
+};
+Centred centre_window(const torch::Tensor& x_mm, const torch::Tensor& observed);
+/// [B, T, J, 9] mm world -> centred metres, and back.
+torch::Tensor to_centred(const torch::Tensor& y_mm, const torch::Tensor& centre);
+torch::Tensor from_centred(const torch::Tensor& y, const torch::Tensor& centre);
+
+/// 0.95 * L1(y, target) + 0.05 * L1(y'', target''), second differences over time (dim 1).
+struct Loss {
+  torch::Tensor total, l1, acc;
+};
+Loss usolver_loss(const torch::Tensor& y, const torch::Tensor& target, double acc_weight = 0.05);
+
+}  // namespace usolver::network
