@@ -134,3 +134,15 @@ TEST(Trainer, CheckpointResumesExactly) {
   cuda.device = "tpu";
   EXPECT_THROW(Trainer(info, cuda), BadInputError);
 }
+
+TEST(Trainer, AFixedSeedGivesTheSameRun) {
+  const ModelInfo info = tiny_info();
+  const auto batch = tiny_batch(info, 4);
+  TrainOptions o;
+  o.seed = 42;
+  Trainer a(info, o), b(info, o);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(a.step(batch).total, b.step(batch).total) << "step " << i;
+  o.seed = 43;
+  Trainer c(info, o);
+  EXPECT_NE(c.step(batch).total, Trainer(info, TrainOptions{}).step(batch).total);
+}

@@ -97,7 +97,7 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   }
 }
 
-int solve(const std::string& in, const std::string& out, const std::string& model_path, bool live, int threads) {
+int solve(const std::string& in, const std::string& out, const std::string& model_path, bool live, int threads, int batch) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   set_torch_threads(threads);
@@ -115,7 +115,7 @@ int solve(const std::string& in, const std::string& out, const std::string& mode
                         ") is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto y = solve_take(model, slotted, live ? Protocol::live : Protocol::offline);
+  const auto y = solve_take(model, slotted, live ? Protocol::live : Protocol::offline, batch);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (csv) write_csv(out, c3d, model.info(), y);
   else write_bvh(out, c3d, model.info(), y);
@@ -130,11 +130,12 @@ int main(int argc, char** argv) {
   CLI::App app{"Solves a whole C3D take with U-Solver: CSV of global joint transforms, or BVH.", "usolver-solve"};
   std::string in, out, model = USOLVER_DEFAULT_MODEL;
   bool live = false;
-  int threads = 2;
+  int threads = 2, batch = 32;
   app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
   app.add_option("--model", model, "model file (default: the shipped model)")->check(CLI::ExistingFile);
   app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
   app.add_option("--threads", threads, "LibTorch threads")->check(CLI::Range(1, 256));
-  return tool_main(app, argc, argv, [&] { return solve(in, out, model, live, threads); });
+  app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
+  return tool_main(app, argc, argv, [&] { return solve(in, out, model, live, threads, batch); });
 }
