@@ -6,12 +6,21 @@
 using namespace usolver;
 using namespace usolver::motion;
 
+namespace {
+
+const WindowGenerator& validation_generator() {
+  static const MotionLibrary lib = MotionLibrary::load((test::shared_dir() / "data").string(),
+                                                       load_skeleton_profile(default_skeleton_profile_path()),
+                                                       load_data_split(default_data_split_path()), {Split::validation}, 2);
+  static const WindowGenerator gen(lib, Split::validation, load_marker_layout(default_marker_layout_path()), WindowConfig{});
+  return gen;
+}
+
+}  // namespace
+
 TEST(WindowStream, DeliversTheGeneratorsWindowsInOrderForAnyThreadCount) {
   USOLVER_REQUIRE_SHARED();
-  const auto lib = MotionLibrary::load((test::shared_dir() / "data").string(),
-                                       load_skeleton_profile(default_skeleton_profile_path()),
-                                       load_data_split(default_data_split_path()), {Split::validation}, 2);
-  const WindowGenerator gen(lib, Split::validation, load_marker_layout(default_marker_layout_path()), WindowConfig{});
+  const WindowGenerator& gen = validation_generator();
   std::vector<std::vector<float>> by_threads;
   for (int threads : {1, 3}) {
     WindowStream stream(gen, 4, threads, 100);
@@ -34,10 +43,7 @@ TEST(WindowStream, DeliversTheGeneratorsWindowsInOrderForAnyThreadCount) {
 
 TEST(WindowStream, StopsCleanlyWithBatchesInFlight) {
   USOLVER_REQUIRE_SHARED();
-  const auto lib = MotionLibrary::load((test::shared_dir() / "data").string(),
-                                       load_skeleton_profile(default_skeleton_profile_path()),
-                                       load_data_split(default_data_split_path()), {Split::validation}, 2);
-  const WindowGenerator gen(lib, Split::validation, load_marker_layout(default_marker_layout_path()), WindowConfig{});
+  const WindowGenerator& gen = validation_generator();
   for (int i = 0; i < 5; ++i) {
     WindowStream stream(gen, 8, 2, 0, 2);  // destroyed while workers wait for free slots
   }
