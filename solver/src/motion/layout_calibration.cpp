@@ -29,13 +29,12 @@ struct Fit {
 };
 
 // Closed form: R is orthonormal, so the best constant offset is the mean of R^T (x - p).
-Fit fit_rigid(const std::vector<GlobalPose>& poses, int joint, const MarkerTrajectories& m, int marker, int shift,
-              const std::vector<int>& frame_ok) {
+Fit fit_rigid(const std::vector<GlobalPose>& poses, int joint, const MarkerTrajectories& m, int marker, int shift) {
   Fit f;
   auto each = [&](auto&& body) {
     for (int t = 0; t < static_cast<int>(poses.size()); ++t) {
       const int k = t + shift;
-      if (k < 0 || k >= m.frame_count || !frame_ok[t]) continue;
+      if (k < 0 || k >= m.frame_count) continue;
       const std::size_t i = static_cast<std::size_t>(k) * m.marker_count() + marker;
       if (!m.valid[i]) continue;
       const Vec3 x(m.positions_mm[i * 3], m.positions_mm[i * 3 + 1], m.positions_mm[i * 3 + 2]);
@@ -64,7 +63,6 @@ LayoutCalibration calibrate_layout(const MarkerLayout& templ, const SkeletonProf
       poses[t].p_WJ.push_back(full[t].p_WJ[profile.source[j]]);
     }
   }
-  const std::vector<int> all(frames, 1);
   LayoutCalibration out;
   out.layout = templ;
   for (auto& placement : out.layout.markers) {
@@ -74,7 +72,7 @@ LayoutCalibration calibrate_layout(const MarkerLayout& templ, const SkeletonProf
     MarkerFit fit;
     fit.marker = placement.name;
     fit.joint = placement.joint;
-    const Fit own = fit_rigid(poses, b.joint[0], markers, m, marker_shift, all);
+    const Fit own = fit_rigid(poses, b.joint[0], markers, m, marker_shift);
     if (own.frames < 10)
       throw BadInputError("calibration: marker " + placement.name + " is seen in " + std::to_string(own.frames) +
                           " paired frames; at least 10 are needed");
@@ -83,7 +81,7 @@ LayoutCalibration calibrate_layout(const MarkerLayout& templ, const SkeletonProf
     fit.frames = own.frames;
     fit.best_rms_mm = std::numeric_limits<double>::infinity();
     for (int j = 0; j < profile.size(); ++j) {
-      const Fit other = fit_rigid(poses, j, markers, m, marker_shift, all);
+      const Fit other = fit_rigid(poses, j, markers, m, marker_shift);
       if (other.rms < fit.best_rms_mm) {
         fit.best_rms_mm = other.rms;
         fit.best_joint = profile.joints[j];
@@ -114,7 +112,7 @@ LayoutCalibration calibrate_layout(const MarkerLayout& templ, const SkeletonProf
     centroid.valid.push_back(ok);
     for (int a = 0; a < 3; ++a) centroid.positions_mm.push_back(static_cast<float>(c[a]));
   }
-  const Fit root = fit_rigid(poses, 0, centroid, 0, marker_shift, all);
+  const Fit root = fit_rigid(poses, 0, centroid, 0, marker_shift);
   out.root.frames = root.frames;
   out.root.offset_in_root_mm = root.offset;
   out.root.rigid_rms_mm = root.rms;
@@ -127,7 +125,7 @@ LayoutCalibration calibrate_layout(const MarkerLayout& templ, const SkeletonProf
   }
   out.root.mean_distance_mm = root.frames ? dist / root.frames : 0;
   for (int s = -3; s <= 3; ++s)
-    out.root.rms_by_shift.emplace_back(s, fit_rigid(poses, 0, centroid, 0, marker_shift + s, all).rms);
+    out.root.rms_by_shift.emplace_back(s, fit_rigid(poses, 0, centroid, 0, marker_shift + s).rms);
   return out;
 }
 
