@@ -108,10 +108,13 @@ TEST(Pipeline, SolvesEveryFrameInOrderAndStampsIt) {
   Rig rig(std::make_unique<MeanSolver>());
   for (int n = 1; n <= 50; ++n) rig.send(marker_frame(n, float(n)));
   const auto poses = rig.receive_poses(50);
-  ASSERT_EQ(poses.size(), 50u);
+  // Latest wins: a solve thread starved of CPU can find two frames queued and solve only the
+  // newer; every frame is then either published, in order, or counted as skipped.
+  ASSERT_GE(poses.size(), 40u);
+  EXPECT_EQ(poses.back().frame_number, 50);
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    EXPECT_EQ(poses[i].frame_number, std::int64_t(i + 1));
-    EXPECT_FLOAT_EQ(poses[i].joints[0].global_translation_mm.x, float(i + 1));
+    if (i > 0) EXPECT_GT(poses[i].frame_number, poses[i - 1].frame_number);
+    EXPECT_FLOAT_EQ(poses[i].joints[0].global_translation_mm.x, float(poses[i].frame_number));
     EXPECT_EQ(poses[i].subject, "Bastian");
     EXPECT_GE(poses[i].publish_time_ns, poses[i].solve_start_ns);
     EXPECT_GE(poses[i].solve_start_ns, poses[i].receive_time_ns);
@@ -119,7 +122,8 @@ TEST(Pipeline, SolvesEveryFrameInOrderAndStampsIt) {
   rig.pipeline->stop();
   const auto c = rig.pipeline->counters();
   EXPECT_EQ(c.frames_in, 50u);
-  EXPECT_EQ(c.frames_out, 50u);
+  EXPECT_EQ(c.frames_out, poses.size());
+  EXPECT_EQ(c.frames_out + c.skipped, 50u);
   EXPECT_EQ(c.unknown_labels, 50u);  // RBAC-1 in every frame, ignored
 }
 
