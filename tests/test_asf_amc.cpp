@@ -109,7 +109,7 @@ TEST(AsfAmc, BadFilesNameFileLineAndProblem) {
   EXPECT_NE(error_of([&] { read_asf(write(dir, "f.asf", orphan)); }).find("not reachable from root"), std::string::npos);
 }
 
-TEST(AsfAmc, RealSolveMatchesTheRealWaistMarkers) {
+TEST(AsfAmc, ReadsTheRealPairedTake) {
   USOLVER_REQUIRE_SHARED();
   // The mapping c3d = A * amc * 25.4 / 0.45 and the sync (AMC frame 1 = C3D frame 40) are checked
   // in test_layout_calibration against the real markers; here: the files read completely.

@@ -45,7 +45,6 @@ AsfSkeleton read_asf(const std::string& path) {
   asf.path = path;
   std::string section, line;
   AsfBone* bone = nullptr;
-  bool in_limits = false;
   std::map<std::string, std::string> parent_of;
   std::vector<std::string> hierarchy_order;
   while (in.next(line)) {
@@ -53,8 +52,6 @@ AsfSkeleton read_asf(const std::string& path) {
     if (t.empty() || t[0][0] == '#') continue;
     if (t[0][0] == ':') {
       section = t[0];
-      in_limits = false;
-      if (section == ":units" || section == ":root" || section == ":bonedata" || section == ":hierarchy") continue;
       continue;
     }
     if (section == ":units") {
@@ -76,7 +73,6 @@ AsfSkeleton read_asf(const std::string& path) {
       if (t[0] == "begin") {
         asf.bones.emplace_back();
         bone = &asf.bones.back();
-        in_limits = false;
       } else if (!bone) {
         in.fail("expected 'begin' before bone data, got '" + t[0] + "'");
       } else if (t[0] == "end") {
@@ -93,17 +89,12 @@ AsfSkeleton read_asf(const std::string& path) {
         bone->axis_order = t.size() > 4 ? upper(t[4]) : "XYZ";
         check_order(in, bone->axis_order);
       } else if (t[0] == "dof") {
-        in_limits = false;
         for (std::size_t i = 1; i < t.size(); ++i) {
           const std::string d = upper(t[i]);
           if (d == "RX" || d == "RY" || d == "RZ") bone->dofs.push_back(static_cast<char>(std::tolower(d[1])));
           else in.fail("bone " + bone->name + ": expected dof rx, ry or rz, got '" + t[i] + "' (translating bones are not supported)");
         }
-      } else if (t[0] == "limits") {
-        in_limits = true;
-      } else if (!in_limits && t[0] != "id" && t[0] != "bodymass" && t[0] != "cofmass") {
-        // other keywords carry nothing FK needs
-      }
+      }  // limits, id, bodymass, ...: nothing forward kinematics needs
     } else if (section == ":hierarchy") {
       if (t[0] == "begin" || t[0] == "end") continue;
       for (std::size_t i = 1; i < t.size(); ++i) {
