@@ -1,7 +1,5 @@
 // usolver-eval: MPJPE / MPJRE / MPMPE / acceleration error of a model on the held-out synthetic
 // test split (clean and at the paper's noise) and on the real paired take cmu-01_01, offline and live.
-#include <malloc.h>
-
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -46,9 +44,7 @@ struct Options {
 };
 
 int evaluate(const Options& o) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  set_torch_threads(o.threads);
+  configure_torch(o.threads);
   UsolverModel model = UsolverModel::load(o.model);
   const ModelInfo& info = model.info();
   const MarkerLayout layout = load_marker_layout(default_marker_layout_path());

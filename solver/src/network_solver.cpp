@@ -1,7 +1,5 @@
 #include "usolver/solver/network_solver.hpp"
 
-#include <malloc.h>
-
 #include <algorithm>
 #include <cstring>
 
@@ -81,9 +79,7 @@ class NetworkSolver final : public PoseSolver {
 }  // namespace
 
 std::unique_ptr<PoseSolver> make_network_solver(const std::string& model_path, int threads) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);  // LibTorch's buffers would be mapped and unmapped every solve
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  network::set_torch_threads(threads);
+  network::configure_torch(threads);
   return std::make_unique<NetworkSolver>(network::UsolverModel::load(model_path), model_path);
 }
 

@@ -1,7 +1,5 @@
 // usolver-solve: solves a whole C3D take with a model and writes CSV (global joint transforms)
 // or BVH (a skeleton and its motion, for Blender and other tools).
-#include <malloc.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -98,9 +96,7 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
 }
 
 int solve(const std::string& in, const std::string& out, const std::string& model_path, bool live, int threads, int batch) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  set_torch_threads(threads);
+  configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
   if (!csv && !bvh) throw BadInputError("-o: expected a file ending in .csv or .bvh, got '" + out + "'");

@@ -1,6 +1,4 @@
 // usolver-train: trains U-Solver on windows synthesised on the fly from the shared motion data.
-#include <malloc.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -67,9 +65,7 @@ Validation validate(Trainer& trainer, const WindowGenerator& gen, int windows, i
 }
 
 int train(const Options& o, const std::string& command) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);  // LibTorch's big buffers would be mapped and unmapped each pass
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  set_torch_threads(o.threads);
+  configure_torch(o.threads);
   const double gflops = measure_matmul_gflops();
   spdlog::info("matrix product: {:.0f} GFLOP/s on {} thread(s)", gflops, o.threads);
   if (gflops < 20)

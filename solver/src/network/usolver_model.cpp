@@ -1,5 +1,7 @@
 #include "usolver/network/usolver_model.hpp"
 
+#include <malloc.h>
+
 #include <chrono>
 
 #include "model_io.hpp"
@@ -40,7 +42,11 @@ void UsolverModel::solve(int batch, const float* x, const std::uint8_t* observed
   std::copy(out.data_ptr<float>(), out.data_ptr<float>() + out.numel(), y);
 }
 
-void set_torch_threads(int threads) { torch::set_num_threads(std::max(1, threads)); }
+void configure_torch(int threads) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  torch::set_num_threads(std::max(1, threads));
+}
 
 double measure_matmul_gflops() {
   torch::NoGradGuard no_grad;

@@ -35,8 +35,10 @@ class UsolverModel {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Intra-op threads for LibTorch (its default here is 1).
-void set_torch_threads(int threads);
+/// Start-up settings for any process running LibTorch: `threads` intra-op threads (its default
+/// here is 1), and glibc's allocator told to keep large buffers instead of mapping and unmapping
+/// them on every pass (63 -> 25 ms per forward pass, DESIGN).
+void configure_torch(int threads);
 
 /// Matrix-product speed through LibTorch in GFLOP/s (a 512 x 512 float product), for the
 /// start-up check that the slow reference BLAS is not the one loaded.
