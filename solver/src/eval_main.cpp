@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "usolver/motion/asf_amc.hpp"
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/metrics.hpp"
 #include "usolver/motion/window_generator.hpp"
 #include "usolver/network/take_solver.hpp"
@@ -108,11 +109,7 @@ int evaluate(const Options& o) {
   std::vector<Vec3> p;
   for (int t = 0; t < F; ++t) {
     profile_pose(truth_take, t, nullptr, 1.0, R, p);
-    for (int j = 0; j < J; ++j)
-      for (int k = 0; k < 3; ++k) {
-        float* y = &truth[(static_cast<std::size_t>(t) * J + j) * 9];
-        y[k] = static_cast<float>(R[j](k, 0)), y[3 + k] = static_cast<float>(R[j](k, 1)), y[6 + k] = static_cast<float>(p[j][k]);
-      }
+    for (int j = 0; j < J; ++j) write_joint_values(R[j], p[j], &truth[(static_cast<std::size_t>(t) * J + j) * kJointValues]);
   }
   std::vector<float> offsets;
   for (const auto& off : bound.offset_mm)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "usolver/motion/rotation.hpp"
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/network/usolver_model.hpp"
 
 namespace usolver {
@@ -54,11 +54,9 @@ class NetworkSolver final : public PoseSolver {
     R_.resize(J);
     p_.resize(J);
     for (int j = 0; j < J; ++j) {
-      const float* v = &y_[(static_cast<std::size_t>(target) * J + j) * 9];
-      motion::Rot6 r;
-      for (int k = 0; k < 6; ++k) r[k] = v[k];
-      R_[j] = motion::sixd_to_matrix(r);
-      p_[j] = Vec3(v[6], v[7], v[8]);
+      const float* v = &y_[(static_cast<std::size_t>(target) * J + j) * motion::kJointValues];
+      R_[j] = motion::joint_rotation(v);
+      p_[j] = motion::joint_position_mm(v);
       const int parent = skeleton_.parents[j];
       const Mat3 local = parent < 0 ? R_[j] : Mat3(R_[parent].transpose() * R_[j]);
       const Vec3 t = parent < 0 ? p_[j] : Vec3(R_[parent].transpose() * (p_[j] - p_[parent]));

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/world_frame.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -20,12 +21,6 @@ using namespace usolver;
 using namespace usolver::motion;
 using namespace usolver::network;
 
-Mat3 rotation_of(const float* y) {
-  Rot6 r;
-  for (int k = 0; k < 6; ++k) r[k] = y[k];
-  return sixd_to_matrix(r);
-}
-
 void write_csv(const std::string& path, const C3dTake& c3d, const ModelInfo& info, const std::vector<float>& y) {
   std::ofstream out(path);
   if (!out) throw BadInputError(path + ": cannot write");
@@ -34,8 +29,8 @@ void write_csv(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   char line[256];
   for (std::int64_t t = 0; t < c3d.frame_count; ++t)
     for (int j = 0; j < J; ++j) {
-      const float* v = &y[(static_cast<std::size_t>(t) * J + j) * 9];
-      const Quat q = matrix_to_quaternion(rotation_of(v));
+      const float* v = &y[(static_cast<std::size_t>(t) * J + j) * kJointValues];
+      const Quat q = matrix_to_quaternion(joint_rotation(v));
       std::snprintf(line, sizeof line, "%lld,%s,%.2f,%.2f,%.2f,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(c3d.first_frame + t),
                     info.joints[j].c_str(), v[6], v[7], v[8], q.w(), q.x(), q.y(), q.z());
       out << line;
@@ -48,7 +43,8 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   if (!out) throw BadInputError(path + ": cannot write");
   const int J = info.config.joints, F = static_cast<int>(c3d.frame_count);
   const Mat3 A = asf_to_c3d(1.0).A, At = A.transpose();  // world (C3D) -> BVH axes: At
-  auto pos = [&](int t, int j) { const float* v = &y[(static_cast<std::size_t>(t) * J + j) * 9 + 6]; return Vec3(v[0], v[1], v[2]); };
+  auto values = [&](int t, int j) { return &y[(static_cast<std::size_t>(t) * J + j) * kJointValues]; };
+  auto pos = [&](int t, int j) { return joint_position_mm(values(t, j)); };
   std::vector<Vec3> offsets(J, Vec3::Zero());
   for (int j = 1; j < J; ++j) {
     std::vector<double> lengths;
@@ -80,8 +76,8 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   for (int t = 0; t < F; ++t) {
     std::string line;
     for (int j : order) {
-      const Mat3 R = rotation_of(&y[(static_cast<std::size_t>(t) * J + j) * 9]);
-      const Mat3 parent = j == 0 ? Mat3::Identity() : rotation_of(&y[(static_cast<std::size_t>(t) * J + info.parents[j]) * 9]);
+      const Mat3 R = joint_rotation(values(t, j));
+      const Mat3 parent = j == 0 ? Mat3::Identity() : joint_rotation(values(t, info.parents[j]));
       const Mat3 local = At * (parent.transpose() * R) * A;
       if (j == 0) {
         const Vec3 p = At * pos(t, 0) / 10.0;

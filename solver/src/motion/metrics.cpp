@@ -2,20 +2,16 @@
 
 #include <cmath>
 
+#include "usolver/motion/joint_values.hpp"
+
 namespace usolver::motion {
 namespace {
 
-Vec3 position(const float* y, int t, int joints, int j) {
-  const float* v = y + (static_cast<std::size_t>(t) * joints + j) * 9 + 6;
-  return {v[0], v[1], v[2]};
+const float* joint(const float* y, int t, int joints, int j) {
+  return y + (static_cast<std::size_t>(t) * joints + j) * kJointValues;
 }
-
-Mat3 rotation(const float* y, int t, int joints, int j) {
-  const float* v = y + (static_cast<std::size_t>(t) * joints + j) * 9;
-  Rot6 r;
-  for (int k = 0; k < 6; ++k) r[k] = v[k];
-  return sixd_to_matrix(r);
-}
+Vec3 position(const float* y, int t, int joints, int j) { return joint_position_mm(joint(y, t, joints, j)); }
+Mat3 rotation(const float* y, int t, int joints, int j) { return joint_rotation(joint(y, t, joints, j)); }
 
 template <typename F>
 double mean_over(int frames, int joints, F f) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/transport/errors.hpp"
 
 namespace usolver::motion {
@@ -67,11 +68,7 @@ void WindowGenerator::generate(std::uint64_t index, WindowSample& out) const {
     for (int j = 0; j < J; ++j) {
       R[j] = Rz * R[j];
       p[j] = Rz * (p[j] - centre) + centre + shift;
-      for (int k = 0; k < 3; ++k) {
-        y[j * 9 + k] = static_cast<float>(R[j](k, 0));
-        y[j * 9 + 3 + k] = static_cast<float>(R[j](k, 1));
-        y[j * 9 + 6 + k] = static_cast<float>(p[j][k]);
-      }
+      write_joint_values(R[j], p[j], y + j * kJointValues);
     }
     float* c = out.clean.data() + static_cast<std::size_t>(t) * M * 3;
     for (int m = 0; m < M; ++m) {
