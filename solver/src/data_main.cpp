@@ -125,21 +125,10 @@ int synth(const std::string& asf_path, const std::string& amc_path, const std::s
           const std::string& noise, std::uint64_t seed, bool randomize) {
   const AsfSkeleton asf = read_asf(asf_path);
   const Take take = read_amc(asf, amc_path);
-  MotionLibrary lib;
-  lib.profile = load_skeleton_profile(default_skeleton_profile_path());
-  lib.profile.bind(take.skeleton);
-  lib.takes.push_back(to_profile_take(take, lib.profile));
-  // The whole take as one window, through the same code that makes training windows.
-  WindowConfig config;
-  config.frames = take.motion.frame_count();
-  config.seed = seed;
-  config.shuffle = false;
-  config.randomize = randomize;
-  config.corruption = parse_noise(noise);
+  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+  profile.bind(take.skeleton);
   const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
-  const WindowGenerator gen(lib, Split::train, layout, config);
-  WindowSample s;
-  gen.generate(0, s);
+  const WindowSample s = synthesize_take(to_profile_take(take, profile), profile, layout, seed, randomize, parse_noise(noise));
   C3dTake c3d;
   c3d.labels = layout.names();
   c3d.rate_hz = take.motion.rate_hz;

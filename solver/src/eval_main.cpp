@@ -70,17 +70,7 @@ int evaluate(const Options& o) {
     Score scores[2];
     int done = 0;
     for (std::size_t k = 0; k < test.takes.size() && (o.max_takes == 0 || done < o.max_takes); ++k, ++done) {
-      MotionLibrary one;
-      one.profile = test.profile;
-      one.takes = {test.takes[k]};
-      one.takes[0].split = Split::train;
-      WindowConfig wc;
-      wc.frames = one.takes[0].frame_count();
-      wc.seed = o.seed + k;
-      wc.shuffle = false;
-      wc.corruption = corruption;
-      WindowSample s;
-      WindowGenerator(one, Split::train, layout, wc).generate(0, s);
+      const WindowSample s = synthesize_take(test.takes[k], test.profile, layout, o.seed + k, true, corruption);
       const auto slotted = trajectories(s, layout.names());
       for (Protocol p : {Protocol::offline, Protocol::live})
         scores[p == Protocol::live].add(solve_take(model, slotted, p, o.batch), s.y, s.frames, J, bound, s.marker_offsets_mm.data());

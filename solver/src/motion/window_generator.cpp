@@ -83,4 +83,21 @@ void WindowGenerator::generate(std::uint64_t index, WindowSample& out) const {
   corrupt_markers(config_.corruption, rng, T, M, neighbour_, out.x.data(), out.observed.data());
 }
 
+WindowSample synthesize_take(const ProfileTake& take, const SkeletonProfile& profile, const MarkerLayout& layout,
+                             std::uint64_t seed, bool randomize, const CorruptionConfig& corruption) {
+  MotionLibrary one;
+  one.profile = profile;
+  one.takes = {take};
+  one.takes[0].split = Split::train;
+  WindowConfig config;
+  config.frames = take.frame_count();
+  config.seed = seed;
+  config.shuffle = false;
+  config.randomize = randomize;
+  config.corruption = corruption;
+  WindowSample s;
+  WindowGenerator(one, Split::train, layout, config).generate(0, s);
+  return s;
+}
+
 }  // namespace usolver::motion

@@ -55,4 +55,9 @@ class WindowGenerator {
   std::vector<int> neighbour_;
 };
 
+/// A whole take as one window (T = its length, the reference placement unless `randomize`),
+/// through the same code as training windows: usolver-data synth's C3D, usolver-eval's test streams.
+WindowSample synthesize_take(const ProfileTake& take, const SkeletonProfile& profile, const MarkerLayout& layout,
+                             std::uint64_t seed, bool randomize, const CorruptionConfig& corruption);
+
 }  // namespace usolver::motion
