@@ -65,14 +65,15 @@ LayoutCalibration calibrate_layout(const MarkerLayout& templ, const SkeletonProf
   }
   LayoutCalibration out;
   out.layout = templ;
-  for (auto& placement : out.layout.markers) {
+  const BoundLayout bound = bind_layout(templ, profile.joints);
+  for (std::size_t i = 0; i < out.layout.markers.size(); ++i) {
+    MarkerPlacement& placement = out.layout.markers[i];
     const int m = markers.find(placement.name);
     if (m < 0) throw BadInputError("calibration: the capture has no marker " + placement.name);
-    const BoundLayout b = bind_layout(MarkerLayout{"", "", "", {placement}}, profile.joints);
     MarkerFit fit;
     fit.marker = placement.name;
     fit.joint = placement.joint;
-    const Fit own = fit_rigid(poses, b.joint[0], markers, m, marker_shift);
+    const Fit own = fit_rigid(poses, bound.joint[i], markers, m, marker_shift);
     if (own.frames < 10)
       throw BadInputError("calibration: marker " + placement.name + " is seen in " + std::to_string(own.frames) +
                           " paired frames; at least 10 are needed");
