@@ -18,7 +18,7 @@ add_custom_target(usolver_schemas DEPENDS ${GENERATED})
 
 add_library(usolver_transport
   src/codec.cpp src/message_kind.cpp src/timecode.cpp src/skeleton_definition.cpp
-  src/clock.cpp src/latency_summary.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp)
+  src/output_profile.cpp src/clock.cpp src/latency_summary.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp)
 add_library(usolver::transport ALIAS usolver_transport)
 add_dependencies(usolver_transport usolver_schemas)
 target_include_directories(usolver_transport
