@@ -53,9 +53,10 @@ usolver_test(test_trainer usolver::network)
 usolver_test(test_usolver_model usolver::network)
 usolver_test(test_marker_profile usolver::solver)
 usolver_test(test_cluster_solver usolver::solver)
-usolver_test(test_marker_mapper usolver::plugin)
-usolver_test(test_window_ring usolver::plugin)
-usolver_test(test_pipeline usolver::plugin)
+usolver_test(test_marker_mapper usolver::engine)
+usolver_test(test_window_ring usolver::engine)
+usolver_test(test_solve_engine usolver::engine)
+usolver_test(test_pipeline usolver::plugin usolver::engine)
 usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json)
 # The end-to-end tests run the real executables.
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data

@@ -14,7 +14,7 @@ MarkerProfile tiny_profile() {
   p.markers = {"A", "B", "C", "D"};
   p.skeleton.joint_names = {"root", "child"};
   p.skeleton.parents = {-1, 0};
-  p.skeleton.rest_offsets_mm = {{0, 0, 0}, {0, 100, 0}};
+  p.skeleton.rest_offsets = {{0, 0, 0}, {0, 100, 0}};
   p.cluster = {{{{0, 0.5f}, {1, 0.5f}}, {{2, 1.f}}, {{0, 1.f}}, {{1, 1.f}}},
                {{{2, 1.f}}, {{3, 1.f}}, {{0, 1.f}}, {{1, 1.f}}}};
   return p;
@@ -45,12 +45,12 @@ TEST(ClusterSolver, PlacesAndAimsJoints) {
   ASSERT_TRUE(solver->solve(w.view(), 3, out));
   ASSERT_EQ(out.joints.size(), 2u);
   const auto& root = out.joints[0];
-  EXPECT_NEAR(root.global_translation_mm.z, 1000, 1e-3);
+  EXPECT_NEAR(root.global_translation.z, 1000, 1e-3);
   // Root +Y points up the world Z, +X to the right (world +X): a +90 degree turn about X.
   EXPECT_NEAR(root.global_rotation.w, std::sqrt(0.5f), 1e-5);
   EXPECT_NEAR(root.global_rotation.x, std::sqrt(0.5f), 1e-5);
   const auto& child = out.joints[1];
-  EXPECT_NEAR(child.local_translation_mm.y, 300, 1e-3);  // 300 mm along the root's bone
+  EXPECT_NEAR(child.local_translation.y, 300, 1e-3);  // 300 mm along the root's bone
   EXPECT_NEAR(child.local_rotation.w, 1.f, 1e-5);        // same orientation as the root
   EXPECT_FLOAT_EQ(out.quality, 1.f);
   EXPECT_FLOAT_EQ(out.confidence[1], 1.f);
@@ -67,7 +67,7 @@ TEST(ClusterSolver, OccludedMarkersHoldTheirLastPositionWithLowerConfidence) {
   }
   PoseFrame out;
   ASSERT_TRUE(solver->solve(w.view(), 3, out));
-  EXPECT_NEAR(out.joints[1].global_translation_mm.z, 1300, 1e-3);
+  EXPECT_NEAR(out.joints[1].global_translation.z, 1300, 1e-3);
   EXPECT_FLOAT_EQ(out.confidence[1], 0.f);
   EXPECT_FLOAT_EQ(out.quality, 0.75f);
 }

@@ -50,7 +50,7 @@ TEST(Codec, PoseSkeletonStatusRoundTrip) {
   p.publish_time_ns = 20;
   p.lookahead_frames = 2;
   p.joints.resize(2);
-  p.joints[1].global_translation_mm = {1, 2, 3};
+  p.joints[1].global_translation = {1, 2, 3};
   p.joints[1].local_rotation = {0.f, 1.f, 0.f, 0.f};
   p.confidence = {1.f, 0.5f};
   p.quality = 0.75f;
@@ -59,7 +59,7 @@ TEST(Codec, PoseSkeletonStatusRoundTrip) {
   EXPECT_EQ(po.frame_number, 7);
   EXPECT_EQ(po.lookahead_frames, 2);
   EXPECT_FALSE(po.timecode);
-  EXPECT_FLOAT_EQ(po.joints[1].global_translation_mm.z, 3.f);
+  EXPECT_FLOAT_EQ(po.joints[1].global_translation.z, 3.f);
   EXPECT_FLOAT_EQ(po.joints[1].local_rotation.x, 1.f);
   EXPECT_FLOAT_EQ(po.confidence[1], 0.5f);
 
@@ -67,7 +67,7 @@ TEST(Codec, PoseSkeletonStatusRoundTrip) {
   d.subject = "s";
   d.joint_names = {"root", "lfemur"};
   d.parents = {-1, 0};
-  d.rest_offsets_mm = {{0, 0, 950}, {-90, -80, 0}};
+  d.rest_offsets = {{0, 0, 950}, {-90, -80, 0}};
   d.version = skeleton_version(d);
   SkeletonDefinition dout;
   ASSERT_EQ(decode(enc.encode(d), dout), DecodeError::none);

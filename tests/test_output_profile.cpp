@@ -34,7 +34,7 @@ SkeletonDefinition chain() {
   SkeletonDefinition d;
   d.joint_names = {"root", "child"};
   d.parents = {-1, 0};
-  d.rest_offsets_mm = {{0.f, 0.f, 0.f}, {300.f, 0.f, 0.f}};
+  d.rest_offsets = {{0.f, 0.f, 0.f}, {300.f, 0.f, 0.f}};
   return d;
 }
 
@@ -112,34 +112,34 @@ TEST(OutputProfile, PosesKeepLocalAndGlobalConsistentAndSkeletonsAreStamped) {
     const auto& root = pose.joints[0];
     const auto& child = pose.joints[1];
     // child global = root global ∘ child local, in the profile's frame too.
-    const auto r = rotate(root.global_rotation, child.local_translation_mm);
-    expect_near(child.global_translation_mm, {root.global_translation_mm.x + r.x, root.global_translation_mm.y + r.y,
-                                              root.global_translation_mm.z + r.z}, 1e-3f);
-    expect_near(s.rest_offsets_mm[1], to_profile(axes_of(p), Vec3f{300.f, 0.f, 0.f}));
+    const auto r = rotate(root.global_rotation, child.local_translation);
+    expect_near(child.global_translation, {root.global_translation.x + r.x, root.global_translation.y + r.y,
+                                              root.global_translation.z + r.z}, 1e-3f);
+    expect_near(s.rest_offsets[1], to_profile(axes_of(p), Vec3f{300.f, 0.f, 0.f}));
   }
   ProfileConverter unreal(OutputProfile::unreal, chain());
   auto pose = chain_pose();
   unreal.convert(pose);
   // The turned root's child sits 30 cm to the root's left: -Y in Unreal.
-  expect_near(pose.joints[1].global_translation_mm, {100.f, -230.f, 90.f}, 1e-3f);
+  expect_near(pose.joints[1].global_translation, {100.f, -230.f, 90.f}, 1e-3f);
 }
 
 TEST(OutputProfile, UnrealOrdersJointsParentFirstWithTheRootAtMinusOne) {
   SkeletonDefinition d;
   d.joint_names = {"hand", "root", "arm", "head"};
   d.parents = {2, -1, 1, 1};
-  d.rest_offsets_mm = {{1.f, 0.f, 0.f}, {0.f, 0.f, 0.f}, {2.f, 0.f, 0.f}, {0.f, 0.f, 3.f}};
+  d.rest_offsets = {{1.f, 0.f, 0.f}, {0.f, 0.f, 0.f}, {2.f, 0.f, 0.f}, {0.f, 0.f, 3.f}};
   ProfileConverter c(OutputProfile::unreal, d);
   const auto& s = c.skeleton();
   EXPECT_EQ(s.joint_names, (std::vector<std::string>{"root", "arm", "hand", "head"}));
   EXPECT_EQ(s.parents, (std::vector<std::int16_t>{-1, 0, 1, 0}));
   PoseFrame pose;
   pose.joints.resize(4);
-  for (int j = 0; j < 4; ++j) pose.joints[static_cast<std::size_t>(j)].global_translation_mm = {10.f * static_cast<float>(j), 0.f, 0.f};
+  for (int j = 0; j < 4; ++j) pose.joints[static_cast<std::size_t>(j)].global_translation = {10.f * static_cast<float>(j), 0.f, 0.f};
   pose.confidence = {0.f, 0.1f, 0.2f, 0.3f};
   c.convert(pose);
-  EXPECT_FLOAT_EQ(pose.joints[2].global_translation_mm.x, 0.f);  // "hand" was joint 0
-  EXPECT_FLOAT_EQ(pose.joints[1].global_translation_mm.x, 2.f);  // "arm" was joint 2, mm -> cm
+  EXPECT_FLOAT_EQ(pose.joints[2].global_translation.x, 0.f);  // "hand" was joint 0
+  EXPECT_FLOAT_EQ(pose.joints[1].global_translation.x, 2.f);  // "arm" was joint 2, mm -> cm
   EXPECT_FLOAT_EQ(pose.confidence[0], 0.1f);
   // raw and unity keep the solver's order.
   EXPECT_EQ(ProfileConverter(OutputProfile::unity, d).skeleton().joint_names, d.joint_names);

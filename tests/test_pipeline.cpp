@@ -1,5 +1,7 @@
 #include "usolver/plugin/pipeline.hpp"
 
+#include "usolver/plugin/solve_engine.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -7,6 +9,7 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "mean_solver.hpp"
 #include "test_paths.hpp"
 #include "usolver/transport/codec.hpp"
 #include "usolver/transport/message_kind.hpp"
@@ -14,42 +17,10 @@
 #include "usolver/transport/subscriber.hpp"
 
 using namespace usolver;
+using usolver::test::MeanSolver;
 using namespace std::chrono_literals;
 
 namespace {
-
-// Test double: one joint at the mean of the newest frame's observed markers; optionally slow.
-class MeanSolver final : public PoseSolver {
- public:
-  explicit MeanSolver(std::chrono::milliseconds delay = 0ms) : delay_(delay) {
-    skeleton_.joint_names = {"root"};
-    skeleton_.parents = {-1};
-    skeleton_.rest_offsets_mm = {{0, 0, 0}};
-  }
-  const SolverInfo& info() const override { return info_; }
-  const std::vector<std::string>& marker_slots() const override { return slots_; }
-  int window_frames() const override { return 8; }
-  const SkeletonDefinition& skeleton() const override { return skeleton_; }
-  bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
-    std::this_thread::sleep_for(delay_);
-    float sum = 0;
-    int n = 0;
-    for (int m = 0; m < w.markers; ++m)
-      if (w.is_observed(target, m)) sum += w.position(target, m)[0], ++n;
-    if (n == 0) return false;
-    out.joints.assign(1, JointPose{});
-    out.joints[0].global_translation_mm.x = sum / n;
-    out.confidence.assign(1, 1.f);
-    out.quality = float(n) / float(w.markers);
-    return true;
-  }
-
- private:
-  std::chrono::milliseconds delay_;
-  SolverInfo info_{"mean", "test double", "test double"};
-  std::vector<std::string> slots_{"A", "B"};
-  SkeletonDefinition skeleton_;
-};
 
 MarkerFrame marker_frame(std::int64_t n, float x) {
   MarkerFrame f;
@@ -75,7 +46,7 @@ struct Rig {
     o.in_endpoint = in;
     o.out_endpoint = out;
     o.status_period_ns = 100'000'000;
-    pipeline = std::make_unique<Pipeline>(std::move(solver), o);
+    pipeline = std::make_unique<Pipeline>(std::make_unique<SolveEngine>(std::move(solver), EngineOptions{}), o);
     pipeline->start();
     receiver = std::make_unique<Subscriber>(ctx, out);
     // Wait until the pipeline subscribed to the source and the receiver is connected.
@@ -113,8 +84,10 @@ TEST(Pipeline, SolvesEveryFrameInOrderAndStampsIt) {
   ASSERT_GE(poses.size(), 40u);
   EXPECT_EQ(poses.back().frame_number, 50);
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (i > 0) EXPECT_GT(poses[i].frame_number, poses[i - 1].frame_number);
-    EXPECT_FLOAT_EQ(poses[i].joints[0].global_translation_mm.x, float(poses[i].frame_number));
+    if (i > 0) {
+      EXPECT_GT(poses[i].frame_number, poses[i - 1].frame_number);
+    }
+    EXPECT_FLOAT_EQ(poses[i].joints[0].global_translation.x, float(poses[i].frame_number));
     EXPECT_EQ(poses[i].subject, "Bastian");
     EXPECT_GE(poses[i].publish_time_ns, poses[i].solve_start_ns);
     EXPECT_GE(poses[i].solve_start_ns, poses[i].receive_time_ns);
@@ -143,7 +116,7 @@ TEST(Pipeline, BadBuffersAreCountedAndTheStreamGoesOn) {
   rig.send(marker_frame(6, 6));  // gap of two
   const auto poses = rig.receive_poses(3);
   ASSERT_EQ(poses.size(), 3u);
-  EXPECT_FLOAT_EQ(poses[1].joints[0].global_translation_mm.x, 3.f);  // NaN marker left out
+  EXPECT_FLOAT_EQ(poses[1].joints[0].global_translation.x, 3.f);  // NaN marker left out
   EXPECT_FLOAT_EQ(poses[1].quality, 0.5f);
   EXPECT_EQ(poses[2].frame_number, 6);
   rig.pipeline->stop();

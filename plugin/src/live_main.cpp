@@ -1,12 +1,11 @@
-// usolver-live: marker frames in, solved skeletons out.
+// usolver-live: marker frames in, solved skeletons out, solved by libusolver.so.
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <thread>
 
 #include "usolver/plugin/pipeline.hpp"
-#include "usolver/solver/cluster_solver.hpp"
-#include "usolver/solver/network_solver.hpp"
+#include "usolver/plugin/plugin_engine.hpp"
 #include "usolver/transport/clock.hpp"
 #include "usolver/transport/tool_main.hpp"
 
@@ -15,27 +14,30 @@ int main(int argc, char** argv) {
   CLI::App app{"Live solver: subscribes to MarkerFrames, publishes SkeletonDefinition, PoseFrame "
                "and Status messages.", "usolver-live"};
   PipelineOptions options;
-  std::string profile_path = default_profile_path();
-  std::string model_path = default_model_path(), solver_name = "usolver";
-  int threads = 1;
+  PluginEngineOptions engine;
   double duration_s = 0;
   app.add_option("--in", options.in_endpoint, "endpoint to connect for MarkerFrames")->capture_default_str();
   app.add_option("--out", options.out_endpoint, "endpoint to bind for poses")->capture_default_str();
-  app.add_option("--solver", solver_name, "usolver (the network) or cluster (classical, approximate)")
+  app.add_option("--solver", engine.solver, "usolver (the network) or cluster (classical, approximate)")
       ->check(CLI::IsMember({"usolver", "cluster"}))->capture_default_str();
-  app.add_option("--model", model_path, "U-Solver model file")->capture_default_str();
-  app.add_option("--profile", profile_path, "marker profile JSON of the cluster solver")->capture_default_str();
-  app.add_option("--threads", threads, "LibTorch threads of the network solver")
+  app.add_option("--model", engine.model_path, "U-Solver model file (default: the shipped model)");
+  app.add_option("--output-profile", engine.output_profile,
+                 "units and axes of the poses: raw (mm, Z up, right-handed), unreal (cm, Z up, "
+                 "left-handed, Live Link order) or unity (m, Y up, left-handed)")
+      ->check(CLI::IsMember({"raw", "unreal", "unity"}))->capture_default_str();
+  app.add_option("--profile", engine.marker_profile, "marker profile JSON of the cluster solver (default: shipped)");
+  app.add_option("--threads", engine.threads, "LibTorch threads of the network solver")
       ->check(CLI::Range(1, 64))->capture_default_str();
-  app.add_option("--lookahead", options.lookahead_frames, "frames of lookahead (0 = causal)")
+  app.add_option("--lookahead", engine.lookahead_frames, "frames of lookahead (0 = causal)")
       ->check(CLI::Range(0, 63))->capture_default_str();
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
   return tool_main(app, argc, argv, [&] {
-    auto solver = solver_name == "cluster" ? make_cluster_solver(load_marker_profile(profile_path))
-                                           : make_network_solver(model_path, threads);
+    auto solver = std::make_unique<PluginEngine>(engine);
     const auto info = solver->info();
-    spdlog::info("solver: {} - {} ({}, {} markers, {} joints)", info.name, info.description,
-                 info.model, solver->marker_slots().size(), solver->skeleton().joint_names.size());
+    const auto skeleton = solver->skeleton("");
+    spdlog::info("solver: {} ({}), {} joints, output profile {} ({}, {} up, {}-handed)", info.description,
+                 info.model, skeleton.joint_names.size(), skeleton.profile, skeleton.length_unit,
+                 skeleton.up_axis, skeleton.handedness);
     Pipeline pipeline(std::move(solver), options);
     pipeline.start();
     spdlog::info("listening on {} -> publishing on {}", options.in_endpoint, options.out_endpoint);

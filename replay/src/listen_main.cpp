@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
           if (print_poses) {
             const auto& names = track.skeleton.joint_names;
             for (std::size_t j = 0; j < pose.joints.size(); ++j) {
-              const auto& t = pose.joints[j].global_translation_mm;
+              const auto& t = pose.joints[j].global_translation;
               std::printf("%s %lld %s %.1f %.1f %.1f\n", pose.subject.c_str(), static_cast<long long>(pose.frame_number),
                           j < names.size() ? names[j].c_str() : std::to_string(j).c_str(), t.x, t.y, t.z);
             }

@@ -56,7 +56,7 @@ class ClusterSolver final : public PoseSolver {
       const bool placed = blend(c.position, p, &fresh);
       if (!placed) {
         if (parent < 0) return false;  // no root, no pose
-        const auto& o = profile_.skeleton.rest_offsets_mm[j];
+        const auto& o = profile_.skeleton.rest_offsets[j];
         p = positions_[parent] + rotations_[parent] * Vec3(o.x, o.y, o.z);
         fresh = 0;
       }
@@ -78,15 +78,15 @@ class ClusterSolver final : public PoseSolver {
       rotations_[j] = r;
       auto& jp = out.joints[j];
       jp.global_rotation = to_quat(r);
-      jp.global_translation_mm = {p.x(), p.y(), p.z()};
+      jp.global_translation = {p.x(), p.y(), p.z()};
       if (parent < 0) {
         jp.local_rotation = jp.global_rotation;
-        jp.local_translation_mm = jp.global_translation_mm;
+        jp.local_translation = jp.global_translation;
       } else {
         const Mat3 rp_t = rotations_[parent].transpose();
         jp.local_rotation = to_quat(rp_t * r);
         const Vec3 t = rp_t * (p - positions_[parent]);
-        jp.local_translation_mm = {t.x(), t.y(), t.z()};
+        jp.local_translation = {t.x(), t.y(), t.z()};
       }
       out.confidence[j] = fresh;
     }

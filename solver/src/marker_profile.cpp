@@ -72,7 +72,7 @@ MarkerProfile load_marker_profile(const std::string& path) {
       if (!o.is_array() || o.size() != 3) fail(path, where + ": rest_offset_mm must be [x, y, z]");
       p.skeleton.joint_names.push_back(name);
       p.skeleton.parents.push_back(parent);
-      p.skeleton.rest_offsets_mm.push_back({o[0].get<float>(), o[1].get<float>(), o[2].get<float>()});
+      p.skeleton.rest_offsets.push_back({o[0].get<float>(), o[1].get<float>(), o[2].get<float>()});
       const auto& lat = j.at("lateral");
       if (!lat.is_array() || lat.size() != 2) fail(path, where + ": lateral must be [from, to]");
       p.cluster.push_back({read_blend(path, where + " position", j.at("position"), slots),

@@ -29,7 +29,7 @@ class NetworkSolver final : public PoseSolver {
     skeleton_.joint_names = i.joints;
     for (int j = 0; j < i.config.joints; ++j) {
       skeleton_.parents.push_back(static_cast<std::int16_t>(i.parents[j]));
-      skeleton_.rest_offsets_mm.push_back({i.rest_offsets_mm[j * 3], i.rest_offsets_mm[j * 3 + 1], i.rest_offsets_mm[j * 3 + 2]});
+      skeleton_.rest_offsets.push_back({i.rest_offsets_mm[j * 3], i.rest_offsets_mm[j * 3 + 1], i.rest_offsets_mm[j * 3 + 2]});
     }
     y_.resize(static_cast<std::size_t>(i.config.frames) * i.config.joints * 9);
   }

@@ -119,7 +119,7 @@ ByteView Encoder::encode(const SkeletonDefinition& d) {
   auto names = fbb.CreateVector(impl_->strings);
   auto parents = fbb.CreateVector(d.parents);
   impl_->vec3s.clear();
-  for (const auto& p : d.rest_offsets_mm) impl_->vec3s.push_back(to_wire(p));
+  for (const auto& p : d.rest_offsets) impl_->vec3s.push_back(to_wire(p));
   auto offsets = fbb.CreateVectorOfStructs(impl_->vec3s);
   auto unit = fbb.CreateString(d.length_unit);
   auto up = fbb.CreateString(d.up_axis);
@@ -137,8 +137,8 @@ ByteView Encoder::encode(const PoseFrame& p) {
   auto subject = fbb.CreateString(p.subject);
   impl_->joints.clear();
   for (const auto& j : p.joints)
-    impl_->joints.emplace_back(to_wire(j.local_rotation), to_wire(j.local_translation_mm),
-                               to_wire(j.global_rotation), to_wire(j.global_translation_mm));
+    impl_->joints.emplace_back(to_wire(j.local_rotation), to_wire(j.local_translation),
+                               to_wire(j.global_rotation), to_wire(j.global_translation));
   auto joints = fbb.CreateVectorOfStructs(impl_->joints);
   auto confidence = fbb.CreateVector(p.confidence);
   wire::PoseFrameBuilder b(fbb);
@@ -170,7 +170,8 @@ ByteView Encoder::encode(const StatusReport& s) {
   auto model = fbb.CreateString(s.model);
   fbb.Finish(wire::CreateStatus(fbb, schema_version, s.time_ns, solver, model, s.rate_in_hz,
                                 s.rate_out_hz, s.frames_in, s.frames_out, s.dropped, s.skipped,
-                                s.rejected, s.duplicates, s.latency_p50_us, s.latency_p99_us),
+                                s.rejected, s.duplicates, s.latency_p50_us, s.latency_p99_us,
+                                s.started_ns),
              wire::StatusIdentifier());
   return view(fbb);
 }
@@ -214,13 +215,13 @@ DecodeError decode(ByteView bytes, SkeletonDefinition& out) {
   out.solver = to_string(s->solver());
   out.joint_names.resize(n);
   out.parents.resize(n);
-  out.rest_offsets_mm.resize(n);
+  out.rest_offsets.resize(n);
   for (flatbuffers::uoffset_t i = 0; i < n; ++i) {
     assign(out.joint_names[i], s->joint_names()->Get(i));
     out.parents[i] = s->parents()->Get(i);
     if (out.parents[i] < -1 || out.parents[i] >= static_cast<int>(i))
       return DecodeError::length_mismatch;  // parents must precede children
-    out.rest_offsets_mm[i] = from_wire(*s->rest_offsets()->Get(i));
+    out.rest_offsets[i] = from_wire(*s->rest_offsets()->Get(i));
   }
   out.length_unit = to_string(s->length_unit());
   out.up_axis = to_string(s->up_axis());
@@ -272,6 +273,7 @@ DecodeError decode(ByteView bytes, StatusReport& out) {
   out.duplicates = s->duplicates();
   out.latency_p50_us = s->latency_p50_us();
   out.latency_p99_us = s->latency_p99_us();
+  out.started_ns = s->started_ns();
   return DecodeError::none;
 }
 

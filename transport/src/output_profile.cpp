@@ -106,7 +106,7 @@ ProfileConverter::ProfileConverter(OutputProfile profile, const SkeletonDefiniti
     skeleton_.joint_names[j] = raw.joint_names[src];
     const int p = raw.parents[src];
     skeleton_.parents[j] = p < 0 ? std::int16_t{-1} : new_index[static_cast<std::size_t>(p)];
-    if (src < raw.rest_offsets_mm.size()) skeleton_.rest_offsets_mm[j] = to_profile(axes, raw.rest_offsets_mm[src]);
+    if (src < raw.rest_offsets.size()) skeleton_.rest_offsets[j] = to_profile(axes, raw.rest_offsets[src]);
   }
   skeleton_.length_unit = axes.length_unit;
   skeleton_.up_axis = axes.up_axis;
@@ -120,8 +120,8 @@ void ProfileConverter::convert(PoseFrame& pose) {
   for (std::size_t j = 0; j < pose.joints.size(); ++j) {
     const auto src = j < source_of_.size() ? static_cast<std::size_t>(source_of_[j]) : j;
     const auto& in = pose.joints[src];
-    scratch_[j] = {to_profile(axes, in.local_rotation), to_profile(axes, in.local_translation_mm),
-                   to_profile(axes, in.global_rotation), to_profile(axes, in.global_translation_mm)};
+    scratch_[j] = {to_profile(axes, in.local_rotation), to_profile(axes, in.local_translation),
+                   to_profile(axes, in.global_rotation), to_profile(axes, in.global_translation)};
   }
   pose.joints.swap(scratch_);
   if (pose.confidence.size() == source_of_.size()) {

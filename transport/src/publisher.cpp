@@ -16,6 +16,7 @@ Publisher::Publisher(zmq::context_t& context, const std::string& endpoint)
   auto& s = impl_->socket;
   s.set(zmq::sockopt::linger, 1000);  // ms to flush on close, then give up: never hang shutdown
   s.set(zmq::sockopt::sndhwm, 4096);  // messages per subscriber before drops (~17 s at 240 Hz)
+  s.set(zmq::sockopt::xpub_verbose, 1);  // every subscribe reaches us, so each joiner is greeted
   try {
     s.bind(endpoint);
   } catch (const zmq::error_t& e) {

@@ -24,7 +24,7 @@ std::uint64_t skeleton_version(const SkeletonDefinition& d) {
   f.str(d.solver);
   for (const auto& n : d.joint_names) f.str(n);
   for (auto p : d.parents) f.bytes(&p, sizeof p);
-  for (const auto& o : d.rest_offsets_mm) f.bytes(&o, sizeof o);
+  for (const auto& o : d.rest_offsets) f.bytes(&o, sizeof o);
   f.str(d.length_unit);
   f.str(d.up_axis);
   f.str(d.handedness);

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "usolver/plugin/pipeline_counters.hpp"
-#include "usolver/solver/pose_solver.hpp"
+#include "usolver/plugin/engine.hpp"
 #include "usolver/transport/latency_summary.hpp"
 
 namespace usolver {
@@ -12,18 +12,16 @@ namespace usolver {
 struct PipelineOptions {
   std::string in_endpoint = "tcp://127.0.0.1:5550";   ///< connects a SUB here for MarkerFrames
   std::string out_endpoint = "tcp://127.0.0.1:5551";  ///< binds an XPUB here for poses
-  int lookahead_frames = 0;           ///< publish frame newest - k (k frame periods later)
   std::uint64_t skeleton_period_ns = 1'000'000'000;  ///< SkeletonDefinition resend period
   std::uint64_t status_period_ns = 1'000'000'000;    ///< Status period
-  int frames_in_flight = 512;         ///< bound on frames between ingest and solve
 };
 
-/// The live pipeline: ingest thread (SUB) -> queue -> solve thread (ring buffers + solver) ->
-/// queue -> publish thread (XPUB). Each thread owns its socket; latest wins when solving falls
-/// behind. Nothing on the hot path throws; bad frames are counted and logged, rate-limited.
+/// The live pipeline around an engine: ingest thread (SUB; verify, decode, push) -> engine (its
+/// solve thread) -> publish thread (XPUB). Each thread owns its socket. Nothing on the hot path
+/// throws; bad buffers are counted and logged, rate-limited.
 class Pipeline {
  public:
-  Pipeline(std::unique_ptr<PoseSolver> solver, PipelineOptions options);
+  Pipeline(std::unique_ptr<Engine> engine, PipelineOptions options);
   ~Pipeline();  ///< stops and joins if still running
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
@@ -38,7 +36,7 @@ class Pipeline {
   PipelineCounters counters() const noexcept;
   /// Receive -> publish latency over the whole run, microseconds.
   LatencySummary latency_us() const;
-  const SolverInfo& solver_info() const noexcept;
+  const EngineInfo& info() const noexcept;
 
  private:
   struct Impl;

@@ -9,12 +9,14 @@
 
 namespace usolver {
 
-/// One joint of a solved pose. Local = relative to the parent joint (root: to W).
+/// One joint of a solved pose. Local = relative to the parent joint (root: to W). Lengths and
+/// axes are those of the output profile named in the SkeletonDefinition: for `raw`, mm in the
+/// capture frame W (see output_profile.hpp).
 struct JointPose {
-  Quatf local_rotation;         ///< R_PJ: joint frame -> parent frame
-  Vec3f local_translation_mm;   ///< p_PJ, mm, in the parent frame
-  Quatf global_rotation;        ///< R_WJ: joint frame -> world
-  Vec3f global_translation_mm;  ///< p_WJ, mm, in the world frame
+  Quatf local_rotation;      ///< R_PJ: joint frame -> parent frame
+  Vec3f local_translation;   ///< p_PJ, profile length unit, in the parent frame
+  Quatf global_rotation;     ///< R_WJ: joint frame -> world
+  Vec3f global_translation;  ///< p_WJ, profile length unit, in the world frame
 };
 
 /// The solved pose of one subject at one source frame, with the pipeline's timestamps

@@ -14,7 +14,7 @@ struct SkeletonDefinition {
   std::string solver;
   std::vector<std::string> joint_names;
   std::vector<std::int16_t> parents;   ///< -1 for the root
-  std::vector<Vec3f> rest_offsets_mm;  ///< joint origin in the parent joint frame at rest
+  std::vector<Vec3f> rest_offsets;     ///< joint origin in the parent joint frame at rest, length_unit
   std::string length_unit = "mm";
   std::string up_axis = "Z";
   std::string handedness = "right";

@@ -13,6 +13,7 @@ struct StatusReport {
   std::uint64_t frames_in = 0, frames_out = 0;
   std::uint64_t dropped = 0, skipped = 0, rejected = 0, duplicates = 0;
   float latency_p50_us = 0.f, latency_p99_us = 0.f;
+  std::uint64_t started_ns = 0;  ///< when the publisher started (ns since Unix epoch): a restart changes it
 };
 
 }  // namespace usolver

@@ -1,0 +1,283 @@
+// libusolver.so: the C ABI of usolver.h over SolveEngine. Every entry point catches everything;
+// errors become a usolver_result and this thread's last error message.
+#include "usolver.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "usolver/plugin/solve_engine.hpp"
+#include "usolver/solver/cluster_solver.hpp"
+#include "usolver/solver/network_solver.hpp"
+#include "usolver/transport/clock.hpp"
+#include "usolver/transport/codec.hpp"
+#include "usolver/transport/errors.hpp"
+
+struct usolver_engine {
+  std::unique_ptr<usolver::SolveEngine> engine;
+  usolver::SkeletonDefinition skeleton;  // in the output profile
+  std::vector<const char*> joint_names;
+  std::vector<float> rest_offsets;
+  std::atomic<std::uint64_t> rejected_frames{0};
+  usolver::MarkerFrame scratch;  // push_frame's, one pushing thread
+};
+
+namespace {
+using namespace usolver;
+
+thread_local std::string last_error_message;
+
+usolver_result fail(usolver_result code, std::string message) {
+  last_error_message = std::move(message);
+  return code;
+}
+
+// Runs body, turning any exception into an error code; body returns the result itself.
+template <typename Body>
+usolver_result guarded(Body body) noexcept {
+  try {
+    return body();
+  } catch (const BadInputError& e) {
+    return fail(USOLVER_ERROR_INPUT, e.what());
+  } catch (const std::exception& e) {
+    return fail(USOLVER_ERROR_INTERNAL, e.what());
+  } catch (...) {
+    return fail(USOLVER_ERROR_INTERNAL, "unknown error");
+  }
+}
+
+void default_options(usolver_options* out) {
+  if (!out) return;
+  *out = usolver_options{};
+  out->struct_size = sizeof(usolver_options);
+  out->solver = "usolver";
+  out->threads = 1;
+  out->frames_in_flight = 512;
+  out->poses_queued = 256;
+}
+
+usolver_result create(const char* model_path, const char* output_profile, const usolver_options* user,
+                      usolver_engine** out) {
+  return guarded([&]() -> usolver_result {
+    if (!out) return fail(USOLVER_ERROR_ARGUMENT, "create: the output pointer is NULL");
+    *out = nullptr;
+    usolver_options o;
+    default_options(&o);
+    if (user) {
+      if (user->struct_size < sizeof(usolver_options))
+        return fail(USOLVER_ERROR_ARGUMENT, "create: options.struct_size is " + std::to_string(user->struct_size) +
+                                                ", expected " + std::to_string(sizeof(usolver_options)) +
+                                                " (call default_options first)");
+      o = *user;
+    }
+    const auto profile = parse_output_profile(output_profile ? output_profile : "raw");
+    if (!profile)
+      return fail(USOLVER_ERROR_ARGUMENT, std::string("create: unknown output profile '") + output_profile +
+                                              "' (expected raw, unreal or unity)");
+    const std::string solver_name = o.solver ? o.solver : "usolver";
+    std::unique_ptr<PoseSolver> solver;
+    if (solver_name == "usolver") {
+      solver = make_network_solver(model_path ? model_path : default_model_path(), std::max(1, o.threads));
+    } else if (solver_name == "cluster") {
+      solver = make_cluster_solver(load_marker_profile(o.marker_profile ? o.marker_profile : default_profile_path()));
+    } else {
+      return fail(USOLVER_ERROR_ARGUMENT, "create: unknown solver '" + solver_name + "' (expected usolver or cluster)");
+    }
+    if (o.lookahead_frames < 0 || o.lookahead_frames >= solver->window_frames())
+      return fail(USOLVER_ERROR_ARGUMENT, "create: lookahead_frames " + std::to_string(o.lookahead_frames) +
+                                              " is outside 0.." + std::to_string(solver->window_frames() - 1));
+    EngineOptions eo;
+    eo.profile = *profile;
+    eo.lookahead_frames = o.lookahead_frames;
+    eo.frames_in_flight = o.frames_in_flight > 0 ? o.frames_in_flight : 512;
+    eo.poses_queued = o.poses_queued > 0 ? o.poses_queued : 256;
+    auto e = std::make_unique<usolver_engine>();
+    e->engine = std::make_unique<SolveEngine>(std::move(solver), eo);
+    e->skeleton = e->engine->skeleton("");
+    for (const auto& n : e->skeleton.joint_names) e->joint_names.push_back(n.c_str());
+    for (const auto& r : e->skeleton.rest_offsets) e->rest_offsets.insert(e->rest_offsets.end(), {r.x, r.y, r.z});
+    *out = e.release();
+    return USOLVER_OK;
+  });
+}
+
+void destroy(usolver_engine* engine) {
+  try {
+    delete engine;
+  } catch (...) {  // a destructor that throws would terminate; nothing else can happen here
+  }
+}
+
+// Why a frame cannot be used, or empty.
+std::string frame_problem(const usolver_engine& e, const usolver_marker_frame& f) {
+  if (!f.subject) return "subject is NULL";
+  if (std::strlen(f.subject) >= USOLVER_SUBJECT_CAPACITY)
+    return "subject is longer than " + std::to_string(USOLVER_SUBJECT_CAPACITY - 1) + " bytes";
+  if (f.marker_count > max_markers_per_frame)
+    return std::to_string(f.marker_count) + " markers, more than " + std::to_string(max_markers_per_frame);
+  if (f.marker_count > 0 && !f.positions_mm) return "positions_mm is NULL";
+  const auto slots = e.engine->marker_slots().size();
+  if (!f.names && f.marker_count != slots)
+    return "names is NULL (slot order) but marker_count is " + std::to_string(f.marker_count) + ", not the " +
+           std::to_string(slots) + " marker slots";
+  for (std::uint32_t m = 0; m < f.marker_count; ++m) {
+    if (f.names && !f.names[m]) return "names[" + std::to_string(m) + "] is NULL";
+    if (f.validity && f.validity[m] > USOLVER_MARKER_MISSING)
+      return "validity[" + std::to_string(m) + "] is " + std::to_string(f.validity[m]) + " (expected 0, 1 or 2)";
+  }
+  return {};
+}
+
+usolver_result push_frame(usolver_engine* e, const usolver_marker_frame* f) {
+  return guarded([&]() -> usolver_result {
+    if (!e || !f) return fail(USOLVER_ERROR_ARGUMENT, "push_frame: engine or frame is NULL");
+    if (auto problem = frame_problem(*e, *f); !problem.empty()) {
+      ++e->rejected_frames;
+      return fail(USOLVER_ERROR_ARGUMENT, "push_frame: frame " + std::to_string(f->frame_number) + ": " + problem);
+    }
+    auto& m = e->scratch;
+    m.subject.assign(f->subject);
+    m.frame_number = f->frame_number;
+    m.capture_time_ns = f->capture_time_ns;
+    if (f->timecode) {
+      const auto& t = *f->timecode;
+      m.timecode = Timecode{t.hours, t.minutes, t.seconds, t.frames, t.subframe, t.subframes_per_frame,
+                            t.rate_num, t.rate_den, t.drop_frame != 0};
+    } else {
+      m.timecode.reset();
+    }
+    const auto n = f->marker_count;
+    if (f->names) {
+      m.names.resize(n);
+      for (std::uint32_t i = 0; i < n; ++i) m.names[i].assign(f->names[i]);
+    } else if (m.names != e->engine->marker_slots()) {
+      m.names = e->engine->marker_slots();
+    }
+    m.positions_mm.resize(n);
+    m.validity.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      m.positions_mm[i] = {f->positions_mm[3 * i], f->positions_mm[3 * i + 1], f->positions_mm[3 * i + 2]};
+      m.validity[i] = f->validity ? static_cast<MarkerValidity>(f->validity[i]) : MarkerValidity::valid;
+    }
+    e->engine->push(m, f->receive_time_ns ? f->receive_time_ns : wall_clock_ns());
+    return USOLVER_OK;
+  });
+}
+
+void copy_quat(const Quatf& q, float* out) {
+  out[0] = q.w, out[1] = q.x, out[2] = q.y, out[3] = q.z;
+}
+void copy_vec(const Vec3f& v, float* out) { out[0] = v.x, out[1] = v.y, out[2] = v.z; }
+
+usolver_result check_pose_buffer(const usolver_engine* e, const usolver_pose* out, const char* call) {
+  if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, std::string(call) + ": engine or pose is NULL");
+  const auto joints = e->skeleton.joint_names.size();
+  if (!out->joints || out->joint_capacity < joints)
+    return fail(USOLVER_ERROR_CAPACITY, std::string(call) + ": pose.joints holds " +
+                                            std::to_string(out->joints ? out->joint_capacity : 0) + " joints, the skeleton has " +
+                                            std::to_string(joints));
+  return USOLVER_OK;
+}
+
+void copy_pose(const PoseFrame& p, usolver_pose* out) {
+  std::memset(out->subject, 0, sizeof out->subject);
+  std::memcpy(out->subject, p.subject.data(), std::min<std::size_t>(p.subject.size(), USOLVER_SUBJECT_CAPACITY - 1));
+  out->frame_number = p.frame_number;
+  out->capture_time_ns = p.capture_time_ns;
+  out->receive_time_ns = p.receive_time_ns;
+  out->solve_start_ns = p.solve_start_ns;
+  out->lookahead_frames = p.lookahead_frames;
+  out->has_timecode = p.timecode.has_value();
+  if (const auto& t = p.timecode)
+    out->timecode = {t->hours, t->minutes, t->seconds, t->frames, t->subframe, t->subframes_per_frame,
+                     t->rate_num, t->rate_den, static_cast<std::uint8_t>(t->drop_frame)};
+  out->quality = p.quality;
+  out->joint_count = static_cast<std::uint32_t>(p.joints.size());
+  for (std::size_t j = 0; j < p.joints.size(); ++j) {
+    auto& o = out->joints[j];
+    copy_quat(p.joints[j].local_rotation, o.local_rotation);
+    copy_vec(p.joints[j].local_translation, o.local_translation);
+    copy_quat(p.joints[j].global_rotation, o.global_rotation);
+    copy_vec(p.joints[j].global_translation, o.global_translation);
+    if (out->confidence) out->confidence[j] = j < p.confidence.size() ? p.confidence[j] : 0.f;
+  }
+}
+
+thread_local PoseFrame pose_scratch;  // keeps its buffers between takes on this thread
+
+usolver_result take_next_pose(usolver_engine* e, std::int32_t timeout_ms, usolver_pose* out) {
+  return guarded([&]() -> usolver_result {
+    if (auto r = check_pose_buffer(e, out, "take_next_pose"); r != USOLVER_OK) return r;
+    if (!e->engine->take_next(pose_scratch, std::chrono::milliseconds(std::max(0, timeout_ms)))) return USOLVER_NO_POSE;
+    copy_pose(pose_scratch, out);
+    return USOLVER_OK;
+  });
+}
+
+usolver_result take_latest_pose(usolver_engine* e, const char* subject, usolver_pose* out) {
+  return guarded([&]() -> usolver_result {
+    if (auto r = check_pose_buffer(e, out, "take_latest_pose"); r != USOLVER_OK) return r;
+    if (!subject) return fail(USOLVER_ERROR_ARGUMENT, "take_latest_pose: subject is NULL");
+    if (!e->engine->take_latest(subject, pose_scratch)) return USOLVER_NO_POSE;
+    copy_pose(pose_scratch, out);
+    return USOLVER_OK;
+  });
+}
+
+usolver_result flush(usolver_engine* e) {
+  return guarded([&]() -> usolver_result {
+    if (!e) return fail(USOLVER_ERROR_ARGUMENT, "flush: engine is NULL");
+    e->engine->flush();
+    return USOLVER_OK;
+  });
+}
+
+usolver_result get_skeleton(const usolver_engine* e, usolver_skeleton* out) {
+  if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_skeleton: engine or output is NULL");
+  const auto& s = e->skeleton;
+  out->joint_count = static_cast<std::uint32_t>(s.joint_names.size());
+  out->joint_names = e->joint_names.data();
+  out->parents = s.parents.data();
+  out->rest_offsets = e->rest_offsets.data();
+  out->profile = s.profile.c_str();
+  out->length_unit = s.length_unit.c_str();
+  out->up_axis = s.up_axis.c_str();
+  out->handedness = s.handedness.c_str();
+  out->solver = e->engine->info().solver.c_str();
+  out->model = e->engine->info().model.c_str();
+  out->window_frames = e->engine->window_frames();
+  return USOLVER_OK;
+}
+
+std::uint32_t marker_slot_count(const usolver_engine* e) {
+  return e ? static_cast<std::uint32_t>(e->engine->marker_slots().size()) : 0;
+}
+
+const char* marker_slot(const usolver_engine* e, std::uint32_t slot) {
+  if (!e || slot >= e->engine->marker_slots().size()) return nullptr;
+  return e->engine->marker_slots()[slot].c_str();
+}
+
+usolver_result get_counters(const usolver_engine* e, usolver_counters* out) {
+  if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_counters: engine or output is NULL");
+  const auto c = e->engine->counters();
+  *out = {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped, c.solve_failures,
+          c.unknown_labels, c.duplicate_labels, c.non_finite, e->rejected_frames.load()};
+  return USOLVER_OK;
+}
+
+const char* version() { return USOLVER_VERSION; }
+const char* last_error() { return last_error_message.c_str(); }
+
+const usolver_api api_v1 = {
+    USOLVER_ABI_VERSION, sizeof(usolver_api), version, default_options, create, destroy,
+    push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
+    marker_slot, get_counters, last_error,
+};
+
+}  // namespace
+
+extern "C" const usolver_api* usolver_get_api(std::uint32_t abi_version) {
+  return abi_version == USOLVER_ABI_VERSION ? &api_v1 : nullptr;
+}

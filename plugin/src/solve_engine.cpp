@@ -1,0 +1,278 @@
+#include "usolver/plugin/solve_engine.hpp"
+
+#include <concurrentqueue/blockingconcurrentqueue.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "usolver/plugin/marker_mapper.hpp"
+#include "usolver/plugin/window_ring.hpp"
+#include "usolver/transport/clock.hpp"
+#include "usolver/transport/rate_limited_log.hpp"
+
+namespace usolver {
+namespace {
+
+using std::chrono::milliseconds;
+
+// A marker frame already mapped onto the solver's slots.
+struct SlotFrame {
+  std::string subject;
+  FrameStamp stamp;
+  std::vector<float> positions_mm;
+  std::vector<std::uint8_t> observed;
+};
+
+struct Counters {
+  std::atomic<std::uint64_t> frames_in{0}, poses_solved{0}, poses_unread{0}, duplicates{0}, dropped{0},
+      skipped{0}, solve_failures{0}, unknown_labels{0}, duplicate_labels{0}, non_finite{0};
+};
+
+struct SubjectState {
+  WindowRing ring;
+  int pending = 0;  // frames admitted since the last solve
+};
+
+}  // namespace
+
+struct SolveEngine::Impl {
+  std::unique_ptr<PoseSolver> solver;
+  EngineOptions options;
+  ProfileConverter converter;
+  EngineInfo info;
+  Counters counters;
+
+  // push() side, one thread.
+  std::map<std::string, MarkerMapper> mappers;
+  RateLimitedLog bad_log;
+  std::atomic<std::uint64_t> frames_queued{0};  // handed to the solve thread
+  std::atomic<std::uint64_t> frames_done{0};    // admitted (or refused) by it
+
+  moodycamel::BlockingConcurrentQueue<std::unique_ptr<SlotFrame>> to_solve, free_frames;
+
+  // Solved poses, oldest first; pool recycles their buffers.
+  std::mutex poses_mutex;
+  std::condition_variable poses_ready;
+  std::deque<std::unique_ptr<PoseFrame>> poses, pool;
+
+  std::atomic<bool> stopping{false}, solve_running{true};
+  std::thread solve_thread;
+
+  Impl(std::unique_ptr<PoseSolver> s, EngineOptions o)
+      : solver(std::move(s)),
+        options(o),
+        converter(o.profile, solver->skeleton()),
+        info{solver->info().name, solver->info().model, solver->info().description} {
+    const auto markers = solver->marker_slots().size();
+    for (int i = 0; i < std::max(1, options.frames_in_flight); ++i) {
+      auto f = std::make_unique<SlotFrame>();
+      f->positions_mm.resize(markers * 3);
+      f->observed.resize(markers);
+      free_frames.enqueue(std::move(f));
+    }
+    options.poses_queued = std::max(1, options.poses_queued);
+    for (int i = 0; i < options.poses_queued + 1; ++i) pool.push_back(std::make_unique<PoseFrame>());
+  }
+
+  void push(const MarkerFrame& frame, std::uint64_t receive_time_ns) {
+    ++counters.frames_in;
+    std::unique_ptr<SlotFrame> slot;
+    if (!free_frames.try_dequeue(slot)) {  // the solve thread is far behind: never queue unbounded
+      ++counters.skipped;
+      return;
+    }
+    auto it = mappers.find(frame.subject);
+    if (it == mappers.end()) it = mappers.emplace(frame.subject, MarkerMapper(solver->marker_slots())).first;
+    const auto report = it->second.map(frame, slot->positions_mm.data(), slot->observed.data());
+    for (const auto& label : it->second.take_new_unknown_labels())
+      spdlog::info("subject '{}': ignoring marker label '{}' (not in the solver's marker set)", frame.subject, label);
+    counters.unknown_labels += static_cast<std::uint64_t>(report.unknown);
+    counters.duplicate_labels += static_cast<std::uint64_t>(report.duplicates);
+    counters.non_finite += static_cast<std::uint64_t>(report.non_finite);
+    if (report.duplicates || report.non_finite)
+      bad_log.warn(fmt::format("subject '{}' frame {}: {} duplicate labels, {} NaN/infinite positions "
+                               "(treated as occluded)", frame.subject, frame.frame_number,
+                               report.duplicates, report.non_finite));
+    slot->subject = frame.subject;
+    slot->stamp = {frame.frame_number, frame.capture_time_ns, receive_time_ns, frame.timecode};
+    ++frames_queued;
+    to_solve.enqueue(std::move(slot));
+  }
+
+  std::unique_ptr<PoseFrame> pooled_pose() {
+    std::lock_guard<std::mutex> lock(poses_mutex);
+    if (pool.empty()) return std::make_unique<PoseFrame>();  // only while a taker holds several
+    auto p = std::move(pool.back());
+    pool.pop_back();
+    return p;
+  }
+
+  void recycle(std::unique_ptr<PoseFrame> p) {
+    std::lock_guard<std::mutex> lock(poses_mutex);
+    pool.push_back(std::move(p));
+  }
+
+  void publish(std::unique_ptr<PoseFrame> p) {
+    {
+      std::lock_guard<std::mutex> lock(poses_mutex);
+      if (poses.size() >= static_cast<std::size_t>(options.poses_queued)) {  // nobody is taking them
+        pool.push_back(std::move(poses.front()));
+        poses.pop_front();
+        ++counters.poses_unread;
+      }
+      poses.push_back(std::move(p));
+      ++counters.poses_solved;
+    }
+    poses_ready.notify_one();
+  }
+
+  void solve_newest(const std::string& name, SubjectState& state, int t, int k) {
+    counters.skipped += static_cast<std::uint64_t>(state.pending - 1);
+    state.pending = 0;
+    if (state.ring.filled() <= k) return;  // lookahead not yet available
+    auto pose = pooled_pose();
+    const int target = t - 1 - k;
+    const auto& newest = state.ring.stamp(t - 1);
+    const auto& own = state.ring.stamp(target);
+    pose->solve_start_ns = wall_clock_ns();
+    if (!solver->solve(state.ring.window(), target, *pose)) {
+      ++counters.solve_failures;
+      recycle(std::move(pose));
+      return;
+    }
+    converter.convert(*pose);
+    pose->subject = name;
+    pose->frame_number = own.frame_number;
+    pose->timecode = own.timecode;
+    pose->capture_time_ns = own.capture_time_ns ? own.capture_time_ns : newest.capture_time_ns;
+    pose->receive_time_ns = newest.receive_time_ns;
+    pose->publish_time_ns = 0;
+    pose->lookahead_frames = static_cast<std::uint16_t>(k);
+    publish(std::move(pose));
+  }
+
+  void run_solve() {
+    std::map<std::string, SubjectState> subjects;
+    std::vector<std::unique_ptr<SlotFrame>> batch(64);
+    const int t = solver->window_frames();
+    const int m = static_cast<int>(solver->marker_slots().size());
+    const int k = std::clamp(options.lookahead_frames, 0, t - 1);
+    while (!stopping.load(std::memory_order_relaxed)) {
+      const std::size_t n = to_solve.wait_dequeue_bulk_timed(batch.begin(), batch.size(), milliseconds(20));
+      // Latest wins: admit everything into the rings, then solve each subject's newest window once.
+      for (std::size_t i = 0; i < n; ++i) {
+        auto& f = batch[i];
+        auto it = subjects.find(f->subject);
+        if (it == subjects.end()) it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0}).first;
+        const auto a = it->second.ring.push(f->stamp, f->positions_mm.data(), f->observed.data());
+        if (a.kind == Admission::appended || a.kind == Admission::restarted) {
+          counters.dropped += static_cast<std::uint64_t>(a.gap);
+          ++it->second.pending;
+        } else {
+          ++counters.duplicates;
+        }
+        free_frames.enqueue(std::move(f));
+      }
+      for (auto& [name, state] : subjects)
+        if (state.pending > 0) solve_newest(name, state, t, k);
+      frames_done += n;
+    }
+  }
+};
+
+SolveEngine::SolveEngine(std::unique_ptr<PoseSolver> solver, EngineOptions options)
+    : impl_(std::make_unique<Impl>(std::move(solver), options)) {
+  auto& i = *impl_;
+  i.solve_thread = std::thread([&i] {
+    try {
+      i.run_solve();
+    } catch (const std::exception& e) {  // only allocation failures can get here
+      spdlog::error("solve thread stopped: {}", e.what());
+    }
+    i.solve_running = false;
+  });
+}
+
+SolveEngine::~SolveEngine() {
+  impl_->stopping = true;
+  impl_->solve_thread.join();
+}
+
+void SolveEngine::push(const MarkerFrame& frame, std::uint64_t receive_time_ns) { impl_->push(frame, receive_time_ns); }
+
+bool SolveEngine::take_next(PoseFrame& out, std::chrono::milliseconds timeout) {
+  auto& i = *impl_;
+  std::unique_ptr<PoseFrame> p;
+  {
+    std::unique_lock<std::mutex> lock(i.poses_mutex);
+    if (!i.poses_ready.wait_for(lock, timeout, [&] { return !i.poses.empty(); })) return false;
+    p = std::move(i.poses.front());
+    i.poses.pop_front();
+  }
+  std::swap(out, *p);  // both keep their buffers: no allocation in steady state
+  i.recycle(std::move(p));
+  return true;
+}
+
+bool SolveEngine::take_latest(const std::string& subject, PoseFrame& out) {
+  auto& i = *impl_;
+  std::unique_ptr<PoseFrame> p;
+  {
+    std::lock_guard<std::mutex> lock(i.poses_mutex);
+    for (auto it = i.poses.rbegin(); it != i.poses.rend(); ++it) {
+      if ((*it)->subject != subject) continue;
+      p = std::move(*it);
+      break;
+    }
+    if (!p) return false;
+    // Everything older of this subject is superseded.
+    std::size_t kept = 0;
+    for (std::size_t r = 0; r < i.poses.size(); ++r) {
+      auto& q = i.poses[r];
+      if (!q) continue;
+      if (q->subject == subject) {
+        i.pool.push_back(std::move(q));
+      } else if (kept != r) {
+        i.poses[kept++] = std::move(q);
+      } else {
+        ++kept;
+      }
+    }
+    i.poses.resize(kept);
+  }
+  std::swap(out, *p);
+  i.recycle(std::move(p));
+  return true;
+}
+
+void SolveEngine::flush() {
+  const auto queued = impl_->frames_queued.load();
+  while (impl_->frames_done.load() < queued && impl_->solve_running.load())
+    std::this_thread::sleep_for(milliseconds(1));
+}
+
+SkeletonDefinition SolveEngine::skeleton(const std::string& subject) const {
+  SkeletonDefinition d = impl_->converter.skeleton();
+  d.subject = subject;
+  d.solver = impl_->solver->info().name;
+  d.version = skeleton_version(d);
+  return d;
+}
+
+EngineCounters SolveEngine::counters() const {
+  const auto& c = impl_->counters;
+  return {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped,
+          c.solve_failures, c.unknown_labels, c.duplicate_labels, c.non_finite};
+}
+
+const EngineInfo& SolveEngine::info() const { return impl_->info; }
+const std::vector<std::string>& SolveEngine::marker_slots() const { return impl_->solver->marker_slots(); }
+int SolveEngine::window_frames() const { return impl_->solver->window_frames(); }
+
+}  // namespace usolver

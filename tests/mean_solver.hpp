@@ -1,0 +1,45 @@
+#pragma once
+// Test double for the solve stage: one joint at the mean x of the target frame's observed
+// markers; optionally slow, to make the solve stage fall behind.
+#include <chrono>
+#include <thread>
+
+#include "usolver/solver/pose_solver.hpp"
+
+namespace usolver::test {
+
+using namespace std::chrono_literals;
+
+class MeanSolver final : public PoseSolver {
+ public:
+  explicit MeanSolver(std::chrono::milliseconds delay = 0ms) : delay_(delay) {
+    skeleton_.joint_names = {"root"};
+    skeleton_.parents = {-1};
+    skeleton_.rest_offsets = {{0, 0, 0}};
+  }
+  const SolverInfo& info() const override { return info_; }
+  const std::vector<std::string>& marker_slots() const override { return slots_; }
+  int window_frames() const override { return 8; }
+  const SkeletonDefinition& skeleton() const override { return skeleton_; }
+  bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
+    std::this_thread::sleep_for(delay_);
+    float sum = 0;
+    int n = 0;
+    for (int m = 0; m < w.markers; ++m)
+      if (w.is_observed(target, m)) sum += w.position(target, m)[0], ++n;
+    if (n == 0) return false;
+    out.joints.assign(1, JointPose{});
+    out.joints[0].global_translation.x = sum / n;
+    out.confidence.assign(1, 1.f);
+    out.quality = float(n) / float(w.markers);
+    return true;
+  }
+
+ private:
+  std::chrono::milliseconds delay_;
+  SolverInfo info_{"mean", "test double", "test double"};
+  std::vector<std::string> slots_{"A", "B"};
+  SkeletonDefinition skeleton_;
+};
+
+}  // namespace usolver::test
