@@ -1,0 +1,193 @@
+/* The plugin's C ABI, driven from C exactly as a host would: compiled as C99 against usolver.h
+ * alone and linked to libusolver.so. argv[1]: a scratch folder. Exits non-zero on the first
+ * failed check, naming it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "usolver.h"
+
+static int failures = 0;
+#define CHECK(cond)                                                              \
+  do {                                                                           \
+    if (!(cond)) {                                                               \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);  \
+      ++failures;                                                                \
+    }                                                                            \
+  } while (0)
+
+#define MAX_MARKERS 64
+#define MAX_JOINTS 64
+
+static float positions[MAX_MARKERS * 3];
+
+/* A marker cloud 1 m up that drifts 1 mm per frame along +X. */
+static void fill_positions(uint32_t markers, int frame) {
+  uint32_t m;
+  for (m = 0; m < markers; ++m) {
+    positions[3 * m] = (float)(m % 7) * 60.f + (float)frame;
+    positions[3 * m + 1] = (float)(m / 7) * 40.f;
+    positions[3 * m + 2] = 1000.f + (float)(m % 5) * 90.f;
+  }
+}
+
+static usolver_marker_frame slot_frame(uint32_t markers, int frame) {
+  usolver_marker_frame f;
+  memset(&f, 0, sizeof f);
+  f.subject = "Bastian";
+  f.frame_number = frame;
+  f.capture_time_ns = 1700000000000000000ull + (uint64_t)frame;
+  f.marker_count = markers;
+  f.names = NULL; /* the engine's slot order */
+  f.positions_mm = positions;
+  fill_positions(markers, frame);
+  return f;
+}
+
+int main(int argc, char** argv) {
+  const usolver_api* api;
+  usolver_engine* engine = NULL;
+  usolver_skeleton skeleton;
+  usolver_counters counters;
+  usolver_pose pose;
+  usolver_joint_pose joints[MAX_JOINTS];
+  float confidence[MAX_JOINTS];
+  usolver_options options;
+  char bad_model[1024];
+  uint32_t markers, j;
+  int frame, poses = 0;
+  int64_t last_frame = 0;
+  FILE* f;
+
+  if (argc < 2) {
+    fprintf(stderr, "usage: test_c_api SCRATCH_DIR\n");
+    return 2;
+  }
+
+  /* Compatibility is checked at load time through the versioned table. */
+  CHECK(usolver_get_api(USOLVER_ABI_VERSION + 1) == NULL);
+  api = usolver_get_api(USOLVER_ABI_VERSION);
+  if (!api) {
+    fprintf(stderr, "no ABI version %u\n", USOLVER_ABI_VERSION);
+    return 1;
+  }
+  CHECK(api->abi_version == USOLVER_ABI_VERSION);
+  CHECK(api->struct_size >= sizeof(usolver_api));
+  CHECK(strlen(api->version()) > 0);
+
+  /* Bad arguments and files are a result code and a message, never a crash. */
+  CHECK(api->create(NULL, "blender", NULL, &engine) == USOLVER_ERROR_ARGUMENT);
+  CHECK(engine == NULL);
+  CHECK(strstr(api->last_error(), "blender") != NULL);
+  snprintf(bad_model, sizeof bad_model, "%s/not_a_model.safetensors", argv[1]);
+  f = fopen(bad_model, "wb");
+  CHECK(f != NULL);
+  if (f) {
+    fputs("this is not a model", f);
+    fclose(f);
+  }
+  CHECK(api->create(bad_model, "raw", NULL, &engine) == USOLVER_ERROR_INPUT);
+  CHECK(strstr(api->last_error(), "not_a_model.safetensors") != NULL);
+  api->default_options(&options);
+  options.solver = "magic";
+  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
+  options.struct_size = 4;
+  options.solver = "usolver";
+  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
+
+  /* The shipped network, poses in the Unreal profile. */
+  CHECK(api->create(NULL, "unreal", NULL, &engine) == USOLVER_OK);
+  if (!engine) {
+    fprintf(stderr, "create failed: %s\n", api->last_error());
+    return 1;
+  }
+  CHECK(api->get_skeleton(engine, &skeleton) == USOLVER_OK);
+  CHECK(strcmp(skeleton.profile, "unreal") == 0);
+  CHECK(strcmp(skeleton.length_unit, "cm") == 0);
+  CHECK(strcmp(skeleton.handedness, "left") == 0);
+  CHECK(skeleton.joint_count > 1 && skeleton.joint_count <= MAX_JOINTS);
+  CHECK(skeleton.parents[0] == -1);
+  for (j = 1; j < skeleton.joint_count; ++j) CHECK(skeleton.parents[j] >= 0 && skeleton.parents[j] < (int16_t)j);
+  markers = api->marker_slot_count(engine);
+  CHECK(markers > 0 && markers <= MAX_MARKERS);
+  CHECK(api->marker_slot(engine, 0) != NULL);
+  CHECK(api->marker_slot(engine, markers) == NULL);
+
+  memset(&pose, 0, sizeof pose);
+  pose.joints = joints;
+  pose.confidence = confidence;
+  pose.joint_capacity = 1; /* too small: refused before a pose is taken */
+  CHECK(api->take_next_pose(engine, 0, &pose) == USOLVER_ERROR_CAPACITY);
+  pose.joint_capacity = MAX_JOINTS;
+
+  for (frame = 1; frame <= 40; ++frame) {
+    usolver_marker_frame mf = slot_frame(markers, frame);
+    CHECK(api->push_frame(engine, &mf) == USOLVER_OK);
+  }
+  CHECK(api->flush(engine) == USOLVER_OK);
+  while (api->take_next_pose(engine, 0, &pose) == USOLVER_OK) {
+    ++poses;
+    CHECK(pose.frame_number > last_frame);
+    last_frame = pose.frame_number;
+    CHECK(strcmp(pose.subject, "Bastian") == 0);
+    CHECK(pose.joint_count == skeleton.joint_count);
+    for (j = 0; j < pose.joint_count; ++j) {
+      const float* q = pose.joints[j].global_rotation;
+      CHECK(isfinite(pose.joints[j].global_translation[0]));
+      CHECK(fabsf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] - 1.f) < 1e-3f);
+    }
+  }
+  CHECK(poses > 0);
+  CHECK(last_frame == 40); /* latest wins: the newest frame is always solved */
+  CHECK(api->take_latest_pose(engine, "Bastian", &pose) == USOLVER_NO_POSE);
+
+  /* Malformed frames are refused and counted; the engine goes on. */
+  {
+    usolver_marker_frame mf = slot_frame(markers, 41);
+    uint8_t validity[MAX_MARKERS];
+    const char* names[2] = {"LFHD", "RBAC-1"};
+    mf.positions_mm = NULL;
+    CHECK(api->push_frame(engine, &mf) == USOLVER_ERROR_ARGUMENT);
+    CHECK(strstr(api->last_error(), "positions_mm") != NULL);
+    mf = slot_frame(markers, 41);
+    memset(validity, 0, sizeof validity);
+    validity[3] = 7;
+    mf.validity = validity;
+    CHECK(api->push_frame(engine, &mf) == USOLVER_ERROR_ARGUMENT);
+    mf = slot_frame(markers, 41);
+    mf.marker_count = markers - 1; /* slot order needs every slot */
+    CHECK(api->push_frame(engine, &mf) == USOLVER_ERROR_ARGUMENT);
+    /* NaN coordinates and unknown labels are data, not errors. */
+    mf = slot_frame(markers, 41);
+    positions[0] = NAN;
+    CHECK(api->push_frame(engine, &mf) == USOLVER_OK);
+    mf = slot_frame(2, 42);
+    mf.names = names;
+    CHECK(api->push_frame(engine, &mf) == USOLVER_OK);
+  }
+  CHECK(api->flush(engine) == USOLVER_OK);
+  CHECK(api->take_latest_pose(engine, "Bastian", &pose) == USOLVER_OK);
+  CHECK(pose.frame_number == 42);
+  CHECK(api->get_counters(engine, &counters) == USOLVER_OK);
+  CHECK(counters.frames_in == 42);
+  CHECK(counters.rejected_frames == 3);
+  CHECK(counters.non_finite == 1);
+  CHECK(counters.unknown_labels == 1);
+  api->destroy(engine);
+  api->destroy(NULL);
+
+  /* The classical solver behind the same ABI. */
+  api->default_options(&options);
+  options.solver = "cluster";
+  engine = NULL;
+  CHECK(api->create(NULL, "unity", &options, &engine) == USOLVER_OK);
+  CHECK(api->get_skeleton(engine, &skeleton) == USOLVER_OK);
+  CHECK(strcmp(skeleton.solver, "cluster") == 0);
+  CHECK(strcmp(skeleton.up_axis, "Y") == 0);
+  api->destroy(engine);
+
+  if (failures) fprintf(stderr, "%d checks failed\n", failures);
+  else printf("all C ABI checks passed\n");
+  return failures ? 1 : 0;
+}
