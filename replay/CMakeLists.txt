@@ -8,5 +8,6 @@ foreach(tool replay record listen)
   add_executable(usolver-${tool} src/${tool}_main.cpp)
   target_link_libraries(usolver-${tool} PRIVATE usolver::replay nlohmann_json::nlohmann_json)
 endforeach()
+target_link_libraries(usolver-listen PRIVATE usolver::receiver)
 target_compile_definitions(usolver_replay PUBLIC
   USOLVER_DEMO_CAPTURE="${CMAKE_CURRENT_SOURCE_DIR}/data/cmu_01_01.c3d")

@@ -31,6 +31,7 @@ usolver_test(test_timecode usolver::transport)
 usolver_test(test_latency_summary usolver::transport)
 usolver_test(test_publisher_subscriber usolver::transport)
 usolver_test(test_output_profile usolver::transport)
+usolver_test(test_receiver usolver::receiver)
 usolver_test(test_c3d_reader usolver::replay)
 usolver_test(test_recording usolver::replay)
 usolver_test(test_pacer usolver::replay)
@@ -60,7 +61,7 @@ usolver_test(test_pipeline usolver::plugin usolver::engine)
 usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json)
 # The end-to-end tests run the real executables.
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
-  usolver-train usolver-eval usolver-solve)
+  usolver-train usolver-eval usolver-solve usolver-example-receiver)
 
 # The plugin's C ABI, from C: the header compiles as strict C99 and the library exports only
 # its entry point.

@@ -230,6 +230,40 @@ TEST(Tools, LiveRunsTheShippedNetworkOnARealCapture) {
   EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
 }
 
+// A receiver asks for the Unreal profile and gets it: listen's summary and the engine-style
+// example both see cm, Z up, left-handed poses of the real capture, with the pelvis ~1 m up.
+TEST(Tools, LiveServesTheUnrealProfileToTheExampleReceiver) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster", "--output-profile", "unreal"},
+                     dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  test::Process example((test::bin_dir() / "usolver-example-receiver").string(), {out, "6"}, dir / "example.out",
+                        dir / "example.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "519"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  ASSERT_EQ(example.wait(30s), 0) << example.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  const auto& skeleton = summary["skeletons"]["cmu_01_01"];
+  EXPECT_EQ(skeleton["profile"], "unreal");
+  EXPECT_EQ(skeleton["length_unit"], "cm");
+  EXPECT_EQ(skeleton["handedness"], "left");
+  EXPECT_EQ(summary["poses_without_skeleton"].get<int>(), 0);
+  const auto text = example.out();
+  const auto at = text.rfind("cmu_01_01 frame ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NE(text.find("(unreal, Z up, left-handed)", at), std::string::npos) << text;
+  float x = 0, y = 0, z = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + text.find("root at", at), "root at %f %f %f cm", &x, &y, &z), 3) << text;
+  EXPECT_GT(z, 60.f);  // the root (pelvis) of a standing, walking subject, in cm
+  EXPECT_LT(z, 130.f);
+}
+
 namespace {
 
 std::vector<std::string> split_csv(const std::string& line) {

@@ -33,3 +33,9 @@ target_compile_definitions(usolver_transport PUBLIC USOLVER_VERSION="${PROJECT_V
 add_library(usolver_errors INTERFACE)
 target_include_directories(usolver_errors INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_library(usolver::errors ALIAS usolver_errors)
+
+# usolver::receiver: the client library engines embed to receive solved skeletons.
+add_library(usolver_receiver src/receiver.cpp)
+add_library(usolver::receiver ALIAS usolver_receiver)
+target_include_directories(usolver_receiver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_receiver PUBLIC usolver::transport PRIVATE cppzmq)

@@ -50,4 +50,6 @@ bool Subscriber::receive(ReceivedMessage& out, std::chrono::milliseconds timeout
   return true;
 }
 
+void Subscriber::resubscribe(const std::string& prefix) { impl_->socket.set(zmq::sockopt::subscribe, prefix); }
+
 }  // namespace usolver

@@ -35,6 +35,9 @@ class Subscriber {
   /// Waits up to `timeout` for a message; false on timeout (an expected non-event, not an error).
   /// A message that is not [topic, payload] is returned with an empty topic.
   bool receive(ReceivedMessage& out, std::chrono::milliseconds timeout);
+  /// Subscribes to `prefix` again; a usolver publisher (XPUB, verbose) answers a subscription to
+  /// skeleton topics with the current SkeletonDefinitions.
+  void resubscribe(const std::string& prefix);
 
  private:
   struct Impl;

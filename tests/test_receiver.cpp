@@ -1,0 +1,185 @@
+#include "usolver/receiver/receiver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+#include <zmq.hpp>
+
+#include "test_paths.hpp"
+#include "usolver/transport/codec.hpp"
+#include "usolver/transport/message_kind.hpp"
+#include "usolver/transport/publisher.hpp"
+
+using namespace usolver;
+using namespace std::chrono_literals;
+
+namespace {
+
+SkeletonDefinition definition(const std::string& subject, float bone_mm) {
+  SkeletonDefinition d;
+  d.subject = subject;
+  d.solver = "test";
+  d.joint_names = {"root", "lowerback"};
+  d.parents = {-1, 0};
+  d.rest_offsets = {{0, 0, 0}, {0, 0, bone_mm}};
+  d.version = skeleton_version(d);
+  return d;
+}
+
+PoseFrame pose(const std::string& subject, std::int64_t n, std::uint64_t version) {
+  PoseFrame p;
+  p.subject = subject;
+  p.frame_number = n;
+  p.skeleton_version = version;
+  p.receive_time_ns = 1'000'000;
+  p.publish_time_ns = 3'000'000;  // 2 ms in the pipeline
+  p.joints.resize(2);
+  p.joints[0].global_translation.x = static_cast<float>(n);
+  p.confidence = {1.f, 1.f};
+  return p;
+}
+
+// A stand-in for usolver-live's publish side: sends what the test says, and answers
+// subscriptions with the skeleton it holds, as the real one does.
+struct FakeLive {
+  zmq::context_t ctx{1};
+  std::unique_ptr<Publisher> pub;
+  Encoder enc;
+  std::uint64_t started_ns;
+
+  FakeLive(const std::string& endpoint, std::uint64_t started) : pub(std::make_unique<Publisher>(ctx, endpoint)), started_ns(started) {}
+  void send(const SkeletonDefinition& d) { pub->send(topic(MessageKind::skeleton_definition, d.subject), enc.encode(d)); }
+  void send(const PoseFrame& p) { pub->send(topic(MessageKind::pose_frame, p.subject), enc.encode(p)); }
+  void send_status() {
+    StatusReport s;
+    s.solver = "test";
+    s.started_ns = started_ns;
+    pub->send(topic(MessageKind::status, "live"), enc.encode(s));
+  }
+  int wait_for_subscriptions(std::chrono::milliseconds patience = 2000ms) {
+    int n = 0;
+    for (auto end = std::chrono::steady_clock::now() + patience; n == 0 && std::chrono::steady_clock::now() < end;) {
+      n = pub->take_new_subscriptions();
+      std::this_thread::sleep_for(5ms);
+    }
+    return n;
+  }
+};
+
+// Polls until `done` or the patience runs out.
+template <typename Done>
+bool poll_until(Receiver& r, Done done, std::chrono::milliseconds patience = 3000ms) {
+  for (auto end = std::chrono::steady_clock::now() + patience; std::chrono::steady_clock::now() < end;) {
+    r.poll(20ms);
+    if (done()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(Receiver, KeepsEachSubjectsSkeletonAndLatestPose) {
+  test::ScratchDir dir;
+  const auto endpoint = "ipc://" + (dir / "live.ipc");
+  FakeLive live(endpoint, 1);
+  Receiver r({endpoint, "", 2000ms});
+  ASSERT_GT(live.wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  const auto a = definition("Bastian", 100), b = definition("Anna", 120);
+  live.send(a);
+  live.send(b);
+  for (int n = 1; n <= 5; ++n) live.send(pose("Bastian", n, a.version));
+  live.send(pose("Anna", 7, b.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 6; }));
+  ASSERT_NE(r.skeleton("Bastian"), nullptr);
+  EXPECT_EQ(r.skeleton("Bastian")->version, a.version);
+  EXPECT_EQ(r.latest_pose("Bastian")->frame_number, 5);
+  EXPECT_EQ(r.latest_pose("Anna")->frame_number, 7);
+  EXPECT_EQ(r.subjects(), (std::vector<std::string>{"Anna", "Bastian"}));
+  EXPECT_EQ(r.counters().poses_without_skeleton, 0u);
+  EXPECT_EQ(r.counters().dropped, 0u);
+  ASSERT_EQ(r.pipeline_latency_ms().size(), 6u);
+  EXPECT_DOUBLE_EQ(r.pipeline_latency_ms()[0], 2.0);
+  EXPECT_EQ(r.latest_pose("nobody"), nullptr);
+}
+
+TEST(Receiver, OneSubjectOnlyWhenAsked) {
+  test::ScratchDir dir;
+  const auto endpoint = "ipc://" + (dir / "live.ipc");
+  FakeLive live(endpoint, 1);
+  Receiver r({endpoint, "Bastian", 2000ms});
+  ASSERT_GT(live.wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  const auto a = definition("Bastian", 100), b = definition("Bastian2", 100);
+  live.send(b);
+  live.send(pose("Bastian2", 1, b.version));  // the topic prefix matches; the subject does not
+  live.send(a);
+  live.send(pose("Bastian", 1, a.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 1; }));
+  EXPECT_EQ(r.subjects(), (std::vector<std::string>{"Bastian"}));
+}
+
+TEST(Receiver, ANewSkeletonVersionIsFetchedFromThePublisher) {
+  test::ScratchDir dir;
+  const auto endpoint = "ipc://" + (dir / "live.ipc");
+  FakeLive live(endpoint, 1);
+  Receiver r({endpoint, "", 2000ms});
+  ASSERT_GT(live.wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  const auto v1 = definition("Bastian", 100), v2 = definition("Bastian", 140);
+  live.send(v1);
+  live.send(pose("Bastian", 1, v1.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 1; }));
+  live.pub->take_new_subscriptions();  // forget the subscriptions made at connect time
+  live.send(pose("Bastian", 2, v2.version));  // the solver's skeleton changed; its definition was lost
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 2; }));
+  EXPECT_EQ(r.counters().poses_without_skeleton, 1u);
+  EXPECT_EQ(r.counters().skeleton_requests, 1u);
+  ASSERT_GT(live.wait_for_subscriptions(), 0);  // the receiver asked again...
+  live.send(v2);                                // ...and the publisher answers with the definition
+  ASSERT_TRUE(poll_until(r, [&] { return r.skeleton("Bastian")->version == v2.version; }));
+  EXPECT_EQ(r.counters().skeleton_updates, 2u);
+}
+
+TEST(Receiver, RecoversWhenThePublisherRestarts) {
+  test::ScratchDir dir;
+  const auto endpoint = "ipc://" + (dir / "live.ipc");
+  auto live = std::make_unique<FakeLive>(endpoint, 111);
+  Receiver r({endpoint, "", 300ms});
+  ASSERT_GT(live->wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  const auto d = definition("Bastian", 100);
+  live->send(d);
+  live->send_status();
+  for (int n = 100; n < 110; ++n) live->send(pose("Bastian", n, d.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 10; }));
+  live.reset();  // usolver-live goes away...
+  for (int i = 0; i < 30; ++i) r.poll(20ms);  // ...long enough for the receiver to rebuild its socket
+  live = std::make_unique<FakeLive>(endpoint, 222);  // ...and comes back, on the same endpoint
+  ASSERT_GT(live->wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  live->send(d);
+  live->send_status();
+  for (int n = 1; n <= 10; ++n) live->send(pose("Bastian", n, d.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 20; }));
+  EXPECT_EQ(r.counters().publisher_restarts, 1u);
+  EXPECT_GE(r.counters().reconnects, 1u);
+  EXPECT_EQ(r.counters().dropped, 0u);  // the new run's frame numbers are not a gap
+  EXPECT_EQ(r.latest_pose("Bastian")->frame_number, 10);
+}
+
+TEST(Receiver, BadMessagesAreCountedAndReceivingGoesOn) {
+  test::ScratchDir dir;
+  const auto endpoint = "ipc://" + (dir / "live.ipc");
+  FakeLive live(endpoint, 1);
+  Receiver r({endpoint, "", 2000ms});
+  ASSERT_GT(live.wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  const std::uint8_t junk[] = {1, 2, 3, 4, 'U', 'P', 'S', 'F', 9, 9};
+  live.pub->send("pose/Bastian", {junk, sizeof junk});
+  const auto d = definition("Bastian", 100);
+  live.send(d);
+  live.send(pose("Bastian", 1, d.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 1; }));
+  EXPECT_EQ(r.counters().rejected, 1u);
+}

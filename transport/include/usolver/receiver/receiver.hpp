@@ -1,0 +1,60 @@
+#pragma once
+// A small client over the wire contract, for engines receiving solved skeletons.
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "usolver/receiver/receiver_counters.hpp"
+#include "usolver/transport/pose_frame.hpp"
+#include "usolver/transport/skeleton_definition.hpp"
+#include "usolver/transport/status_report.hpp"
+
+namespace usolver {
+
+struct ReceiverOptions {
+  std::string endpoint = "tcp://127.0.0.1:5551";  ///< where usolver-live publishes (connects)
+  std::string subject;                             ///< only this subject; empty = every subject
+  /// Rebuild the socket when nothing arrived for this long after data had been flowing.
+  std::chrono::milliseconds reconnect_after{2000};
+};
+
+/// What one poll() handled. `none` (nothing arrived) is an expected non-event.
+enum class ReceiverEvent { none, pose, skeleton, status, rejected, publisher_restarted };
+
+/// Subscribes to poses, skeletons and status; keeps each subject's current skeleton and latest
+/// pose. A pose naming a skeleton version it does not hold makes it ask the publisher for the
+/// definitions again; a publisher restart (Status.started_ns changes) or a silence is recovered
+/// from by itself. Move-only; owned by one thread (it owns its ZeroMQ socket).
+class Receiver {
+ public:
+  explicit Receiver(ReceiverOptions options);
+  ~Receiver();
+  Receiver(Receiver&&) noexcept;
+  Receiver& operator=(Receiver&&) noexcept;
+
+  /// Waits up to `timeout` for one message and handles it. Never throws on bad data.
+  ReceiverEvent poll(std::chrono::milliseconds timeout);
+
+  /// The subject of the message poll() last handled.
+  const std::string& last_subject() const noexcept;
+  std::vector<std::string> subjects() const;
+  /// nullptr until the subject's first pose.
+  const PoseFrame* latest_pose(const std::string& subject) const;
+  /// The definition the subject's poses index into; nullptr until it arrived.
+  const SkeletonDefinition* skeleton(const std::string& subject) const;
+  /// The latest Status; nullptr until one arrived.
+  const StatusReport* status() const;
+
+  const ReceiverCounters& counters() const noexcept;
+  /// Per accepted pose: publish - receive at usolver-live, and arrival here - capture, in ms.
+  const std::vector<double>& pipeline_latency_ms() const noexcept;
+  const std::vector<double>& end_to_end_latency_ms() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usolver

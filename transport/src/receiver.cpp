@@ -1,0 +1,161 @@
+#include "usolver/receiver/receiver.hpp"
+
+#include <optional>
+#include <zmq.hpp>
+
+#include "usolver/transport/clock.hpp"
+#include "usolver/transport/codec.hpp"
+#include "usolver/transport/message_kind.hpp"
+#include "usolver/transport/subscriber.hpp"
+
+namespace usolver {
+namespace {
+
+constexpr std::uint64_t skeleton_request_interval_ns = 250'000'000;
+constexpr std::size_t max_latency_samples = 4'000'000;
+
+struct SubjectState {
+  std::optional<std::int64_t> last_frame;
+  std::optional<PoseFrame> latest;
+  std::optional<SkeletonDefinition> skeleton;
+  std::uint64_t last_request_ns = 0;
+};
+
+}  // namespace
+
+struct Receiver::Impl {
+  ReceiverOptions options;
+  zmq::context_t context{1};
+  std::unique_ptr<Subscriber> subscriber;
+  ReceivedMessage message;
+  PoseFrame pose;
+  SkeletonDefinition definition;
+  StatusReport incoming_status;
+  std::optional<StatusReport> status;
+  std::map<std::string, SubjectState> subjects;
+  std::string last_subject;
+  ReceiverCounters counters;
+  std::vector<double> pipeline_ms, end_to_end_ms;
+  std::uint64_t last_message_ns = 0;  // monotonic; 0 = nothing since the socket was made
+
+  explicit Impl(ReceiverOptions o) : options(std::move(o)) { connect(); }
+
+  std::string topic_of(MessageKind kind) const {
+    return options.subject.empty() ? topic_prefix(kind) : topic(kind, options.subject);
+  }
+
+  void connect() {
+    subscriber.reset();
+    subscriber = std::make_unique<Subscriber>(
+        context, options.endpoint,
+        std::vector<std::string>{topic_of(MessageKind::skeleton_definition), topic_of(MessageKind::pose_frame),
+                                 topic_prefix(MessageKind::status)});
+    last_message_ns = 0;
+  }
+
+  bool wanted(const std::string& subject) const { return options.subject.empty() || subject == options.subject; }
+
+  ReceiverEvent on_pose() {
+    if (decode(message.bytes(), pose) != DecodeError::none) return reject();
+    if (!wanted(pose.subject)) return ReceiverEvent::none;
+    auto& s = subjects[pose.subject];
+    last_subject = pose.subject;
+    ++counters.poses;
+    if (s.last_frame) {
+      if (pose.frame_number > *s.last_frame) counters.dropped += static_cast<std::uint64_t>(pose.frame_number - *s.last_frame - 1);
+      else if (pose.frame_number == *s.last_frame) ++counters.repeated;
+      else ++counters.source_restarts;  // usolver-live never publishes a subject's frames backwards
+    }
+    s.last_frame = pose.frame_number;
+    if (!s.skeleton || s.skeleton->version != pose.skeleton_version) {
+      ++counters.poses_without_skeleton;
+      const auto now = monotonic_ns();
+      if (now - s.last_request_ns >= skeleton_request_interval_ns) {  // ask the publisher again
+        subscriber->resubscribe(topic(MessageKind::skeleton_definition, pose.subject));
+        s.last_request_ns = now;
+        ++counters.skeleton_requests;
+      }
+    }
+    if (pipeline_ms.size() < max_latency_samples) {
+      pipeline_ms.push_back(static_cast<double>(pose.publish_time_ns - pose.receive_time_ns) / 1e6);
+      end_to_end_ms.push_back((static_cast<double>(message.receive_time_ns) - static_cast<double>(pose.capture_time_ns)) / 1e6);
+    }
+    if (s.latest) std::swap(*s.latest, pose);  // keeps both buffers: no allocation in steady state
+    else s.latest = pose;
+    return ReceiverEvent::pose;
+  }
+
+  ReceiverEvent on_skeleton() {
+    if (decode(message.bytes(), definition) != DecodeError::none) return reject();
+    if (!wanted(definition.subject)) return ReceiverEvent::none;
+    auto& s = subjects[definition.subject];
+    last_subject = definition.subject;
+    if (!s.skeleton || s.skeleton->version != definition.version) {
+      s.skeleton = definition;
+      ++counters.skeleton_updates;
+    }
+    return ReceiverEvent::skeleton;
+  }
+
+  ReceiverEvent on_status() {
+    if (decode(message.bytes(), incoming_status) != DecodeError::none) return reject();
+    const bool restarted = status && status->started_ns != 0 && incoming_status.started_ns != status->started_ns;
+    status = incoming_status;
+    if (!restarted) return ReceiverEvent::status;
+    ++counters.publisher_restarts;
+    for (auto& [name, s] : subjects) s.last_frame.reset();  // a new run's frame numbers
+    return ReceiverEvent::publisher_restarted;
+  }
+
+  ReceiverEvent reject() {
+    ++counters.rejected;
+    return ReceiverEvent::rejected;
+  }
+
+  ReceiverEvent poll(std::chrono::milliseconds timeout) {
+    const auto now = monotonic_ns();
+    if (last_message_ns && now - last_message_ns >= static_cast<std::uint64_t>(options.reconnect_after.count()) * 1'000'000) {
+      connect();  // ZeroMQ reconnects by itself; a fresh socket also survives a half-open TCP peer
+      ++counters.reconnects;
+    }
+    if (!subscriber->receive(message, timeout)) return ReceiverEvent::none;
+    last_message_ns = monotonic_ns();
+    switch (identify(message.payload.data(), message.payload.size())) {
+      case MessageKind::pose_frame: return on_pose();
+      case MessageKind::skeleton_definition: return on_skeleton();
+      case MessageKind::status: return on_status();
+      default: return reject();
+    }
+  }
+};
+
+Receiver::Receiver(ReceiverOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+Receiver::~Receiver() = default;
+Receiver::Receiver(Receiver&&) noexcept = default;
+Receiver& Receiver::operator=(Receiver&&) noexcept = default;
+
+ReceiverEvent Receiver::poll(std::chrono::milliseconds timeout) { return impl_->poll(timeout); }
+const std::string& Receiver::last_subject() const noexcept { return impl_->last_subject; }
+
+std::vector<std::string> Receiver::subjects() const {
+  std::vector<std::string> names;
+  for (const auto& [name, s] : impl_->subjects) names.push_back(name);
+  return names;
+}
+
+const PoseFrame* Receiver::latest_pose(const std::string& subject) const {
+  const auto it = impl_->subjects.find(subject);
+  return it != impl_->subjects.end() && it->second.latest ? &*it->second.latest : nullptr;
+}
+
+const SkeletonDefinition* Receiver::skeleton(const std::string& subject) const {
+  const auto it = impl_->subjects.find(subject);
+  return it != impl_->subjects.end() && it->second.skeleton ? &*it->second.skeleton : nullptr;
+}
+
+const StatusReport* Receiver::status() const { return impl_->status ? &*impl_->status : nullptr; }
+const ReceiverCounters& Receiver::counters() const noexcept { return impl_->counters; }
+const std::vector<double>& Receiver::pipeline_latency_ms() const noexcept { return impl_->pipeline_ms; }
+const std::vector<double>& Receiver::end_to_end_latency_ms() const noexcept { return impl_->end_to_end_ms; }
+
+}  // namespace usolver
