@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libconcurrentqueue-dev
   libgtest-dev libbenchmark-dev
   libcli11-dev libspdlog-dev nlohmann-json3-dev
+  zlib1g-dev chromium fonts-dejavu-core
 )
 missing=()
 for p in "${packages[@]}"; do

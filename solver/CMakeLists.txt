@@ -56,3 +56,12 @@ target_compile_definitions(usolver_solver PRIVATE
 add_executable(usolver-solve src/solve_main.cpp)
 target_link_libraries(usolver-solve PRIVATE usolver::network usolver::replay)
 target_compile_definitions(usolver-solve PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
+
+# The HTML report of a solved take (no torch: it draws what it is given) and usolver-report.
+add_library(usolver_report src/report/html_report.cpp)
+add_library(usolver::report ALIAS usolver_report)
+target_include_directories(usolver_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_report PUBLIC usolver::errors PRIVATE usolver::motion)
+add_executable(usolver-report src/report_main.cpp)
+target_link_libraries(usolver-report PRIVATE usolver::report usolver::network usolver::replay)
+target_compile_definitions(usolver-report PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")

@@ -52,16 +52,18 @@ usolver_test(test_metrics usolver::motion)
 usolver_test(test_safetensors usolver::network)
 usolver_test(test_trainer usolver::network)
 usolver_test(test_usolver_model usolver::network)
+usolver_test(test_html_report usolver::report)
 usolver_test(test_marker_profile usolver::solver)
 usolver_test(test_cluster_solver usolver::solver)
 usolver_test(test_marker_mapper usolver::engine)
 usolver_test(test_window_ring usolver::engine)
 usolver_test(test_solve_engine usolver::engine)
 usolver_test(test_pipeline usolver::plugin usolver::engine)
-usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-report's page
+usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # The end-to-end tests run the real executables.
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
-  usolver-train usolver-eval usolver-solve usolver-example-receiver)
+  usolver-train usolver-eval usolver-solve usolver-report usolver-example-receiver)
 
 # The plugin's C ABI, from C: the header compiles as strict C99 and the library exports only
 # its entry point.

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "png_image.hpp"
 #include "process.hpp"
 #include "test_paths.hpp"
 #include "usolver/motion/bvh.hpp"
@@ -39,7 +40,7 @@ Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::s
 
 TEST(Tools, HelpVersionAndBadUsage) {
   test::ScratchDir dir;
-  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve"}) {
+  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "report"}) {
     SCOPED_TRACE(verb);
     const auto help = run(dir, verb, {"--help"});
     EXPECT_EQ(help.rc, 0);
@@ -327,4 +328,40 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
   EXPECT_NEAR(read.motion.rate_hz, 120.0, 0.01);
   EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "take.txt"}).rc, 3);
   EXPECT_EQ(run(dir, "solve", {dir / "take.csv", "-o", dir / "x.csv"}).rc, 3);
+}
+
+// usolver-report on the real paired take, looked at by a browser: headless Chromium renders the
+// page to a PNG, which must show the solved (blue) and ground-truth (orange) drawings.
+TEST(Tools, ReportOfARealSolveRendersInChromium) {
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  if (!fs::exists(real)) GTEST_SKIP() << "needs ../shared/data/real/cmu-01_01 (not present)";
+  const fs::path chromium = "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << "needs Debian's chromium package (scripts/setup.sh installs it)";
+  test::ScratchDir dir;
+  const auto html = dir / "report.html";
+  const auto r = run(dir, "report", {real / "01_01.c3d", "-o", html, "--asf", real / "01.asf", "--amc", real / "01_01.amc",
+                                     "--truth-start", "40", "--frames", "500,1500", "--joint", "rwrist"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("MPJPE"), std::string::npos) << r.err;
+  const auto png = dir / "report.png";
+  test::Process browser(chromium.string(), {"--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                                            "--user-data-dir=" + (dir / "chromium"), "--screenshot=" + png,
+                                            "--window-size=1300,2400", "file://" + html},
+                        dir / "chromium.out", dir / "chromium.err");
+  ASSERT_EQ(browser.wait(60s), 0) << browser.err();
+  const auto image = test::read_png(png);
+  ASSERT_EQ(image.width, 1300);
+  ASSERT_EQ(image.height, 2400);
+  std::size_t inked = 0, blue = 0, orange = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const auto* p = image.pixel(x, y);
+      inked += p[0] < 230 || p[1] < 230 || p[2] < 230;
+      blue += p[2] > 150 && p[0] < 90 && p[1] < 140;   // the solve, #1f5fbf
+      orange += p[0] > 200 && p[1] > 90 && p[1] < 190 && p[2] < 120;  // the ground truth, #e07b00
+    }
+  const double pixels = static_cast<double>(image.width) * image.height;
+  EXPECT_GT(inked / pixels, 0.02) << "the page rendered blank";
+  EXPECT_GT(blue, 2000u);
+  EXPECT_GT(orange, 500u);
 }

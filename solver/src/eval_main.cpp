@@ -94,13 +94,7 @@ int evaluate(const Options& o) {
   slotted.frame_count = F;  // frames paired with the solve
   slotted.positions_mm.erase(slotted.positions_mm.begin(), slotted.positions_mm.begin() + static_cast<std::ptrdiff_t>(shift) * info.config.markers * 3);
   slotted.valid.erase(slotted.valid.begin(), slotted.valid.begin() + static_cast<std::ptrdiff_t>(shift) * info.config.markers);
-  std::vector<float> truth(static_cast<std::size_t>(F) * J * 9);
-  std::vector<Mat3> R;
-  std::vector<Vec3> p;
-  for (int t = 0; t < F; ++t) {
-    profile_pose(truth_take, t, nullptr, 1.0, R, p);
-    for (int j = 0; j < J; ++j) write_joint_values(R[j], p[j], &truth[(static_cast<std::size_t>(t) * J + j) * kJointValues]);
-  }
+  const std::vector<float> truth = profile_joint_values(truth_take, 0, F);
   std::vector<float> offsets;
   for (const auto& off : bound.offset_mm)
     for (int k = 0; k < 3; ++k) offsets.push_back(static_cast<float>(off[k]));

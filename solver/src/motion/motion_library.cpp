@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "usolver/motion/asf_amc.hpp"
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/transport/errors.hpp"
 
 namespace usolver::motion {
@@ -101,6 +102,18 @@ MotionLibrary MotionLibrary::load(const std::string& data_dir, const SkeletonPro
   if (error) std::rethrow_exception(error);
   if (!lib.takes.empty()) lib.profile.parents = lib.takes[0].parents;
   return lib;
+}
+
+std::vector<float> profile_joint_values(const ProfileTake& take, int first, int count) {
+  const auto J = take.parents.size();
+  std::vector<float> y(static_cast<std::size_t>(count) * J * kJointValues);
+  std::vector<Mat3> R;
+  std::vector<Vec3> p;
+  for (int t = 0; t < count; ++t) {
+    profile_pose(take, first + t, nullptr, 1.0, R, p);
+    for (std::size_t j = 0; j < J; ++j) write_joint_values(R[j], p[j], &y[(static_cast<std::size_t>(t) * J + j) * kJointValues]);
+  }
+  return y;
 }
 
 }  // namespace usolver::motion

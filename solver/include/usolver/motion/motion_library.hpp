@@ -34,6 +34,10 @@ ProfileTake to_profile_take(const Take& take, const SkeletonProfile& bound_profi
 void profile_pose(const ProfileTake& take, int frame, const double* offset_scale, double root_scale,
                   std::vector<Mat3>& R_WJ, std::vector<Vec3>& p_WJ);
 
+/// Frames [first, first + count) of a take as joint values in the window Y layout
+/// (count * joints * 9: 6D of R_WJ, p_WJ in mm), e.g. a real solve as ground truth.
+std::vector<float> profile_joint_values(const ProfileTake& take, int first, int count);
+
 struct MotionLibrary {
   SkeletonProfile profile;
   std::vector<ProfileTake> takes;
