@@ -7,7 +7,7 @@
 //   unreal: cm, Z up, X forward, Y right:  p' = 0.1 (x, -y, z)
 //   unity:  m,  Y up, Z forward, X right:  p' = 0.001 (-y, z, x)
 // A rotation R becomes M R M^T; for a quaternion (w, v) that is (w, det(M) M v), because the
-// rotation axis is a pseudovector. docs/output_profiles.md has the derivation.
+// rotation axis is a pseudovector. docs/embedding.md has the derivation.
 #include <array>
 #include <optional>
 #include <string_view>
