@@ -66,6 +66,23 @@ struct FakeLive {
   }
 };
 
+// A receiver connected to a FakeLive on a fresh endpoint.
+struct Rig {
+  test::ScratchDir dir;
+  std::string endpoint = "ipc://" + (dir / "live.ipc");
+  std::unique_ptr<FakeLive> live;
+  Receiver r;
+
+  explicit Rig(const std::string& subject = "", std::chrono::milliseconds reconnect_after = 2000ms)
+      : live(std::make_unique<FakeLive>(endpoint, 111)), r({endpoint, subject, reconnect_after}) {
+    connected();
+  }
+  void connected() {
+    EXPECT_GT(live->wait_for_subscriptions(), 0);
+    std::this_thread::sleep_for(100ms);
+  }
+};
+
 // Polls until `done` or the patience runs out.
 template <typename Done>
 bool poll_until(Receiver& r, Done done, std::chrono::milliseconds patience = 3000ms) {
@@ -79,12 +96,9 @@ bool poll_until(Receiver& r, Done done, std::chrono::milliseconds patience = 300
 }  // namespace
 
 TEST(Receiver, KeepsEachSubjectsSkeletonAndLatestPose) {
-  test::ScratchDir dir;
-  const auto endpoint = "ipc://" + (dir / "live.ipc");
-  FakeLive live(endpoint, 1);
-  Receiver r({endpoint, "", 2000ms});
-  ASSERT_GT(live.wait_for_subscriptions(), 0);
-  std::this_thread::sleep_for(100ms);
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
   const auto a = definition("Bastian", 100), b = definition("Anna", 120);
   live.send(a);
   live.send(b);
@@ -104,12 +118,9 @@ TEST(Receiver, KeepsEachSubjectsSkeletonAndLatestPose) {
 }
 
 TEST(Receiver, OneSubjectOnlyWhenAsked) {
-  test::ScratchDir dir;
-  const auto endpoint = "ipc://" + (dir / "live.ipc");
-  FakeLive live(endpoint, 1);
-  Receiver r({endpoint, "Bastian", 2000ms});
-  ASSERT_GT(live.wait_for_subscriptions(), 0);
-  std::this_thread::sleep_for(100ms);
+  Rig rig("Bastian");
+  auto& live = *rig.live;
+  auto& r = rig.r;
   const auto a = definition("Bastian", 100), b = definition("Bastian2", 100);
   live.send(b);
   live.send(pose("Bastian2", 1, b.version));  // the topic prefix matches; the subject does not
@@ -120,12 +131,9 @@ TEST(Receiver, OneSubjectOnlyWhenAsked) {
 }
 
 TEST(Receiver, ANewSkeletonVersionIsFetchedFromThePublisher) {
-  test::ScratchDir dir;
-  const auto endpoint = "ipc://" + (dir / "live.ipc");
-  FakeLive live(endpoint, 1);
-  Receiver r({endpoint, "", 2000ms});
-  ASSERT_GT(live.wait_for_subscriptions(), 0);
-  std::this_thread::sleep_for(100ms);
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
   const auto v1 = definition("Bastian", 100), v2 = definition("Bastian", 140);
   live.send(v1);
   live.send(pose("Bastian", 1, v1.version));
@@ -142,12 +150,9 @@ TEST(Receiver, ANewSkeletonVersionIsFetchedFromThePublisher) {
 }
 
 TEST(Receiver, RecoversWhenThePublisherRestarts) {
-  test::ScratchDir dir;
-  const auto endpoint = "ipc://" + (dir / "live.ipc");
-  auto live = std::make_unique<FakeLive>(endpoint, 111);
-  Receiver r({endpoint, "", 300ms});
-  ASSERT_GT(live->wait_for_subscriptions(), 0);
-  std::this_thread::sleep_for(100ms);
+  Rig rig("", 300ms);
+  auto& live = rig.live;
+  auto& r = rig.r;
   const auto d = definition("Bastian", 100);
   live->send(d);
   live->send_status();
@@ -155,9 +160,8 @@ TEST(Receiver, RecoversWhenThePublisherRestarts) {
   ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 10; }));
   live.reset();  // usolver-live goes away...
   for (int i = 0; i < 30; ++i) r.poll(20ms);  // ...long enough for the receiver to rebuild its socket
-  live = std::make_unique<FakeLive>(endpoint, 222);  // ...and comes back, on the same endpoint
-  ASSERT_GT(live->wait_for_subscriptions(), 0);
-  std::this_thread::sleep_for(100ms);
+  live = std::make_unique<FakeLive>(rig.endpoint, 222);  // ...and comes back, on the same endpoint
+  rig.connected();
   live->send(d);
   live->send_status();
   for (int n = 1; n <= 10; ++n) live->send(pose("Bastian", n, d.version));
@@ -169,12 +173,9 @@ TEST(Receiver, RecoversWhenThePublisherRestarts) {
 }
 
 TEST(Receiver, BadMessagesAreCountedAndReceivingGoesOn) {
-  test::ScratchDir dir;
-  const auto endpoint = "ipc://" + (dir / "live.ipc");
-  FakeLive live(endpoint, 1);
-  Receiver r({endpoint, "", 2000ms});
-  ASSERT_GT(live.wait_for_subscriptions(), 0);
-  std::this_thread::sleep_for(100ms);
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
   const std::uint8_t junk[] = {1, 2, 3, 4, 'U', 'P', 'S', 'F', 9, 9};
   live.pub->send("pose/Bastian", {junk, sizeof junk});
   const auto d = definition("Bastian", 100);
