@@ -27,7 +27,7 @@ using namespace usolver::motion;
 using namespace usolver::network;
 
 struct Options {
-  std::string in, out, model = USOLVER_DEFAULT_MODEL, asf, amc, joint = "lwrist";
+  std::string in, out, model = USOLVER_DEFAULT_MODEL, asf, amc, joint = "rwrist";
   std::int64_t truth_start = 0;  // C3D frame number of the AMC's frame 1; 0 = the capture's first
   std::vector<std::int64_t> frames;
   bool live = false;

@@ -199,8 +199,9 @@ std::string render_html_report(const SolvedTake& s, const ReportView& view) {
   }
 
   const auto& joint = s.joint_names[static_cast<std::size_t>(view.trajectory_joint)];
-  o << "<h2>Trajectory of " << escape(joint) << "</h2>\n<p>Global position in the capture frame, "
-    << (s.truth.empty() ? "as solved" : "solved against ground truth") << " (cf. the paper's Fig. 9).</p>\n";
+  o << "<h2>Trajectory of " << escape(joint) << "</h2>\n<p>Global position in the capture frame: the raw solve, "
+    << "no post-filter" << (s.truth.empty() ? "" : ", against ground truth")
+    << " (the paper's Fig. 9 shows the right wrist's z).</p>\n";
   for (int axis = 0; axis < 3; ++axis) trajectory(o, s, view.trajectory_joint, axis);
 
   if (!s.truth.empty()) {
