@@ -59,6 +59,7 @@ usolver_test(test_marker_mapper usolver::engine)
 usolver_test(test_window_ring usolver::engine)
 usolver_test(test_solve_engine usolver::engine)
 usolver_test(test_pipeline usolver::plugin usolver::engine)
+usolver_test(test_plugin_engine usolver::plugin usolver::replay)
 find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-report's page
 usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # The end-to-end tests run the real executables.

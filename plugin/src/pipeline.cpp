@@ -117,7 +117,7 @@ struct Pipeline::Impl {
         s.rate_out_hz = static_cast<float>((s.frames_out - last_out) / seconds);
         s.dropped = c.dropped;
         s.skipped = c.skipped;
-        s.rejected = rejected;
+        s.rejected = rejected + c.rejected;
         s.duplicates = c.duplicates;
         s.latency_p50_us = static_cast<float>(summary.p50);
         s.latency_p99_us = static_cast<float>(summary.p99);
@@ -165,7 +165,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   const auto& i = *impl_;
   const auto c = i.engine->counters();
   // Poses solved but never taken by the publish thread count as skipped: every frame is accounted.
-  return {c.frames_in, i.published, i.rejected, c.duplicates, c.dropped, c.skipped + c.poses_unread,
+  return {c.frames_in, i.published, i.rejected + c.rejected, c.duplicates, c.dropped, c.skipped + c.poses_unread,
           c.solve_failures, i.publish_failures, c.unknown_labels, c.duplicate_labels, c.non_finite};
 }
 

@@ -142,13 +142,7 @@ EngineCounters PluginEngine::counters() const {
   usolver_counters c{};
   impl_->c.get_counters(impl_->handle, &c);
   return {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped, c.solve_failures,
-          c.unknown_labels, c.duplicate_labels, c.non_finite};
-}
-
-std::uint64_t PluginEngine::rejected_frames() const {
-  usolver_counters c{};
-  impl_->c.get_counters(impl_->handle, &c);
-  return c.rejected_frames;
+          c.unknown_labels, c.duplicate_labels, c.non_finite, c.rejected_frames};
 }
 
 const EngineInfo& PluginEngine::info() const { return impl_->info; }

@@ -268,7 +268,7 @@ SkeletonDefinition SolveEngine::skeleton(const std::string& subject) const {
 EngineCounters SolveEngine::counters() const {
   const auto& c = impl_->counters;
   return {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped,
-          c.solve_failures, c.unknown_labels, c.duplicate_labels, c.non_finite};
+          c.solve_failures, c.unknown_labels, c.duplicate_labels, c.non_finite, 0};
 }
 
 const EngineInfo& SolveEngine::info() const { return impl_->info; }

@@ -16,6 +16,7 @@ struct EngineCounters {
   std::uint64_t unknown_labels = 0;   ///< label occurrences not in the solver's marker slots
   std::uint64_t duplicate_labels = 0;
   std::uint64_t non_finite = 0;       ///< NaN / infinite coordinates, treated as occluded
+  std::uint64_t rejected = 0;         ///< frames refused as malformed (e.g. a subject name too long)
 };
 
 }  // namespace usolver

@@ -32,8 +32,6 @@ class PluginEngine final : public Engine {
   SkeletonDefinition skeleton(const std::string& subject) const override;
   EngineCounters counters() const override;
   const EngineInfo& info() const override;
-  /// frames the C ABI refused (malformed), with its reasons logged rate-limited
-  std::uint64_t rejected_frames() const;
 
  private:
   struct Impl;
