@@ -30,3 +30,8 @@ target_link_libraries(usolver_plugin PUBLIC usolver::transport PRIVATE usolver::
 
 add_executable(usolver-live src/live_main.cpp)
 target_link_libraries(usolver-live PRIVATE usolver::plugin CLI11::CLI11)
+
+# `cmake --install build --prefix P`: P/lib/libusolver.so and P/include/usolver.h for hosts.
+include(GNUInstallDirs)
+install(TARGETS usolver_capi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/usolver.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
