@@ -34,7 +34,7 @@ std::int64_t UsolverModel::parameter_count() const {
 
 void UsolverModel::solve(int batch, const float* x, const std::uint8_t* observed, float* y) {
   const auto& c = impl_->info.config;
-  torch::NoGradGuard no_grad;
+  c10::InferenceMode inference;  // no autograd bookkeeping at all, cheaper than NoGradGuard
   const auto xs = torch::from_blob(const_cast<float*>(x), {batch, c.frames, c.markers, 3}, torch::kFloat);
   const auto obs = torch::from_blob(const_cast<std::uint8_t*>(observed), {batch, c.frames, c.markers}, torch::kUInt8);
   const Centred in = centre_window(xs, obs);
