@@ -102,12 +102,7 @@ usolver_result create(const char* model_path, const char* output_profile, const 
   });
 }
 
-void destroy(usolver_engine* engine) {
-  try {
-    delete engine;
-  } catch (...) {  // a destructor that throws would terminate; nothing else can happen here
-  }
-}
+void destroy(usolver_engine* engine) { delete engine; }  // joins the solve thread
 
 // Why a frame cannot be used, or empty.
 std::string frame_problem(const usolver_engine& e, const usolver_marker_frame& f) {
