@@ -10,12 +10,25 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(USOLVER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(USOLVER_TRAINER_ONLY "Build only the solver libraries and usolver-train (LibTorch plus header-only dependencies; see docs/network.md)" OFF)
+set(USOLVER_HEADER_DIR "" CACHE PATH "For USOLVER_TRAINER_ONLY: headers made by scripts/trainer_headers.sh")
 option(USOLVER_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 # Every executable lands in build/bin as usolver-<verb>.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# The source tree's root, so tools and tests find the shipped profile and demo capture.
+set(USOLVER_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(USOLVER_TRAINER_ONLY)
+  include(cmake/trainer_only.cmake)
+  add_subdirectory(transport)
+  add_subdirectory(solver)
+  return()
+endif()
 
 find_package(Threads REQUIRED)
 find_package(FlatBuffers CONFIG REQUIRED)
@@ -30,11 +43,6 @@ find_path(CONCURRENTQUEUE_INCLUDE_DIR concurrentqueue/blockingconcurrentqueue.h 
 add_library(usolver_concurrentqueue INTERFACE)
 target_include_directories(usolver_concurrentqueue SYSTEM INTERFACE ${CONCURRENTQUEUE_INCLUDE_DIR})
 add_library(usolver::concurrentqueue ALIAS usolver_concurrentqueue)
-
-add_compile_options(-Wall -Wextra -Wpedantic)
-
-# The source tree's root, so tools and tests find the shipped profile and demo capture.
-set(USOLVER_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(transport)
 add_subdirectory(solver)

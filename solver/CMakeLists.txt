@@ -16,10 +16,6 @@ target_compile_definitions(usolver_motion PUBLIC
   USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 
 
-add_executable(usolver-data src/data_main.cpp)
-target_link_libraries(usolver-data PRIVATE usolver::motion usolver::replay)
-target_compile_definitions(usolver-data PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
-
 # The U-Solver network (LibTorch, private to this target: nothing above it sees torch headers).
 find_package(Torch CONFIG REQUIRED)
 add_library(usolver_network
@@ -36,6 +32,14 @@ target_compile_options(usolver_network PRIVATE -Wno-pedantic -Wno-unused-paramet
 add_executable(usolver-train src/train_main.cpp)
 target_link_libraries(usolver-train PRIVATE usolver::network usolver::transport nlohmann_json::nlohmann_json)
 target_compile_definitions(usolver-train PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
+
+if(USOLVER_TRAINER_ONLY)
+  return()
+endif()
+
+add_executable(usolver-data src/data_main.cpp)
+target_link_libraries(usolver-data PRIVATE usolver::motion usolver::replay)
+target_compile_definitions(usolver-data PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
 
 add_executable(usolver-eval src/eval_main.cpp)
 target_link_libraries(usolver-eval PRIVATE usolver::network usolver::replay nlohmann_json::nlohmann_json)

@@ -1,4 +1,19 @@
 # Wire contract: flatbuffers schemas, codecs, ZeroMQ endpoints and the small shared utilities.
+
+# The error types alone (header-only, no dependencies), for libraries below the transport.
+add_library(usolver_errors INTERFACE)
+target_include_directories(usolver_errors INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(usolver::errors ALIAS usolver_errors)
+
+if(USOLVER_TRAINER_ONLY)  # what usolver-train needs: the tool frame (CLI11, spdlog, signals)
+  add_library(usolver_transport src/shutdown.cpp)
+  add_library(usolver::transport ALIAS usolver_transport)
+  target_include_directories(usolver_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(usolver_transport PUBLIC Threads::Threads spdlog::spdlog CLI11::CLI11)
+  target_compile_definitions(usolver_transport PUBLIC USOLVER_VERSION="${PROJECT_VERSION}")
+  return()
+endif()
+
 set(SCHEMAS common marker_frame skeleton_definition pose_frame status)
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(GENERATED)
@@ -29,10 +44,6 @@ target_link_libraries(usolver_transport
   PRIVATE flatbuffers::flatbuffers)
 target_compile_definitions(usolver_transport PUBLIC USOLVER_VERSION="${PROJECT_VERSION}")
 
-# The error types alone (header-only, no dependencies), for libraries below the transport.
-add_library(usolver_errors INTERFACE)
-target_include_directories(usolver_errors INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-add_library(usolver::errors ALIAS usolver_errors)
 
 # usolver::receiver: the client library engines embed to receive solved skeletons.
 add_library(usolver_receiver src/receiver.cpp)
