@@ -342,7 +342,10 @@ TEST(Tools, ReportOfARealSolveRendersInChromium) {
   const auto r = run(dir, "report", {real / "01_01.c3d", "-o", html, "--asf", real / "01.asf", "--amc", real / "01_01.amc",
                                      "--truth-start", "40", "--frames", "500,1500", "--joint", "rwrist"});
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.err.find("MPJPE"), std::string::npos) << r.err;
+  const auto at = r.err.find("MPJPE ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  // The shipped model on real Vicon markers against the Vicon solve (model card: 26.9 mm or better).
+  EXPECT_LT(std::stod(r.err.substr(at + 6)), 35.0) << r.err;
   const auto png = dir / "report.png";
   test::Process browser(chromium.string(), {"--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
                                             "--user-data-dir=" + (dir / "chromium"), "--screenshot=" + png,
