@@ -344,7 +344,7 @@ TEST(Tools, ReportOfARealSolveRendersInChromium) {
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto at = r.err.find("MPJPE ");
   ASSERT_NE(at, std::string::npos) << r.err;
-  // The shipped model on real Vicon markers against the Vicon solve (model card: 26.9 mm or better).
+  // The shipped model on real Vicon markers against the Vicon solve (model card: 21.6 mm).
   EXPECT_LT(std::stod(r.err.substr(at + 6)), 35.0) << r.err;
   const auto png = dir / "report.png";
   test::Process browser(chromium.string(), {"--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
