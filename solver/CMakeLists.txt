@@ -6,7 +6,7 @@ add_library(usolver_motion
   src/motion/skeleton_profile.cpp src/motion/marker_layout.cpp src/motion/layout_calibration.cpp
   src/motion/data_split.cpp src/motion/motion_library.cpp
   src/motion/corruption.cpp src/motion/subject_randomizer.cpp src/motion/window_generator.cpp
-  src/motion/window_stream.cpp src/motion/metrics.cpp)
+  src/motion/window_stream.cpp src/motion/metrics.cpp src/motion/paired_take.cpp)
 add_library(usolver::motion ALIAS usolver_motion)
 target_include_directories(usolver_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_motion

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "usolver/motion/asf_amc.hpp"
-#include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/metrics.hpp"
+#include "usolver/motion/paired_take.hpp"
 #include "usolver/motion/window_generator.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -83,24 +83,14 @@ int evaluate(const Options& o) {
   const std::string real = o.data + "/real/cmu-01_01";
   const C3dTake c3d = read_c3d(real + "/01_01.c3d");
   const Take solve = read_amc(read_asf(real + "/01.asf"), real + "/01_01.amc");
-  SkeletonProfile bound_profile = profile;
-  bound_profile.bind(solve.skeleton);
-  const ProfileTake truth_take = to_profile_take(solve, bound_profile);
-  const int shift = static_cast<int>(40 + truth_take.first_frame - 1 - c3d.first_frame);  // AMC frame 1 = C3D frame 40
-  const int F = std::min<int>(truth_take.frame_count(), static_cast<int>(c3d.frame_count) - shift);
+  const PairedTake paired = pair_capture_with_solve({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid},
+                                                    c3d.first_frame, solve, profile, 40);  // AMC frame 1 = C3D frame 40
   std::vector<std::string> missing;
-  MarkerTrajectories all{c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid};
-  MarkerTrajectories slotted = to_model_slots(all, info.markers, &missing);
-  slotted.frame_count = F;  // frames paired with the solve
-  slotted.positions_mm.erase(slotted.positions_mm.begin(), slotted.positions_mm.begin() + static_cast<std::ptrdiff_t>(shift) * info.config.markers * 3);
-  slotted.valid.erase(slotted.valid.begin(), slotted.valid.begin() + static_cast<std::ptrdiff_t>(shift) * info.config.markers);
-  const std::vector<float> truth = profile_joint_values(truth_take, 0, F);
-  std::vector<float> offsets;
-  for (const auto& off : bound.offset_mm)
-    for (int k = 0; k < 3; ++k) offsets.push_back(static_cast<float>(off[k]));
+  const MarkerTrajectories slotted = to_model_slots(paired.markers, info.markers, &missing);
+  const std::vector<float> offsets = flat_offsets_mm(bound);
   for (Protocol pr : {Protocol::offline, Protocol::live}) {
     Score s;
-    s.add(solve_take(model, slotted, pr, o.batch), truth, F, J, bound, offsets.data());
+    s.add(solve_take(model, slotted, pr, o.batch), paired.truth, paired.frames(), J, bound, offsets.data());
     report("real cmu-01_01 (Vicon markers vs Vicon solve)", "real", pr, s);
   }
 

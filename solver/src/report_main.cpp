@@ -9,7 +9,7 @@
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/metrics.hpp"
-#include "usolver/motion/motion_library.hpp"
+#include "usolver/motion/paired_take.hpp"
 #include "usolver/motion/skeleton_profile.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -34,16 +34,6 @@ struct Options {
   int threads = 2;
 };
 
-// Frames [first, first + count) of a capture's labelled markers.
-MarkerTrajectories slice(const MarkerTrajectories& m, int first, int count) {
-  const auto M = static_cast<std::size_t>(m.marker_count());
-  MarkerTrajectories s{m.labels, count, {}, {}};
-  s.positions_mm.assign(m.positions_mm.begin() + static_cast<std::ptrdiff_t>(first * M * 3),
-                        m.positions_mm.begin() + static_cast<std::ptrdiff_t>((first + count) * M * 3));
-  s.valid.assign(m.valid.begin() + static_cast<std::ptrdiff_t>(first * M), m.valid.begin() + static_cast<std::ptrdiff_t>((first + count) * M));
-  return s;
-}
-
 int write_report(const Options& o) {
   configure_torch(o.threads);
   UsolverModel model = UsolverModel::load(o.model);
@@ -58,21 +48,22 @@ int write_report(const Options& o) {
 
   // With a ground truth, the report covers the frames the two takes share.
   int first = 0, count = static_cast<int>(c3d.frame_count);
-  ProfileTake truth_take;
   const bool has_truth = !o.asf.empty();
   if (has_truth) {
     const Take solve = read_amc(read_asf(o.asf), o.amc);
-    SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+    const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
     if (profile.joints != info.joints) throw BadInputError(o.model + ": its joints are not the skeleton profile's");
-    profile.bind(solve.skeleton);
-    truth_take = to_profile_take(solve, profile);
-    const std::int64_t start = o.truth_start ? o.truth_start : c3d.first_frame;
-    first = static_cast<int>(start + truth_take.first_frame - 1 - c3d.first_frame);
-    count = std::min<int>(truth_take.frame_count(), static_cast<int>(c3d.frame_count) - first);
-    if (first < 0 || count <= 0)
-      throw BadInputError(o.amc + ": with --truth-start " + std::to_string(start) + " it shares no frame with " + o.in);
+    PairedTake paired;
+    try {
+      paired = pair_capture_with_solve(capture, c3d.first_frame, solve, profile, o.truth_start ? o.truth_start : c3d.first_frame);
+    } catch (const BadInputError& e) {
+      throw BadInputError(o.amc + " with " + o.in + " (--truth-start): " + e.what());
+    }
+    first = paired.first;
+    count = paired.frames();
+    capture = std::move(paired.markers);
+    take.truth = std::move(paired.truth);
   }
-  capture = slice(capture, first, count);
   take.first_frame = c3d.first_frame + first;
   take.frames = count;
   take.markers = capture.marker_count();
@@ -97,7 +88,6 @@ int write_report(const Options& o) {
     take.facts.push_back({"model markers absent from the capture", m});
   }
   if (has_truth) {
-    take.truth = profile_joint_values(truth_take, 0, count);
     take.facts.push_back({"ground truth", o.asf + " + " + o.amc});
     const int J = static_cast<int>(info.joints.size());
     take.metrics = {{"MPJPE", {mpjpe_mm(take.solved.data(), take.truth.data(), count, J), "mm"}},
@@ -106,9 +96,7 @@ int write_report(const Options& o) {
     const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
     if (layout.names() == info.markers) {
       const BoundLayout bound = bind_layout(layout, info.joints);
-      std::vector<float> offsets;
-      for (const auto& off : bound.offset_mm)
-        for (int k = 0; k < 3; ++k) offsets.push_back(static_cast<float>(off[k]));
+      const std::vector<float> offsets = flat_offsets_mm(bound);
       take.metrics.insert(take.metrics.begin() + 2,
                           {"MPMPE", {mpmpe_mm(take.solved.data(), take.truth.data(), count, J, bound, offsets.data()), "mm"}});
     }

@@ -81,4 +81,12 @@ BoundLayout bind_layout(const MarkerLayout& layout, const std::vector<std::strin
   return b;
 }
 
+std::vector<float> flat_offsets_mm(const BoundLayout& layout) {
+  std::vector<float> out;
+  out.reserve(layout.offset_mm.size() * 3);
+  for (const auto& o : layout.offset_mm)
+    for (int k = 0; k < 3; ++k) out.push_back(static_cast<float>(o[k]));
+  return out;
+}
+
 }  // namespace usolver::motion

@@ -41,5 +41,7 @@ struct BoundLayout {
 };
 /// Throws BadInputError naming a marker whose joint is not in `profile_joints`.
 BoundLayout bind_layout(const MarkerLayout& layout, const std::vector<std::string>& profile_joints);
+/// The offsets p_JM as markers * 3 floats (mm), as mpmpe_mm takes them.
+std::vector<float> flat_offsets_mm(const BoundLayout& layout);
 
 }  // namespace usolver::motion
