@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "c_conversions.hpp"
 #include "usolver/plugin/solve_engine.hpp"
 #include "usolver/solver/cluster_solver.hpp"
 #include "usolver/solver/network_solver.hpp"
@@ -135,13 +136,8 @@ usolver_result push_frame(usolver_engine* e, const usolver_marker_frame* f) {
     m.subject.assign(f->subject);
     m.frame_number = f->frame_number;
     m.capture_time_ns = f->capture_time_ns;
-    if (f->timecode) {
-      const auto& t = *f->timecode;
-      m.timecode = Timecode{t.hours, t.minutes, t.seconds, t.frames, t.subframe, t.subframes_per_frame,
-                            t.rate_num, t.rate_den, t.drop_frame != 0};
-    } else {
-      m.timecode.reset();
-    }
+    if (f->timecode) m.timecode = c_abi::from_c(*f->timecode);
+    else m.timecode.reset();
     const auto n = f->marker_count;
     if (f->names) {
       m.names.resize(n);
@@ -159,11 +155,6 @@ usolver_result push_frame(usolver_engine* e, const usolver_marker_frame* f) {
     return USOLVER_OK;
   });
 }
-
-void copy_quat(const Quatf& q, float* out) {
-  out[0] = q.w, out[1] = q.x, out[2] = q.y, out[3] = q.z;
-}
-void copy_vec(const Vec3f& v, float* out) { out[0] = v.x, out[1] = v.y, out[2] = v.z; }
 
 usolver_result check_pose_buffer(const usolver_engine* e, const usolver_pose* out, const char* call) {
   if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, std::string(call) + ": engine or pose is NULL");
@@ -184,17 +175,11 @@ void copy_pose(const PoseFrame& p, usolver_pose* out) {
   out->solve_start_ns = p.solve_start_ns;
   out->lookahead_frames = p.lookahead_frames;
   out->has_timecode = p.timecode.has_value();
-  if (const auto& t = p.timecode)
-    out->timecode = {t->hours, t->minutes, t->seconds, t->frames, t->subframe, t->subframes_per_frame,
-                     t->rate_num, t->rate_den, static_cast<std::uint8_t>(t->drop_frame)};
+  if (p.timecode) out->timecode = c_abi::to_c(*p.timecode);
   out->quality = p.quality;
   out->joint_count = static_cast<std::uint32_t>(p.joints.size());
   for (std::size_t j = 0; j < p.joints.size(); ++j) {
-    auto& o = out->joints[j];
-    copy_quat(p.joints[j].local_rotation, o.local_rotation);
-    copy_vec(p.joints[j].local_translation, o.local_translation);
-    copy_quat(p.joints[j].global_rotation, o.global_rotation);
-    copy_vec(p.joints[j].global_translation, o.global_translation);
+    out->joints[j] = c_abi::to_c(p.joints[j]);
     if (out->confidence) out->confidence[j] = j < p.confidence.size() ? p.confidence[j] : 0.f;
   }
 }

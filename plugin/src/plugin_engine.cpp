@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "usolver.h"
+#include "c_conversions.hpp"
 #include "usolver/transport/errors.hpp"
 #include "usolver/transport/rate_limited_log.hpp"
 
@@ -17,8 +17,6 @@ const usolver_api& api() {
   return *table;
 }
 
-Quatf quat(const float* q) { return {q[0], q[1], q[2], q[3]}; }
-Vec3f vec(const float* v) { return {v[0], v[1], v[2]}; }
 
 }  // namespace
 
@@ -55,7 +53,7 @@ PluginEngine::PluginEngine(const PluginEngineOptions& o) : impl_(std::make_uniqu
   for (std::uint32_t j = 0; j < s.joint_count; ++j) {
     i.skeleton.joint_names.emplace_back(s.joint_names[j]);
     i.skeleton.parents.push_back(s.parents[j]);
-    i.skeleton.rest_offsets.push_back(vec(s.rest_offsets + 3 * j));
+    i.skeleton.rest_offsets.push_back(c_abi::vec_from_c(s.rest_offsets + 3 * j));
   }
   i.skeleton.profile = s.profile;
   i.skeleton.length_unit = s.length_unit;
@@ -84,10 +82,7 @@ void PluginEngine::push(const MarkerFrame& frame, std::uint64_t receive_time_ns)
     i.positions[3 * m + 2] = frame.positions_mm[m].z;
     i.validity[m] = static_cast<std::uint8_t>(frame.validity[m]);
   }
-  usolver_timecode tc{};
-  if (const auto& t = frame.timecode)
-    tc = {t->hours, t->minutes, t->seconds, t->frames, t->subframe, t->subframes_per_frame,
-          t->rate_num, t->rate_den, static_cast<std::uint8_t>(t->drop_frame)};
+  const usolver_timecode tc = frame.timecode ? c_abi::to_c(*frame.timecode) : usolver_timecode{};
   const usolver_marker_frame f{frame.subject.c_str(), frame.frame_number, frame.capture_time_ns, receive_time_ns,
                                static_cast<std::uint32_t>(n), i.names.data(), i.positions.data(), i.validity.data(),
                                frame.timecode ? &tc : nullptr};
@@ -107,13 +102,8 @@ bool PluginEngine::take_next(PoseFrame& out, std::chrono::milliseconds timeout) 
   }
   out.subject.assign(p.subject);
   out.frame_number = p.frame_number;
-  if (p.has_timecode) {
-    const auto& t = p.timecode;
-    out.timecode = Timecode{t.hours, t.minutes, t.seconds, t.frames, t.subframe, t.subframes_per_frame,
-                            t.rate_num, t.rate_den, t.drop_frame != 0};
-  } else {
-    out.timecode.reset();
-  }
+  if (p.has_timecode) out.timecode = c_abi::from_c(p.timecode);
+  else out.timecode.reset();
   out.capture_time_ns = p.capture_time_ns;
   out.receive_time_ns = p.receive_time_ns;
   out.solve_start_ns = p.solve_start_ns;
@@ -122,10 +112,7 @@ bool PluginEngine::take_next(PoseFrame& out, std::chrono::milliseconds timeout) 
   out.quality = p.quality;
   out.joints.resize(p.joint_count);
   out.confidence.assign(i.confidence.begin(), i.confidence.begin() + p.joint_count);
-  for (std::uint32_t j = 0; j < p.joint_count; ++j) {
-    const auto& c = i.joints[j];
-    out.joints[j] = {quat(c.local_rotation), vec(c.local_translation), quat(c.global_rotation), vec(c.global_translation)};
-  }
+  for (std::uint32_t j = 0; j < p.joint_count; ++j) out.joints[j] = c_abi::from_c(i.joints[j]);
   return true;
 }
 
