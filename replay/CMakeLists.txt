@@ -1,5 +1,5 @@
 # C3D reader, recording format, pacing, and the replay / record / listen tools.
-add_library(usolver_replay src/c3d_reader.cpp src/c3d_writer.cpp src/recording.cpp src/pacer.cpp)
+add_library(usolver_replay src/c3d_reader.cpp src/c3d_writer.cpp src/recording.cpp src/pacer.cpp src/c3d_marker_frame.cpp)
 add_library(usolver::replay ALIAS usolver_replay)
 target_include_directories(usolver_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_replay PUBLIC usolver::transport)

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "test_paths.hpp"
-#include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/c3d_marker_frame.hpp"
 #include "usolver/transport/errors.hpp"
 
 using namespace usolver;
@@ -14,16 +14,9 @@ namespace {
 // Frame `t` of the bundled real capture as a capture system would send it.
 MarkerFrame capture_frame(const C3dTake& c3d, std::int64_t t, const std::string& subject) {
   MarkerFrame f;
+  fill_marker_frame(c3d, t, f);
   f.subject = subject;
-  f.frame_number = c3d.first_frame + t;
   f.capture_time_ns = 1'700'000'000'000'000'000ull + static_cast<std::uint64_t>(t);
-  f.timecode = timecode_for_frame(t, c3d.rate_hz);
-  f.names = c3d.labels;
-  for (int m = 0; m < c3d.point_count; ++m) {
-    const float* p = c3d.position(t, m);
-    f.positions_mm.push_back({p[0], p[1], p[2]});
-    f.validity.push_back(c3d.valid[static_cast<std::size_t>(t * c3d.point_count + m)] ? MarkerValidity::valid : MarkerValidity::missing);
-  }
   return f;
 }
 

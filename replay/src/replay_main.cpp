@@ -5,6 +5,7 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "usolver/replay/c3d_marker_frame.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/replay/pacer.hpp"
 #include "usolver/replay/recording.hpp"
@@ -61,9 +62,6 @@ std::uint64_t replay_c3d(const Options& o, const C3dTake& take, Publisher& pub) 
   MarkerFrame frame;
   frame.subject = o.subject.empty() ? default_subject(take) : o.subject;
   frame.frame_rate_hz = static_cast<float>(take.rate_hz);
-  frame.names = take.labels;
-  frame.positions_mm.resize(take.labels.size());
-  frame.validity.resize(take.labels.size());
   spdlog::info("{}: {} frames {}..{} at {:g} Hz, {} markers ({}, {}), subject '{}'", o.file, last - first + 1,
                first, last, take.rate_hz, take.point_count, take.processor,
                take.float_storage ? "float" : "int16", frame.subject);
@@ -75,14 +73,7 @@ std::uint64_t replay_c3d(const Options& o, const C3dTake& take, Publisher& pub) 
   do {
     pacer.restart();
     for (std::int64_t n = first; n <= last && !stop_requested(); ++n) {
-      const auto i = n - take.first_frame;
-      for (int p = 0; p < take.point_count; ++p) {
-        const float* xyz = take.position(i, p);
-        frame.positions_mm[static_cast<std::size_t>(p)] = {xyz[0], xyz[1], xyz[2]};
-        frame.validity[static_cast<std::size_t>(p)] = take.is_valid(i, p) ? MarkerValidity::valid : MarkerValidity::occluded;
-      }
-      frame.frame_number = n;
-      frame.timecode = timecode_for_frame(n, take.rate_hz);
+      fill_marker_frame(take, n - take.first_frame, frame);
       pacer.wait_until(static_cast<std::uint64_t>(static_cast<double>(n - first) * period_ns));
       frame.capture_time_ns = wall_clock_ns();
       if (pub.send(topic_name, encoder.encode(frame))) ++sent;
