@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include <fmt/ranges.h>
+
 #include "usolver/motion/metrics.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/network/usolver_model.hpp"
@@ -20,7 +22,7 @@ using namespace usolver::network;
 using Clock = std::chrono::steady_clock;
 
 struct Options {
-  std::string output, data = USOLVER_SOURCE_DIR "/../shared/data", checkpoint, csv, device = "cpu";
+  std::string output, data = USOLVER_SOURCE_DIR "/../shared/data", checkpoint, csv, device = "cpu", init_from;
   bool resume = false;
   std::int64_t steps = 2000;
   double minutes = 0;
@@ -111,6 +113,9 @@ int train(const Options& o, const std::string& command) {
   if (o.resume && !o.checkpoint.empty() && std::filesystem::exists(o.checkpoint + "/state.json")) {
     trainer.load_checkpoint(o.checkpoint);
     spdlog::info("resumed from {} at step {}", o.checkpoint, trainer.steps());
+  } else if (!o.init_from.empty()) {
+    const auto fresh = trainer.initialise_from(o.init_from);
+    spdlog::info("initialised from {}; {} tensors start fresh: {}", o.init_from, fresh.size(), fmt::join(fresh, ", "));
   }
   spdlog::info("network: {} parameters, config {}", trainer.parameter_count(), info.config.to_json());
 
@@ -190,6 +195,11 @@ int main(int argc, char** argv) {
   app.add_option("--heads", o.net.heads, "attention heads")->check(CLI::Range(1, 64));
   app.add_option("--stages", o.net.stages, "U-Net stages L")->check(CLI::Range(1, 8));
   app.add_option("--blocks", o.net.blocks, "DeST blocks per stage")->check(CLI::Range(1, 8));
+  app.add_flag("--causal", o.net.causal, "the streaming variant: causal temporal attention and MAN, per-frame centring");
+  app.add_option("--lookback", o.net.lookback, "causal: frames a temporal attention sees")->check(CLI::Range(1, 1000));
+  app.add_option("--man-kernel", o.net.man_kernel, "causal: frames the MAN sees")->check(CLI::Range(1, 1000));
+  app.add_option("--init-from", o.init_from, "start from the tensors of this model file that fit (name and shape)")
+      ->check(CLI::ExistingFile);
   app.add_option("--lr", o.train.learning_rate, "Adam learning rate");
   app.add_option("--lr-decay", o.train.lr_decay, "learning-rate factor every --decay-epochs");
   app.add_option("--decay-epochs", o.train.decay_every_epochs, "epochs between decays (epoch = the train catalogue, in windows)");

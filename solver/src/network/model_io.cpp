@@ -31,7 +31,10 @@ void save_model(const std::string& path, const UsolverNet& net, const ModelInfo&
   f.metadata["layout"] = info.layout;
   f.metadata["rate_hz"] = std::to_string(info.rate_hz);
   f.metadata["training"] = info.training;
-  f.metadata["input"] = "window centred on the mean of its observed markers, metres, observed flag as a 4th channel";
+  f.metadata["input"] = info.config.causal
+                            ? "each frame centred on the mean of its observed markers (kept through empty frames), metres, "
+                              "observed flag as a 4th channel; the anchor's step from the previous frame in cm"
+                            : "window centred on the mean of its observed markers, metres, observed flag as a 4th channel";
   write_safetensors(path, f);
 }
 

@@ -7,9 +7,14 @@
 namespace usolver::network {
 
 std::string NetworkConfig::to_json() const {
-  return nlohmann::json{{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
-                        {"heads", heads},   {"stages", stages},   {"blocks", blocks}, {"ffn_factor", ffn_factor}}
-      .dump();
+  nlohmann::json j{{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
+                   {"heads", heads},   {"stages", stages},   {"blocks", blocks}, {"ffn_factor", ffn_factor}};
+  if (causal) {  // only then: the window models' files and checkpoints keep their config text
+    j["causal"] = true;
+    j["lookback"] = lookback;
+    j["man_kernel"] = man_kernel;
+  }
+  return j.dump();
 }
 
 NetworkConfig NetworkConfig::from_json(const std::string& text) {
@@ -20,6 +25,11 @@ NetworkConfig NetworkConfig::from_json(const std::string& text) {
                                {"d_model", &c.d_model}, {"heads", &c.heads}, {"stages", &c.stages},
                                {"blocks", &c.blocks}, {"ffn_factor", &c.ffn_factor}})
       *field = j.at(name).get<int>();
+    c.causal = j.value("causal", false);
+    if (c.causal) {
+      c.lookback = j.at("lookback").get<int>();
+      c.man_kernel = j.at("man_kernel").get<int>();
+    }
   } catch (const nlohmann::json::exception& e) {
     throw BadInputError(std::string("network config: expected frames, markers, joints, d_model, heads, stages, blocks, ffn_factor: ") + e.what());
   }
@@ -31,6 +41,8 @@ void NetworkConfig::validate() const {
   for (auto [name, v] : {std::pair{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
                          {"heads", heads}, {"stages", stages}, {"blocks", blocks}, {"ffn_factor", ffn_factor}})
     if (v <= 0 || v > 100000) throw BadInputError(std::string("network config: expected a positive ") + name + ", got " + std::to_string(v));
+  for (auto [name, v] : {std::pair{"lookback", lookback}, {"man_kernel", man_kernel}})
+    if (v <= 0 || v > 1000) throw BadInputError(std::string("network config: expected a positive ") + name + " up to 1000, got " + std::to_string(v));
   if (frames < 3) throw BadInputError("network config: expected frames >= 3 (the acceleration loss), got " + std::to_string(frames));
   if (d_model % heads != 0)
     throw BadInputError("network config: expected d_model a multiple of heads, got " + std::to_string(d_model) + " and " + std::to_string(heads));

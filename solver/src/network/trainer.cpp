@@ -25,9 +25,11 @@ struct Trainer::Impl {
   }
   // Centred network input and target for a batch.
   std::pair<Centred, torch::Tensor> tensors(const motion::WindowBatch& b) const {
-    const auto x = torch::from_blob(const_cast<float*>(b.x.data()), {b.size, b.frames, b.markers, 3}, torch::kFloat).to(device);
-    const auto obs = torch::from_blob(const_cast<std::uint8_t*>(b.observed.data()), {b.size, b.frames, b.markers}, torch::kUInt8).to(device);
-    Centred c = centre_window(x, obs);
+    const auto x = torch::from_blob(const_cast<float*>(b.x.data()), {b.size, b.frames, b.markers, 3}, torch::kFloat);
+    const auto obs = torch::from_blob(const_cast<std::uint8_t*>(b.observed.data()), {b.size, b.frames, b.markers}, torch::kUInt8);
+    Centred c = centre_input(info.config, x, obs);
+    for (auto* t : {&c.input, &c.centre, &c.anchor_step})
+      if (t->defined()) *t = t->to(device);
     const auto y = torch::from_blob(const_cast<float*>(b.y.data()), {b.size, b.frames, b.joints, 9}, torch::kFloat).to(device);
     return {c, to_centred(y, c.centre)};
   }
@@ -59,7 +61,7 @@ StepLoss Trainer::step(const motion::WindowBatch& batch) {
   m.net->train();
   const auto [in, target] = m.tensors(batch);
   m.adam->zero_grad();
-  const Loss loss = usolver_loss(m.net->forward(in.input), target, m.options.acc_weight);
+  const Loss loss = usolver_loss(m.net->forward(in.input, in.anchor_step), target, m.options.acc_weight);
   loss.total.backward();
   m.adam->step();
   ++m.steps;
@@ -72,7 +74,7 @@ void Trainer::predict(const motion::WindowBatch& batch, std::vector<float>& y) {
   torch::NoGradGuard no_grad;
   m.net->eval();
   const auto [in, target] = m.tensors(batch);
-  const auto out = from_centred(m.net->forward(in.input), in.centre).to(torch::kCPU).contiguous();
+  const auto out = from_centred(m.net->forward(in.input, in.anchor_step), in.centre).to(torch::kCPU).contiguous();
   y.assign(out.data_ptr<float>(), out.data_ptr<float>() + out.numel());
 }
 
@@ -97,6 +99,24 @@ std::vector<std::string> Trainer::parameters_without_gradient() const {
   for (const auto& p : impl_->net->named_parameters())
     if (!p.value().grad().defined() || p.value().grad().abs().max().item<double>() == 0.0) out.push_back(p.key());
   return out;
+}
+
+std::vector<std::string> Trainer::initialise_from(const std::string& path) {
+  auto& m = *impl_;
+  const TensorFile file = read_safetensors(path);
+  torch::NoGradGuard no_grad;
+  std::vector<std::string> fresh;
+  for (auto& p : m.net->named_parameters()) {
+    const auto it = file.tensors.find(p.key());
+    if (it == file.tensors.end() || it->second.shape != p.value().sizes().vec()) {
+      fresh.push_back(p.key());
+      continue;
+    }
+    p.value().copy_(torch::from_blob(const_cast<float*>(it->second.values.data()), p.value().sizes(), torch::kFloat).to(m.device));
+  }
+  if (fresh.size() == m.net->named_parameters().size())
+    throw BadInputError(path + ": no tensor of this file fits the network (another architecture or not a usolver model)");
+  return fresh;
 }
 
 void Trainer::save_model(const std::string& path, const ModelInfo& info) const {

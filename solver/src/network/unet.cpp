@@ -1,6 +1,9 @@
 #include "unet.hpp"
 
 #include <cmath>
+#include <limits>
+
+#include "usolver/network/frame_anchor.hpp"
 
 namespace usolver::network {
 
@@ -9,37 +12,62 @@ namespace nn = torch::nn;
 SelfAttentionImpl::SelfAttentionImpl(int d, int h)
     : qkv(register_module("qkv", nn::Linear(d, 3 * d))), out(register_module("out", nn::Linear(d, d))), heads(h) {}
 
-torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x) {
+torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& bias) {
   const auto B = x.size(0), S = x.size(1), D = x.size(2), dh = D / heads;
   const auto parts = qkv->forward(x).view({B, S, 3, heads, dh}).permute({2, 0, 3, 1, 4});  // [3, B, H, S, dh]
   const auto q = parts[0], k = parts[1], v = parts[2];
-  const auto weights = torch::softmax(torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(static_cast<double>(dh)), -1);
+  auto scores = torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(static_cast<double>(dh));
+  if (bias.defined()) scores = scores + bias;
+  const auto weights = torch::softmax(scores, -1);
   return out->forward(torch::matmul(weights, v).permute({0, 2, 1, 3}).reshape({B, S, D}));
 }
 
-MotionAwareImpl::MotionAwareImpl(int frames)
-    : fc1(register_module("fc1", nn::Linear(frames, 2 * frames))), fc2(register_module("fc2", nn::Linear(2 * frames, frames))) {}
+MotionAwareImpl::MotionAwareImpl(int frames, int k)
+    : fc1(register_module("fc1", k > 0 ? nn::Linear(k, 2 * k) : nn::Linear(frames, 2 * frames))),
+      fc2(register_module("fc2", k > 0 ? nn::Linear(2 * k, 1) : nn::Linear(2 * frames, frames))),
+      kernel(k) {
+  if (k > 0) {
+    torch::NoGradGuard no_grad;
+    fc2->weight.zero_();
+    fc2->bias.zero_();
+  }
+}
 
 torch::Tensor MotionAwareImpl::forward(const torch::Tensor& x) {
   const auto y = x.permute({0, 2, 3, 1});  // [B, N, D, T]
-  return (y + fc2->forward(torch::gelu(fc1->forward(y)))).permute({0, 3, 1, 2});
+  if (kernel == 0) return (y + fc2->forward(torch::gelu(fc1->forward(y)))).permute({0, 3, 1, 2});
+  // [B, N, D, T + k - 1] -> windows [B, N, D, T, k], oldest frame first
+  const auto windows = torch::constant_pad_nd(y, {kernel - 1, 0}).unfold(-1, kernel, 1);
+  return (y + fc2->forward(torch::gelu(fc1->forward(windows))).squeeze(-1)).permute({0, 3, 1, 2});
 }
 
 DestBlockImpl::DestBlockImpl(const NetworkConfig& c)
-    : norm1(register_module("norm1", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
+    : config(c),
+      norm1(register_module("norm1", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
       norm2(register_module("norm2", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
       spatial(register_module("spatial", SelfAttention(c.d_model, c.heads))),
       temporal(register_module("temporal", SelfAttention(c.d_model, c.heads))),
-      man(register_module("man", MotionAware(c.frames))),
+      man(register_module("man", MotionAware(c.frames, c.causal ? c.man_kernel : 0))),
       ffn(register_module("ffn", nn::Sequential(nn::Linear(c.d_model, c.ffn_factor * c.d_model), nn::GELU(),
                                                 nn::Linear(c.ffn_factor * c.d_model, c.d_model)))),
-      alpha_logit(register_parameter("alpha_logit", torch::zeros({1}))) {}
+      alpha_logit(register_parameter("alpha_logit", torch::zeros({1}))) {
+  if (c.causal) temporal_bias = register_parameter("temporal_bias", torch::zeros({c.heads, c.lookback}));
+}
+
+torch::Tensor DestBlockImpl::causal_bias(std::int64_t frames) const {
+  const auto t = torch::arange(frames, torch::TensorOptions(torch::kLong).device(temporal_bias.device()));
+  const auto lag = t.view({-1, 1}) - t.view({1, -1});  // t - s
+  const auto allowed = (lag >= 0).logical_and(lag < config.lookback);
+  const auto values = temporal_bias.index_select(1, lag.clamp(0, config.lookback - 1).flatten()).view({-1, frames, frames});
+  return torch::where(allowed, values, torch::full({}, -std::numeric_limits<float>::infinity(), values.options()));
+}
 
 torch::Tensor DestBlockImpl::forward(const torch::Tensor& x) {
   const auto B = x.size(0), T = x.size(1), N = x.size(2), D = x.size(3);
   const auto h = norm1->forward(x);
   const auto s = spatial->forward(h.reshape({B * T, N, D})).view({B, T, N, D});
-  auto t = temporal->forward(h.permute({0, 2, 1, 3}).reshape({B * N, T, D})).view({B, N, T, D}).permute({0, 2, 1, 3});
+  const auto bias = config.causal ? causal_bias(T) : torch::Tensor();
+  auto t = temporal->forward(h.permute({0, 2, 1, 3}).reshape({B * N, T, D}), bias).view({B, N, T, D}).permute({0, 2, 1, 3});
   t = man->forward(t);
   const auto a = alpha();
   const auto mixed = x + (1 - a) * s + a * t;
@@ -50,7 +78,6 @@ UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c)
     : config(c),
       embed(register_module("embed", nn::Linear(4, c.d_model))),
       marker_embedding(register_parameter("marker_embedding", torch::randn({c.markers, c.d_model}) * 0.02)),
-      time_embedding(register_parameter("time_embedding", torch::randn({c.frames, 1, c.d_model}) * 0.02)),
       encoder(register_module("encoder", nn::ModuleList())),
       decoder(register_module("decoder", nn::ModuleList())),
       skips(register_module("skips", nn::ModuleList())),
@@ -63,11 +90,15 @@ UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c)
     decoder->push_back(DestBlock(c));
   }
   for (int l = 0; l < c.stages; ++l) skips->push_back(nn::Linear(c.markers, c.joints));
+  if (c.causal) step_embed = register_module("step_embed", nn::Linear(3, c.d_model));
+  else time_embedding = register_parameter("time_embedding", torch::randn({c.frames, 1, c.d_model}) * 0.02);
 }
 
-torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input) {
+torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::Tensor& anchor_step) {
   const int L = config.stages, blocks = config.blocks;
-  auto h = embed->forward(input) + marker_embedding + time_embedding;  // [B, T, M, D]
+  // [B, T, M, D]: the token, its slot, and when (window models) or how the frame moved (causal)
+  auto h = embed->forward(input) + marker_embedding +
+           (config.causal ? step_embed->forward(anchor_step).unsqueeze(2) : time_embedding);
   std::vector<torch::Tensor> stage_out;
   for (int l = 0; l < L; ++l) {
     for (int b = 0; b < blocks; ++b) h = encoder[l * blocks + b]->as<DestBlockImpl>()->forward(h);
@@ -94,21 +125,48 @@ std::vector<torch::Tensor> UsolverNetImpl::alphas() const {
 Centred centre_window(const torch::Tensor& x_mm, const torch::Tensor& observed) {
   const auto mask = observed.to(torch::kFloat).unsqueeze(-1);  // [B, T, M, 1]
   const auto count = mask.sum({1, 2}).clamp_min(1.0);          // [B, 1]
-  const auto centre = (x_mm * mask).sum({1, 2}) / count;        // [B, 3]
-  const auto rel = (x_mm - centre.view({-1, 1, 1, 3})) * mask / 1000.0;
-  return {torch::cat({rel, mask}, -1), centre};
+  const auto centre = ((x_mm * mask).sum({1, 2}) / count).unsqueeze(1);  // [B, 1, 3]
+  const auto rel = (x_mm - centre.unsqueeze(2)) * mask / 1000.0;
+  return {torch::cat({rel, mask}, -1), centre, {}};
+}
+
+Centred centre_frames(const torch::Tensor& x_mm, const torch::Tensor& observed) {
+  const auto x = x_mm.contiguous(), obs = observed.contiguous();
+  const auto B = x.size(0), T = x.size(1), M = x.size(2);
+  auto centre = torch::empty({B, T, 3}), step = torch::empty({B, T, 3});
+  const float* px = x.data_ptr<float>();
+  const std::uint8_t* po = obs.data_ptr<std::uint8_t>();
+  float *pc = centre.data_ptr<float>(), *ps = step.data_ptr<float>();
+  for (std::int64_t b = 0; b < B; ++b) {
+    AnchorTracker tracker;
+    for (std::int64_t t = 0; t < T; ++t) {
+      const auto f = b * T + t;
+      tracker.next(px + f * M * 3, po + f * M, static_cast<int>(M));
+      for (int a = 0; a < 3; ++a) {
+        pc[f * 3 + a] = tracker.anchor_mm()[a];
+        ps[f * 3 + a] = tracker.step_mm()[a] * kAnchorStepScale;
+      }
+    }
+  }
+  const auto mask = obs.to(torch::kFloat).unsqueeze(-1);
+  const auto rel = (x - centre.unsqueeze(2)) * mask / 1000.0;
+  return {torch::cat({rel, mask}, -1), centre, step};
+}
+
+Centred centre_input(const NetworkConfig& config, const torch::Tensor& x_mm, const torch::Tensor& observed) {
+  return config.causal ? centre_frames(x_mm, observed) : centre_window(x_mm, observed);
 }
 
 torch::Tensor to_centred(const torch::Tensor& y_mm, const torch::Tensor& centre) {
   using torch::indexing::Slice;
   auto y = y_mm.clone();
-  y.index_put_({"...", Slice(6, 9)}, (y_mm.index({"...", Slice(6, 9)}) - centre.view({-1, 1, 1, 3})) / 1000.0);
+  y.index_put_({"...", Slice(6, 9)}, (y_mm.index({"...", Slice(6, 9)}) - centre.unsqueeze(2)) / 1000.0);
   return y;
 }
 
 torch::Tensor from_centred(const torch::Tensor& y, const torch::Tensor& centre) {
   using torch::indexing::Slice;
-  return torch::cat({y.index({"...", Slice(0, 6)}), y.index({"...", Slice(6, 9)}) * 1000.0 + centre.view({-1, 1, 1, 3})}, -1);
+  return torch::cat({y.index({"...", Slice(0, 6)}), y.index({"...", Slice(6, 9)}) * 1000.0 + centre.unsqueeze(2)}, -1);
 }
 
 Loss usolver_loss(const torch::Tensor& y, const torch::Tensor& target, double acc_weight) {

@@ -10,17 +10,21 @@ namespace usolver::network {
 /// nn::MultiheadAttention has no batch_first).
 struct SelfAttentionImpl : torch::nn::Module {
   SelfAttentionImpl(int d_model, int heads);
-  torch::Tensor forward(const torch::Tensor& x);
+  /// bias (optional) is added to the scores [.., heads, S, S] before the softmax (-inf masks).
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& bias = {});
   torch::nn::Linear qkv{nullptr}, out{nullptr};
   int heads;
 };
 TORCH_MODULE(SelfAttention);
 
-/// The motion-aware network: an MLP over the time axis (T -> 2T -> T) with a residual.
+/// The motion-aware network: an MLP over the time axis (T -> 2T -> T) with a residual. Causal
+/// (kernel k > 0): the same MLP slid over time, frame t from frames t-k+1 .. t (k -> 2k -> 1,
+/// zeros before the first frame), its output layer starting at zero so it starts as identity.
 struct MotionAwareImpl : torch::nn::Module {
-  explicit MotionAwareImpl(int frames);
+  MotionAwareImpl(int frames, int kernel);
   torch::Tensor forward(const torch::Tensor& x);  ///< [B, T, N, D] -> same
   torch::nn::Linear fc1{nullptr}, fc2{nullptr};
+  int kernel;
 };
 TORCH_MODULE(MotionAware);
 
@@ -31,11 +35,16 @@ struct DestBlockImpl : torch::nn::Module {
   DestBlockImpl(const NetworkConfig& c);
   torch::Tensor forward(const torch::Tensor& x);  ///< [B, T, N, D] -> same
   torch::Tensor alpha() const { return torch::sigmoid(alpha_logit); }
+  /// Causal models: [heads, T, T] scores bias, temporal_bias[h, t - s] for 0 <= t - s < lookback,
+  /// -inf elsewhere (the future and the too-distant past).
+  torch::Tensor causal_bias(std::int64_t frames) const;
+  NetworkConfig config;
   torch::nn::LayerNorm norm1{nullptr}, norm2{nullptr};
   SelfAttention spatial{nullptr}, temporal{nullptr};
   MotionAware man{nullptr};
   torch::nn::Sequential ffn{nullptr};
   torch::Tensor alpha_logit;
+  torch::Tensor temporal_bias;  ///< [heads, lookback], causal models only
 };
 TORCH_MODULE(DestBlock);
 
@@ -44,12 +53,14 @@ TORCH_MODULE(DestBlock);
 /// stages, then a head to 9 values per joint.
 struct UsolverNetImpl : torch::nn::Module {
   explicit UsolverNetImpl(const NetworkConfig& c);
-  /// input [B, T, M, 4] (centred metres + observed flag) -> [B, T, J, 9] (6D, centred metres)
-  torch::Tensor forward(const torch::Tensor& input);
+  /// input [B, T, M, 4] (centred metres + observed flag) -> [B, T, J, 9] (6D, centred metres);
+  /// anchor_step [B, T, 3] (causal models: Centred::anchor_step, else undefined).
+  torch::Tensor forward(const torch::Tensor& input, const torch::Tensor& anchor_step = {});
   std::vector<torch::Tensor> alphas() const;
   NetworkConfig config;
   torch::nn::Linear embed{nullptr};
-  torch::Tensor marker_embedding, time_embedding;
+  torch::Tensor marker_embedding, time_embedding;  ///< time_embedding: window models only
+  torch::nn::Linear step_embed{nullptr};            ///< causal models only: anchor step -> d
   torch::nn::ModuleList encoder{nullptr}, decoder{nullptr}, skips{nullptr};
   torch::nn::Linear bottom_tokens{nullptr};
   torch::nn::Sequential bottom_mlp{nullptr};
@@ -57,12 +68,19 @@ struct UsolverNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(UsolverNet);
 
-/// Window centring (the one normalisation: a translation, no pose or skeleton normalisation).
+/// Centring (the one normalisation: a translation, no pose or skeleton normalisation).
 struct Centred {
-  torch::Tensor input;   ///< [B, T, M, 4]: (p_WM - c) / 1000 where observed, else 0; observed flag
-  torch::Tensor centre;  ///< [B, 3] mm: mean of the observed markers of each window
+  torch::Tensor input;        ///< [B, T, M, 4]: (p_WM - c) / 1000 where observed, else 0; observed flag
+  torch::Tensor centre;       ///< [B, 1, 3] (window) or [B, T, 3] (per frame) mm, world
+  torch::Tensor anchor_step;  ///< [B, T, 3] per-frame centring only: AnchorTracker step * kAnchorStepScale
 };
+/// Window models: one centre per window, the mean of its observed markers.
 Centred centre_window(const torch::Tensor& x_mm, const torch::Tensor& observed);
+/// Causal models: each frame on its own AnchorTracker anchor, windows tracked from their first
+/// frame. x_mm [B, T, M, 3] and observed [B, T, M] on the CPU.
+Centred centre_frames(const torch::Tensor& x_mm, const torch::Tensor& observed);
+/// Whichever of the two the config asks for, on the CPU; the caller moves it to its device.
+Centred centre_input(const NetworkConfig& config, const torch::Tensor& x_mm, const torch::Tensor& observed);
 /// [B, T, J, 9] mm world -> centred metres, and back.
 torch::Tensor to_centred(const torch::Tensor& y_mm, const torch::Tensor& centre);
 torch::Tensor from_centred(const torch::Tensor& y, const torch::Tensor& centre);

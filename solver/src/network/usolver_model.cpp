@@ -37,8 +37,8 @@ void UsolverModel::solve(int batch, const float* x, const std::uint8_t* observed
   c10::InferenceMode inference;  // no autograd bookkeeping at all, cheaper than NoGradGuard
   const auto xs = torch::from_blob(const_cast<float*>(x), {batch, c.frames, c.markers, 3}, torch::kFloat);
   const auto obs = torch::from_blob(const_cast<std::uint8_t*>(observed), {batch, c.frames, c.markers}, torch::kUInt8);
-  const Centred in = centre_window(xs, obs);
-  const auto out = from_centred(impl_->net->forward(in.input), in.centre).contiguous();
+  const Centred in = centre_input(c, xs, obs);
+  const auto out = from_centred(impl_->net->forward(in.input, in.anchor_step), in.centre).contiguous();
   std::copy(out.data_ptr<float>(), out.data_ptr<float>() + out.numel(), y);
 }
 

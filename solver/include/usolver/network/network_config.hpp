@@ -13,6 +13,18 @@ struct NetworkConfig {
   int stages = 2;        ///< L, U-Net depth
   int blocks = 1;        ///< DeST blocks per stage, in the encoder and in the decoder
   int ffn_factor = 2;    ///< feed-forward hidden width = ffn_factor * d_model
+  /// The streaming variant (issue 6): causal temporal attention over the last `lookback` frames
+  /// with a learnt relative-position bias instead of a time embedding, a causal MAN over the last
+  /// `man_kernel` frames, and each frame centred on its own markers. Frame t then depends on
+  /// frames <= t only and on no absolute window position, so a stream reuses every earlier frame's
+  /// activations (streaming_solver.hpp). `frames` is then just the training window length.
+  bool causal = false;
+  int lookback = 32;     ///< W, frames a causal temporal attention sees (the newest included)
+  int man_kernel = 8;    ///< k, frames the causal MAN sees
+
+  /// Frames of history the newest frame's output depends on (causal models): every block looks
+  /// back lookback - 1 frames in attention and man_kernel - 1 more in its MAN.
+  int receptive_field() const { return 1 + 2 * stages * blocks * (lookback - 1 + man_kernel - 1); }
 
   std::string to_json() const;
   /// Throws BadInputError naming the field that is missing or out of range.

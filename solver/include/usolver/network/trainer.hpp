@@ -45,6 +45,11 @@ class Trainer {
   std::vector<double> alphas() const;          ///< every DeST block's mixing weight
   std::vector<std::string> parameters_without_gradient() const;  ///< after the last step
 
+  /// Warm start: copies every tensor of the model file whose name and shape this network shares
+  /// (a window model's weights into its causal variant) and returns the names left at their
+  /// initialisation. Throws BadInputError for an unreadable file or one that shares nothing.
+  std::vector<std::string> initialise_from(const std::string& path);
+
   void save_model(const std::string& path, const ModelInfo& info) const;
   /// dir/model.safetensors, dir/optimizer.pt, dir/state.json; each written then renamed.
   void save_checkpoint(const std::string& dir) const;
