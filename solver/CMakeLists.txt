@@ -20,7 +20,7 @@ target_compile_definitions(usolver_motion PUBLIC
 find_package(Torch CONFIG REQUIRED)
 add_library(usolver_network
   src/network/network_config.cpp src/network/safetensors.cpp src/network/unet.cpp
-  src/network/model_io.cpp src/network/usolver_model.cpp src/network/trainer.cpp src/network/take_solver.cpp)
+  src/network/model_metadata.cpp src/network/model_io.cpp src/network/streaming_model.cpp src/network/usolver_model.cpp src/network/trainer.cpp src/network/take_solver.cpp)
 add_library(usolver::network ALIAS usolver_network)
 target_include_directories(usolver_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_network

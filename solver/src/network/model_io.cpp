@@ -1,5 +1,7 @@
 #include "model_io.hpp"
 
+#include "model_metadata.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include "usolver/transport/errors.hpp"
@@ -20,21 +22,7 @@ TensorFile weights_of(const UsolverNet& net) {
 
 void save_model(const std::string& path, const UsolverNet& net, const ModelInfo& info) {
   TensorFile f = weights_of(net);
-  f.metadata["format"] = kModelFormat;
-  f.metadata["format_version"] = std::to_string(kModelFormatVersion);
-  f.metadata["config"] = info.config.to_json();
-  f.metadata["markers"] = nlohmann::json(info.markers).dump();
-  f.metadata["joints"] = nlohmann::json(info.joints).dump();
-  f.metadata["parents"] = nlohmann::json(info.parents).dump();
-  f.metadata["rest_offsets_mm"] = nlohmann::json(info.rest_offsets_mm).dump();
-  f.metadata["skeleton_profile"] = info.skeleton_profile;
-  f.metadata["layout"] = info.layout;
-  f.metadata["rate_hz"] = std::to_string(info.rate_hz);
-  f.metadata["training"] = info.training;
-  f.metadata["input"] = info.config.causal
-                            ? "each frame centred on the mean of its observed markers (kept through empty frames), metres, "
-                              "observed flag as a 4th channel; the anchor's step from the previous frame in cm"
-                            : "window centred on the mean of its observed markers, metres, observed flag as a 4th channel";
+  write_model_info(info, f);
   write_safetensors(path, f);
 }
 
@@ -57,36 +45,8 @@ void load_weights(const std::string& path, const TensorFile& file, UsolverNet& n
 
 UsolverNet load_model(const std::string& path, ModelInfo& info) {
   const TensorFile f = read_safetensors(path);
-  auto meta = [&](const char* key) {
-    const auto it = f.metadata.find(key);
-    if (it == f.metadata.end()) throw BadInputError(path + ": not a usolver model: metadata has no '" + key + "'");
-    return it->second;
-  };
-  if (meta("format") != kModelFormat) throw BadInputError(path + ": expected format " + kModelFormat + ", got " + meta("format"));
-  if (meta("format_version") != std::to_string(kModelFormatVersion))
-    throw BadInputError(path + ": expected model format version " + std::to_string(kModelFormatVersion) + ", got " + meta("format_version"));
-  try {
-    info.config = NetworkConfig::from_json(meta("config"));
-    info.markers = nlohmann::json::parse(meta("markers")).get<std::vector<std::string>>();
-    info.joints = nlohmann::json::parse(meta("joints")).get<std::vector<std::string>>();
-    info.parents = nlohmann::json::parse(meta("parents")).get<std::vector<int>>();
-    info.rest_offsets_mm = nlohmann::json::parse(meta("rest_offsets_mm")).get<std::vector<float>>();
-    info.rate_hz = std::stod(meta("rate_hz"));
-  } catch (const BadInputError& e) {
-    throw BadInputError(path + ": " + e.what());
-  } catch (const std::exception& e) {
-    throw BadInputError(path + ": unreadable model metadata: " + e.what());
-  }
-  info.skeleton_profile = meta("skeleton_profile");
-  info.layout = meta("layout");
-  info.training = f.metadata.count("training") ? f.metadata.at("training") : "";
-  const auto& c = info.config;
-  if (static_cast<int>(info.markers.size()) != c.markers || static_cast<int>(info.joints.size()) != c.joints ||
-      static_cast<int>(info.parents.size()) != c.joints || static_cast<int>(info.rest_offsets_mm.size()) != 3 * c.joints)
-    throw BadInputError(path + ": expected " + std::to_string(c.markers) + " marker names and " + std::to_string(c.joints) +
-                        " joints (names, parents, rest offsets) as the config says, got " + std::to_string(info.markers.size()) +
-                        " and " + std::to_string(info.joints.size()));
-  UsolverNet net(c);
+  info = read_model_info(path, f);
+  UsolverNet net(info.config);
   load_weights(path, f, net);
   net->eval();
   return net;

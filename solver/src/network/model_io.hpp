@@ -8,9 +8,6 @@
 
 namespace usolver::network {
 
-inline constexpr const char* kModelFormat = "usolver-model";
-inline constexpr int kModelFormatVersion = 1;
-
 void save_model(const std::string& path, const UsolverNet& net, const ModelInfo& info);
 /// Reads info and weights; throws BadInputError naming the file for anything that does not fit.
 UsolverNet load_model(const std::string& path, ModelInfo& info);

@@ -1,0 +1,116 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_paths.hpp"
+#include "usolver/network/streaming_model.hpp"
+#include "usolver/network/trainer.hpp"
+#include "usolver/network/usolver_model.hpp"
+#include "usolver/transport/errors.hpp"
+
+using namespace usolver;
+using namespace usolver::network;
+
+namespace {
+
+constexpr int T = 20, M = 4, J = 2;
+
+ModelInfo tiny_info(bool causal) {
+  ModelInfo info;
+  info.config = {T, M, J, 8, 2, 2, 1, 2};
+  info.config.causal = causal;
+  info.config.lookback = 5;   // shorter than the stream, so the too-distant past is masked too
+  info.config.man_kernel = 3;
+  info.markers = {"A", "B", "C", "D"};
+  info.joints = {"root", "head"};
+  info.parents = {-1, 0};
+  info.rest_offsets_mm = {0, 0, 0, 0, 0, 500};
+  info.skeleton_profile = "p";
+  info.layout = "l";
+  return info;
+}
+
+// A walking subject's markers with gaps: marker 2 missing for frames 6-9, nothing seen at frame 12.
+motion::WindowBatch stream_batch() {
+  motion::WindowBatch b;
+  b.size = 1, b.frames = T, b.markers = M, b.joints = J;
+  b.x.resize(T * M * 3);
+  b.observed.assign(T * M, 1);
+  for (int t = 0; t < T; ++t)
+    for (int m = 0; m < M; ++m) {
+      for (int a = 0; a < 3; ++a) b.x[(t * M + m) * 3 + a] = static_cast<float>(300 * std::sin(0.9 * m + 1.7 * a) + (a == 0 ? 12.0 * t : 0.0));
+      b.observed[t * M + m] = !((m == 2 && t >= 6 && t < 10) || t == 12);
+    }
+  b.y.resize(T * J * 9);
+  for (std::size_t i = 0; i < b.y.size(); ++i) b.y[i] = static_cast<float>(std::cos(0.3 * i)) * (i % 9 >= 6 ? 400.f : 1.f);
+  return b;
+}
+
+// A causal model whose every weight has moved off its initialisation (the MAN's output layer and
+// the attention bias start at zero), written to `path`.
+void write_trained_model(const std::string& path, bool causal = true) {
+  const ModelInfo info = tiny_info(causal);
+  TrainOptions o;
+  o.learning_rate = 1e-2;
+  Trainer t(info, o);
+  const auto b = stream_batch();
+  for (int i = 0; i < 5; ++i) t.step(b);
+  ASSERT_TRUE(t.parameters_without_gradient().empty());
+  t.save_model(path, info);
+}
+
+std::vector<float> stream(const StreamingModel& model, StreamState& state, const motion::WindowBatch& b, int frames) {
+  std::vector<float> y(static_cast<std::size_t>(frames) * J * 9);
+  for (int t = 0; t < frames; ++t) solve_next_frame(model, state, &b.x[t * M * 3], &b.observed[t * M], &y[t * J * 9]);
+  return y;
+}
+
+}  // namespace
+
+TEST(StreamingModel, EqualsTheNetworkOverTheWholeStream) {
+  test::ScratchDir dir;
+  write_trained_model(dir / "causal.safetensors");
+  UsolverModel window = UsolverModel::load(dir / "causal.safetensors");
+  const StreamingModel model = StreamingModel::load(dir / "causal.safetensors");
+  const auto b = stream_batch();
+  std::vector<float> whole(T * J * 9);
+  window.solve(1, b.x.data(), b.observed.data(), whole.data());
+  StreamState state(model);
+  const auto frame_by_frame = stream(model, state, b, T);
+  EXPECT_EQ(state.frames_seen(), T);
+  for (std::size_t i = 0; i < whole.size(); ++i)
+    EXPECT_NEAR(frame_by_frame[i], whole[i], i % 9 >= 6 ? 1e-2 : 1e-4) << "frame " << i / (J * 9) << " value " << i % 9;
+}
+
+TEST(StreamingModel, EarlierFramesIgnoreLaterOnesAndResetForgets) {
+  test::ScratchDir dir;
+  write_trained_model(dir / "causal.safetensors");
+  const StreamingModel model = StreamingModel::load(dir / "causal.safetensors");
+  auto b = stream_batch();
+  StreamState state(model);
+  const auto first = stream(model, state, b, T);
+  // The window network over a stream whose last frames changed: the earlier frames' poses stay.
+  UsolverModel window = UsolverModel::load(dir / "causal.safetensors");
+  for (int i = 15 * M * 3; i < T * M * 3; ++i) b.x[i] += 250.f;
+  std::vector<float> changed(T * J * 9);
+  window.solve(1, b.x.data(), b.observed.data(), changed.data());
+  for (int i = 0; i < 15 * J * 9; ++i) EXPECT_NEAR(changed[i], first[i], 1e-2);
+  EXPECT_GT(std::abs(changed[17 * J * 9 + 6] - first[17 * J * 9 + 6]), 1.f);
+  // After reset() the stream starts over and repeats itself exactly.
+  state.reset();
+  EXPECT_EQ(state.frames_seen(), 0);
+  const auto again = stream(model, state, stream_batch(), T);
+  EXPECT_EQ(again, first);
+}
+
+TEST(StreamingModel, WindowModelsAndBrokenFilesAreRefused) {
+  test::ScratchDir dir;
+  write_trained_model(dir / "window.safetensors", false);
+  try {
+    StreamingModel::load(dir / "window.safetensors");
+    FAIL() << "a window model loaded as a streaming one";
+  } catch (const BadInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not causal"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(StreamingModel::load(dir / "none.safetensors"), BadInputError);
+}
