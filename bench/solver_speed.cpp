@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "usolver.h"
+#include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/network/usolver_model.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -59,6 +60,23 @@ void NetworkWindow(benchmark::State& state) {
 }
 BENCHMARK(NetworkWindow)->ArgNames({"batch", "threads"})->Args({1, 1})->Args({1, 2})->Args({16, 1})->Args({16, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The streaming model, one frame at a time as the live pipeline runs it (one core, no LibTorch):
+// the per-frame cost that has to fit the capture's frame period.
+void StreamingFrame(benchmark::State& state) {
+  auto& c = capture();
+  const network::StreamingModel model = network::StreamingModel::load(default_streaming_model_path());
+  network::StreamState stream(model);
+  std::vector<float> y(static_cast<std::size_t>(model.info().config.joints) * 9);
+  int t = 0;
+  for (auto _ : state) {
+    network::solve_next_frame(model, stream, c.positions(t), c.observed(t), y.data());
+    benchmark::DoNotOptimize(y.data());
+    t = (t + 1) % c.slotted.frame_count;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(StreamingFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // One live pose through the PoseSolver interface: the solve of the newest window, target = last.
 void PoseSolverPose(benchmark::State& state, bool network_solver) {

@@ -26,6 +26,8 @@ target_include_directories(usolver_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(usolver_network
   PUBLIC usolver::motion usolver::errors
   PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+# The streaming model's per-frame pass is the live hot path: small Eigen products, vectorised.
+set_source_files_properties(src/network/streaming_model.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 # Torch's headers warn under -Wpedantic; they are not ours to fix.
 target_compile_options(usolver_network PRIVATE -Wno-pedantic -Wno-unused-parameter)
 
@@ -47,6 +49,7 @@ target_compile_definitions(usolver-eval PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SO
 
 # The shipped default model (trained by usolver-train; see solver/models/README.md).
 set(USOLVER_DEFAULT_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41.safetensors")
+set(USOLVER_STREAMING_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41-stream.safetensors")
 
 # The solvers behind the PoseSolver interface: U-Solver and the classical cluster solver.
 add_library(usolver_solver src/marker_profile.cpp src/cluster_solver.cpp src/network_solver.cpp)
@@ -56,10 +59,12 @@ target_link_libraries(usolver_solver
   PUBLIC usolver::transport
   PRIVATE usolver::network Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(usolver_solver PRIVATE
-  USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles" USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
+  USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles" USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}"
+  USOLVER_STREAMING_MODEL="${USOLVER_STREAMING_MODEL}")
 add_executable(usolver-solve src/solve_main.cpp)
 target_link_libraries(usolver-solve PRIVATE usolver::network usolver::replay)
-target_compile_definitions(usolver-solve PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
+target_compile_definitions(usolver-solve PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}"
+  USOLVER_STREAMING_MODEL="${USOLVER_STREAMING_MODEL}")
 
 # The HTML report of a solved take (no torch: it draws what it is given) and usolver-report.
 add_library(usolver_report src/report/html_report.cpp)
@@ -68,4 +73,5 @@ target_include_directories(usolver_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(usolver_report PUBLIC usolver::errors PRIVATE usolver::motion)
 add_executable(usolver-report src/report_main.cpp)
 target_link_libraries(usolver-report PRIVATE usolver::report usolver::network usolver::replay)
-target_compile_definitions(usolver-report PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
+target_compile_definitions(usolver-report PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}"
+  USOLVER_STREAMING_MODEL="${USOLVER_STREAMING_MODEL}")

@@ -36,7 +36,8 @@ struct Counters {
 
 struct SubjectState {
   WindowRing ring;
-  int pending = 0;  // frames admitted since the last solve
+  int pending = 0;                      // frames admitted since the last solve (window solvers)
+  std::unique_ptr<SolverStream> stream;  // streaming solvers: fed every frame
 };
 
 }  // namespace
@@ -63,13 +64,24 @@ struct SolveEngine::Impl {
 
   std::atomic<bool> stopping{false}, solve_running{true};
   std::thread solve_thread;
+  const bool streaming;                     // the solver solves each frame as it arrives
+  std::vector<float> empty_positions;       // a missing source frame, fed to streams
+  std::vector<std::uint8_t> empty_observed;
 
   Impl(std::unique_ptr<PoseSolver> s, EngineOptions o)
       : solver(std::move(s)),
         options(o),
         converter(o.profile, solver->skeleton()),
-        info{solver->info().name, solver->info().model, solver->info().description} {
+        info{solver->info().name, solver->info().model, solver->info().description},
+        streaming(solver->open_stream() != nullptr) {
     const auto markers = solver->marker_slots().size();
+    empty_positions.assign(markers * 3, 0.f);
+    empty_observed.assign(markers, 0);
+    if (streaming && options.lookahead_frames > 0) {
+      spdlog::warn("lookahead of {} frames ignored: the {} solver is causal and solves every frame as it arrives",
+                   options.lookahead_frames, info.solver);
+      options.lookahead_frames = 0;
+    }
     for (int i = 0; i < std::max(1, options.frames_in_flight); ++i) {
       auto f = std::make_unique<SlotFrame>();
       f->positions_mm.resize(markers * 3);
@@ -132,20 +144,9 @@ struct SolveEngine::Impl {
     poses_ready.notify_one();
   }
 
-  void solve_newest(const std::string& name, SubjectState& state, int t, int k) {
-    counters.skipped += static_cast<std::uint64_t>(state.pending - 1);
-    state.pending = 0;
-    if (state.ring.filled() <= k) return;  // lookahead not yet available
-    auto pose = pooled_pose();
-    const int target = t - 1 - k;
-    const auto& newest = state.ring.stamp(t - 1);
-    const auto& own = state.ring.stamp(target);
-    pose->solve_start_ns = wall_clock_ns();
-    if (!solver->solve(state.ring.window(), target, *pose)) {
-      ++counters.solve_failures;
-      recycle(std::move(pose));
-      return;
-    }
+  // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
+  // hands it to the takers.
+  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const FrameStamp& own, const FrameStamp& newest, int k) {
     converter.convert(*pose);
     pose->subject = name;
     pose->frame_number = own.frame_number;
@@ -157,6 +158,38 @@ struct SolveEngine::Impl {
     publish(std::move(pose));
   }
 
+  void solve_newest(const std::string& name, SubjectState& state, int t, int k) {
+    counters.skipped += static_cast<std::uint64_t>(state.pending - 1);
+    state.pending = 0;
+    if (state.ring.filled() <= k) return;  // lookahead not yet available
+    auto pose = pooled_pose();
+    const int target = t - 1 - k;
+    pose->solve_start_ns = wall_clock_ns();
+    if (!solver->solve(state.ring.window(), target, *pose)) {
+      ++counters.solve_failures;
+      recycle(std::move(pose));
+      return;
+    }
+    finish(std::move(pose), name, state.ring.stamp(target), state.ring.stamp(t - 1), k);
+  }
+
+  // Streaming solvers: every admitted frame, in order; a gap enters as unobserved frames (as in
+  // the window ring) and a restart starts the stream over.
+  void solve_streamed(const std::string& name, SubjectState& state, const SlotFrame& f, const Admission& a) {
+    if (!state.stream) state.stream = solver->open_stream();
+    if (a.kind == Admission::restarted) state.stream->reset();
+    auto pose = pooled_pose();
+    for (std::int64_t i = 0; a.kind == Admission::appended && i < a.gap; ++i)
+      state.stream->push(empty_positions.data(), empty_observed.data(), *pose);
+    pose->solve_start_ns = wall_clock_ns();
+    if (!state.stream->push(f.positions_mm.data(), f.observed.data(), *pose)) {
+      ++counters.solve_failures;
+      recycle(std::move(pose));
+      return;
+    }
+    finish(std::move(pose), name, f.stamp, f.stamp, 0);
+  }
+
   void run_solve() {
     std::map<std::string, SubjectState> subjects;
     std::vector<std::unique_ptr<SlotFrame>> batch(64);
@@ -165,15 +198,17 @@ struct SolveEngine::Impl {
     const int k = std::clamp(options.lookahead_frames, 0, t - 1);
     while (!stopping.load(std::memory_order_relaxed)) {
       const std::size_t n = to_solve.wait_dequeue_bulk_timed(batch.begin(), batch.size(), milliseconds(20));
-      // Latest wins: admit everything into the rings, then solve each subject's newest window once.
+      // Window solvers, latest wins: admit everything into the rings, then solve each subject's
+      // newest window once. Streaming solvers solve each frame as it is admitted.
       for (std::size_t i = 0; i < n; ++i) {
         auto& f = batch[i];
         auto it = subjects.find(f->subject);
-        if (it == subjects.end()) it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0}).first;
+        if (it == subjects.end()) it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr}).first;
         const auto a = it->second.ring.push(f->stamp, f->positions_mm.data(), f->observed.data());
         if (a.kind == Admission::appended || a.kind == Admission::restarted) {
           counters.dropped += static_cast<std::uint64_t>(a.gap);
-          ++it->second.pending;
+          if (streaming) solve_streamed(it->first, it->second, *f, a);
+          else ++it->second.pending;
         } else {
           ++counters.duplicates;
         }

@@ -1,8 +1,10 @@
 #include "usolver/network/streaming_model.hpp"
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/SpecialFunctions>  // the vectorised erf of GELU
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "model_metadata.hpp"
@@ -85,9 +87,7 @@ class Reader {
 
 void add_bias(Mat& y, const RowVec& b) { y.rowwise() += b; }
 
-void gelu(Mat& x) {
-  x = x.unaryExpr([](float v) { return 0.5f * v * (1.f + std::erf(v * 0.70710678f)); });
-}
+void gelu(Mat& x) { x.array() = 0.5f * x.array() * (1.f + (x.array() * 0.70710678f).erf()); }
 
 void layer_norm(const Mat& x, const Norm& n, Mat& out) {
   for (Eigen::Index r = 0; r < x.rows(); ++r) {
@@ -97,11 +97,13 @@ void layer_norm(const Mat& x, const Norm& n, Mat& out) {
   }
 }
 
-void softmax_in_place(float* v, int n) {
-  const float top = *std::max_element(v, v + n);
-  float sum = 0;
-  for (int i = 0; i < n; ++i) sum += (v[i] = std::exp(v[i] - top));
-  for (int i = 0; i < n; ++i) v[i] /= sum;
+// Softmax of each row, in place; `column` is scratch of x.rows() values.
+void softmax_rows(Mat& x, Eigen::VectorXf& column) {
+  column = x.rowwise().maxCoeff();
+  x.colwise() -= column;
+  x.array() = x.array().exp();
+  column = x.rowwise().sum();
+  x.array().colwise() /= column.array();
 }
 
 }  // namespace
@@ -113,9 +115,10 @@ struct TokenScratch {
   TokenScratch(int N, const NetworkConfig& c)
       : h(N, c.d_model), qkv(N, 3 * c.d_model), attn(N, c.d_model), s(N, c.d_model), t(N, c.d_model),
         scores(N, N), man_window(N * c.d_model, c.man_kernel), man_hidden(N * c.d_model, 2 * c.man_kernel),
-        man_out(N * c.d_model, 1), ffn_hidden(N, c.ffn_factor * c.d_model), lag_scores(c.lookback) {}
-  Mat h, qkv, attn, s, t, scores, man_window, man_hidden, man_out, ffn_hidden;
-  std::vector<float> lag_scores;
+        man_out(N * c.d_model, 1), ffn_hidden(N, c.ffn_factor * c.d_model), slot_scores(1, c.lookback),
+        slot_bias(c.heads, c.lookback), column(N), one(1) {}
+  Mat h, qkv, attn, s, t, scores, man_window, man_hidden, man_out, ffn_hidden, slot_scores, slot_bias;
+  Eigen::VectorXf column, one;  // softmax scratch for N rows and for one
 };
 
 struct BlockState {
@@ -163,13 +166,15 @@ void block_step(const Block& b, BlockState& st, TokenScratch& s, Mat& x, std::in
   add_bias(s.qkv, b.spatial_qkv.b);
   for (int hd = 0; hd < H; ++hd) {
     s.scores.noalias() = (s.qkv.middleCols(hd * dh, dh) * s.qkv.middleCols(D + hd * dh, dh).transpose()) * scale;
-    for (int r = 0; r < N; ++r) softmax_in_place(s.scores.row(r).data(), N);
+    softmax_rows(s.scores, s.column);
     s.attn.middleCols(hd * dh, dh).noalias() = s.scores * s.qkv.middleCols(2 * D + hd * dh, dh);
   }
   s.s.noalias() = s.attn * b.spatial_out.w.transpose();
   add_bias(s.s, b.spatial_out.b);
 
-  // Temporal attention: each token's query against its own keys of the last W frames.
+  // Temporal attention: each token's query against its own keys of the last W frames, kept in
+  // ring rows (slot = frame % W); the relative-position bias is laid out by slot once per frame,
+  // and slots of frames before the stream's first get -inf.
   s.qkv.noalias() = s.h * b.temporal_qkv.w.transpose();
   add_bias(s.qkv, b.temporal_qkv.b);
   const int slot = static_cast<int>(frame % W);
@@ -177,19 +182,20 @@ void block_step(const Block& b, BlockState& st, TokenScratch& s, Mat& x, std::in
     st.keys.row(slot).segment(n * D, D) = s.qkv.row(n).segment(D, D);
     st.values.row(slot).segment(n * D, D) = s.qkv.row(n).segment(2 * D, D);
   }
-  const int lags = static_cast<int>(std::min<std::int64_t>(frame + 1, W));
+  for (int r = 0; r < W; ++r) {
+    const std::int64_t lag = ((slot - r) % W + W) % W;
+    for (int hd = 0; hd < H; ++hd)
+      s.slot_bias(hd, r) = lag <= frame ? b.temporal_bias(hd, lag) : -std::numeric_limits<float>::infinity();
+  }
+  using Strided = Eigen::Map<const Mat, 0, Eigen::OuterStride<>>;
   for (int n = 0; n < N; ++n)
     for (int hd = 0; hd < H; ++hd) {
-      const auto q = s.qkv.row(n).segment(hd * dh, dh);
-      for (int lag = 0; lag < lags; ++lag) {
-        const int r = static_cast<int>((frame - lag) % W);
-        s.lag_scores[lag] = q.dot(st.keys.row(r).segment(n * D + hd * dh, dh)) * scale + b.temporal_bias(hd, lag);
-      }
-      softmax_in_place(s.lag_scores.data(), lags);
-      auto o = s.attn.row(n).segment(hd * dh, dh);
-      o.setZero();
-      for (int lag = 0; lag < lags; ++lag)
-        o += s.lag_scores[lag] * st.values.row(static_cast<int>((frame - lag) % W)).segment(n * D + hd * dh, dh);
+      const Strided keys(st.keys.data() + n * D + hd * dh, W, dh, Eigen::OuterStride<>(N * D));
+      const Strided values(st.values.data() + n * D + hd * dh, W, dh, Eigen::OuterStride<>(N * D));
+      s.slot_scores.noalias() = (s.qkv.row(n).segment(hd * dh, dh) * keys.transpose()) * scale;
+      s.slot_scores += s.slot_bias.row(hd);
+      softmax_rows(s.slot_scores, s.one);
+      s.attn.row(n).segment(hd * dh, dh).noalias() = s.slot_scores * values;
     }
   s.t.noalias() = s.attn * b.temporal_out.w.transpose();
   add_bias(s.t, b.temporal_out.b);
@@ -230,6 +236,14 @@ StreamingModel::StreamingModel(StreamingModel&&) noexcept = default;
 StreamingModel& StreamingModel::operator=(StreamingModel&&) noexcept = default;
 StreamingModel::~StreamingModel() = default;
 const ModelInfo& StreamingModel::info() const { return info_; }
+
+bool StreamingModel::is_causal_model(const std::string& path) {
+  try {
+    return read_model_info(path, read_safetensors(path)).config.causal;
+  } catch (const BadInputError&) {
+    return false;
+  }
+}
 
 StreamingModel StreamingModel::load(const std::string& path) {
   const TensorFile f = read_safetensors(path);

@@ -20,6 +20,9 @@ class StreamingModel {
   /// Throws BadInputError naming the file for a truncated or foreign file, a window (non-causal)
   /// model, or a tensor missing or of the wrong shape.
   static StreamingModel load(const std::string& path);
+  /// Whether `path` holds a causal model (reads the header only); false for anything else,
+  /// including files that are not models (load says what is wrong with those).
+  static bool is_causal_model(const std::string& path);
   StreamingModel(StreamingModel&&) noexcept;
   StreamingModel& operator=(StreamingModel&&) noexcept;
   ~StreamingModel();

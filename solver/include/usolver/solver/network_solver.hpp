@@ -6,11 +6,15 @@
 
 namespace usolver {
 
-/// U-Solver behind the PoseSolver interface: runs the model on the latest window and reports the
-/// target frame's joints. Throws BadInputError for a model file it cannot use.
+/// U-Solver behind the PoseSolver interface. A window model runs on the latest window and reports
+/// the target frame's joints; a causal model (usolver-train --causal) is a streaming solver
+/// (open_stream) that solves every frame as it arrives. Throws BadInputError for a model file it
+/// cannot use. `threads`: LibTorch's intra-op threads (window models; a stream runs on its caller).
 std::unique_ptr<PoseSolver> make_network_solver(const std::string& model_path, int threads = 1);
 
 /// The shipped default model (solver/models/usolver-cmu41.safetensors in the source tree).
 std::string default_model_path();
+/// The shipped streaming model (solver/models/usolver-cmu41-stream.safetensors), causal.
+std::string default_streaming_model_path();
 
 }  // namespace usolver

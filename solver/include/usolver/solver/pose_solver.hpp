@@ -1,8 +1,10 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "usolver/solver/marker_window.hpp"
+#include "usolver/solver/solver_stream.hpp"
 #include "usolver/transport/pose_frame.hpp"
 #include "usolver/transport/skeleton_definition.hpp"
 
@@ -31,6 +33,9 @@ class PoseSolver {
   /// Solves frame `target` (0-based index into the window; frames after it are lookahead) and
   /// writes out.joints, out.confidence and out.quality. False if nothing could be solved.
   virtual bool solve(const MarkerWindow& window, int target, PoseFrame& out) noexcept = 0;
+  /// A streaming solver (a causal model) returns one subject's stream here, and the pipeline then
+  /// feeds it every frame instead of solving windows; window solvers return nullptr.
+  virtual std::unique_ptr<SolverStream> open_stream() const { return nullptr; }
 };
 
 }  // namespace usolver
