@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "counting_stream_solver.hpp"
 #include "mean_solver.hpp"
 
 using namespace usolver;
@@ -139,4 +140,26 @@ TEST(SolveEngine, UnknownAndBrokenMarkersAreCountedNotFatal) {
   const auto c = engine.counters();
   EXPECT_EQ(c.unknown_labels, 1u);
   EXPECT_EQ(c.non_finite, 1u);
+}
+
+TEST(SolveEngine, AStreamingSolverGetsEveryFrameInOrderWithGapsFilledAndRestartsReset) {
+  SolveEngine engine(std::make_unique<test::CountingStreamSolver>(), options(OutputProfile::raw, 3));
+  for (int n = 1; n <= 50; ++n) engine.push(frame(n, static_cast<float>(n)), 1);  // no waiting: it queues up
+  engine.push(frame(54, 54.f), 1);  // frames 51-53 never arrived
+  engine.push(frame(1, 1.f), 1);    // far behind: the source restarted
+  engine.flush();
+  PoseFrame p;
+  std::vector<std::pair<std::int64_t, float>> got;  // frame number, frames the stream had been fed
+  while (engine.take_next(p, 0ms)) {
+    got.emplace_back(p.frame_number, p.joints[0].global_translation.x);
+    EXPECT_EQ(p.lookahead_frames, 0) << "a causal stream has no lookahead";
+    EXPECT_FLOAT_EQ(p.joints[0].global_translation.y, static_cast<float>(p.frame_number)) << "the pose is its own frame's";
+  }
+  ASSERT_EQ(got.size(), 52u) << "every frame gets its own pose";
+  for (int n = 1; n <= 50; ++n) EXPECT_EQ(got[n - 1], (std::pair<std::int64_t, float>{n, static_cast<float>(n)}));
+  EXPECT_EQ(got[50], (std::pair<std::int64_t, float>{54, 54.f}));  // three missing frames fed as unobserved
+  EXPECT_EQ(got[51], (std::pair<std::int64_t, float>{1, 1.f}));    // a new stream
+  const auto c = engine.counters();
+  EXPECT_EQ(c.skipped, 0u);
+  EXPECT_EQ(c.dropped, 3u);
 }

@@ -4,6 +4,7 @@
 
 #include "test_paths.hpp"
 #include "usolver/network/streaming_model.hpp"
+#include "usolver/network/take_solver.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/network/usolver_model.hpp"
 #include "usolver/transport/errors.hpp"
@@ -113,4 +114,29 @@ TEST(StreamingModel, WindowModelsAndBrokenFilesAreRefused) {
     EXPECT_NE(std::string(e.what()).find("not causal"), std::string::npos) << e.what();
   }
   EXPECT_THROW(StreamingModel::load(dir / "none.safetensors"), BadInputError);
+}
+
+TEST(StreamingModel, ATakeSolvedOnTwoThreadsEqualsOneStream) {
+  test::ScratchDir dir;
+  write_trained_model(dir / "causal.safetensors");
+  const StreamingModel model = StreamingModel::load(dir / "causal.safetensors");
+  const int F = 400;  // long enough for two stretches after the receptive field's warm-up
+  ASSERT_LT(8 * model.info().config.receptive_field(), F);
+  motion::MarkerTrajectories take;
+  take.labels = model.info().markers;
+  take.frame_count = F;
+  const auto b = stream_batch();
+  for (int t = 0; t < F; ++t) {
+    const int src = t % T;
+    for (int i = 0; i < M * 3; ++i) take.positions_mm.push_back(b.x[src * M * 3 + i] + (i % 3 == 0 ? 15.f * t : 0.f));
+    for (int m = 0; m < M; ++m) take.valid.push_back(src == 12 ? 1 : b.observed[src * M + m]);  // every frame sees a marker
+  }
+  const auto one = solve_stream(model, take, 1), two = solve_stream(model, take, 2);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_NEAR(one[i], two[i], 1e-3) << "frame " << i / (J * 9);
+  // and solve_take gives the stream in both protocols for a causal model
+  UsolverModel window = UsolverModel::load(dir / "causal.safetensors");
+  ASSERT_NE(window.streaming(), nullptr);
+  EXPECT_EQ(solve_take(window, take, Protocol::live), one);
+  EXPECT_EQ(solve_take(window, take, Protocol::offline, 16, 2), two);
 }

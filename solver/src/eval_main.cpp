@@ -73,7 +73,7 @@ int evaluate(const Options& o) {
       const WindowSample s = synthesize_take(test.takes[k], test.profile, layout, o.seed + k, true, corruption);
       const auto slotted = trajectories(s, layout.names());
       for (Protocol p : {Protocol::offline, Protocol::live})
-        scores[p == Protocol::live].add(solve_take(model, slotted, p, o.batch), s.y, s.frames, J, bound, s.marker_offsets_mm.data());
+        scores[p == Protocol::live].add(solve_take(model, slotted, p, o.batch, o.threads), s.y, s.frames, J, bound, s.marker_offsets_mm.data());
     }
     report("synthetic test (" + std::to_string(done) + " takes, subjects 13 14 hdm05-mm)", noise, Protocol::offline, scores[0]);
     report("synthetic test (" + std::to_string(done) + " takes, subjects 13 14 hdm05-mm)", noise, Protocol::live, scores[1]);
@@ -90,7 +90,7 @@ int evaluate(const Options& o) {
   const std::vector<float> offsets = flat_offsets_mm(bound);
   for (Protocol pr : {Protocol::offline, Protocol::live}) {
     Score s;
-    s.add(solve_take(model, slotted, pr, o.batch), paired.truth, paired.frames(), J, bound, offsets.data());
+    s.add(solve_take(model, slotted, pr, o.batch, o.threads), paired.truth, paired.frames(), J, bound, offsets.data());
     report("real cmu-01_01 (Vicon markers vs Vicon solve)", "real", pr, s);
   }
 

@@ -74,7 +74,7 @@ int write_report(const Options& o) {
   const auto slotted = to_model_slots(capture, info.markers, &missing);
   if (missing.size() == info.markers.size()) throw BadInputError(o.in + ": none of the model's markers is in the capture");
   const auto t0 = std::chrono::steady_clock::now();
-  take.solved = solve_take(model, slotted, o.live ? Protocol::live : Protocol::offline);
+  take.solved = solve_take(model, slotted, o.live ? Protocol::live : Protocol::offline, 16, o.threads);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   take.facts = {{"capture", o.in + " (" + std::to_string(c3d.frame_count) + " frames at " + std::to_string(static_cast<int>(c3d.rate_hz)) + " Hz)"},

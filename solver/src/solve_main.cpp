@@ -107,7 +107,7 @@ int solve(const std::string& in, const std::string& out, const std::string& mode
                         ") is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto y = solve_take(model, slotted, live ? Protocol::live : Protocol::offline, batch);
+  const auto y = solve_take(model, slotted, live ? Protocol::live : Protocol::offline, batch, threads);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (csv) write_csv(out, c3d, model.info(), y);
   else write_bvh(out, c3d, model.info(), y);

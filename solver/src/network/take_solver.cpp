@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <thread>
 
 namespace usolver::network {
 
@@ -29,7 +30,29 @@ motion::MarkerTrajectories to_model_slots(const motion::MarkerTrajectories& capt
   return out;
 }
 
-std::vector<float> solve_take(UsolverModel& model, const motion::MarkerTrajectories& s, Protocol protocol, int batch) {
+std::vector<float> solve_stream(const StreamingModel& model, const motion::MarkerTrajectories& s, int threads) {
+  const int M = s.marker_count(), J = model.info().config.joints, F = s.frame_count;
+  const int warm_up = model.info().config.receptive_field();
+  std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
+  const int pieces = std::clamp(threads, 1, std::max(1, F / (4 * warm_up)));  // warm-up stays a small share
+  auto solve_piece = [&](int piece) {
+    const int first = static_cast<int>(static_cast<std::int64_t>(F) * piece / pieces);
+    const int end = static_cast<int>(static_cast<std::int64_t>(F) * (piece + 1) / pieces);
+    StreamState state(model);
+    std::vector<float> scratch(static_cast<std::size_t>(J) * 9);
+    for (int t = std::max(0, first - warm_up); t < end; ++t)
+      solve_next_frame(model, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
+                       t < first ? scratch.data() : &y[static_cast<std::size_t>(t) * J * 9]);
+  };
+  std::vector<std::thread> workers;
+  for (int p = 1; p < pieces; ++p) workers.emplace_back(solve_piece, p);
+  solve_piece(0);
+  for (auto& w : workers) w.join();
+  return y;
+}
+
+std::vector<float> solve_take(UsolverModel& model, const motion::MarkerTrajectories& s, Protocol protocol, int batch, int threads) {
+  if (const StreamingModel* stream = model.streaming()) return solve_stream(*stream, s, threads);
   const int T = model.frames(), M = s.marker_count(), J = model.info().config.joints, F = s.frame_count;
   std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
   if (F == 0) return y;

@@ -11,6 +11,7 @@ namespace usolver::network {
 struct UsolverModel::Impl {
   ModelInfo info;
   UsolverNet net{nullptr};
+  std::unique_ptr<StreamingModel> stream;  // causal models
 };
 
 UsolverModel::UsolverModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -21,10 +22,12 @@ UsolverModel::~UsolverModel() = default;
 UsolverModel UsolverModel::load(const std::string& path) {
   auto impl = std::make_unique<Impl>();
   impl->net = load_model(path, impl->info);
+  if (impl->info.config.causal) impl->stream = std::make_unique<StreamingModel>(StreamingModel::load(path));
   return UsolverModel(std::move(impl));
 }
 
 const ModelInfo& UsolverModel::info() const { return impl_->info; }
+const StreamingModel* UsolverModel::streaming() const { return impl_->stream.get(); }
 
 std::int64_t UsolverModel::parameter_count() const {
   std::int64_t n = 0;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "usolver/network/model_info.hpp"
+#include "usolver/network/streaming_model.hpp"
 
 namespace usolver::network {
 
@@ -28,6 +29,8 @@ class UsolverModel {
   void solve(int batch, const float* x, const std::uint8_t* observed, float* y);
 
   std::int64_t parameter_count() const;
+  /// A causal model's frame-by-frame form (the same weights), nullptr for a window model.
+  const StreamingModel* streaming() const;
 
  private:
   struct Impl;
