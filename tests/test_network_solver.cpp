@@ -1,0 +1,68 @@
+#include "usolver/solver/network_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "test_paths.hpp"
+#include "usolver/network/streaming_model.hpp"
+#include "usolver/network/trainer.hpp"
+#include "usolver/transport/errors.hpp"
+
+using namespace usolver;
+
+namespace {
+
+network::ModelInfo tiny_info(bool causal) {
+  network::ModelInfo info;
+  info.config = {8, 3, 2, 8, 2, 1, 1, 2};
+  info.config.causal = causal;
+  info.config.lookback = 4;
+  info.config.man_kernel = 2;
+  info.markers = {"A", "B", "C"};
+  info.joints = {"root", "head"};
+  info.parents = {-1, 0};
+  info.rest_offsets_mm = {0, 0, 0, 0, 0, 500};
+  info.skeleton_profile = "p";
+  info.layout = "l";
+  return info;
+}
+
+std::string write_model(const test::ScratchDir& dir, bool causal) {
+  const std::string path = dir / (causal ? "causal.safetensors" : "window.safetensors");
+  network::Trainer(tiny_info(causal), network::TrainOptions{}).save_model(path, tiny_info(causal));
+  return path;
+}
+
+}  // namespace
+
+TEST(NetworkSolver, AWindowModelSolvesWindowsAndACausalOneStreams) {
+  test::ScratchDir dir;
+  EXPECT_EQ(make_network_solver(write_model(dir, false))->open_stream(), nullptr);
+
+  const std::string causal = write_model(dir, true);
+  const auto solver = make_network_solver(causal);
+  EXPECT_NE(solver->info().description.find("streaming"), std::string::npos) << solver->info().description;
+  const network::StreamingModel model = network::StreamingModel::load(causal);
+  network::StreamState reference(model);
+  auto stream = solver->open_stream();
+  ASSERT_NE(stream, nullptr);
+  std::vector<float> x(8 * 3 * 3), y(2 * 9);
+  std::vector<std::uint8_t> observed(8 * 3, 1);
+  observed[5] = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(200 * std::sin(0.4 * i) + 1000);
+  PoseFrame pose;
+  for (int t = 0; t < 8; ++t) {
+    ASSERT_TRUE(stream->push(&x[t * 9], &observed[t * 3], pose));
+    network::solve_next_frame(model, reference, &x[t * 9], &observed[t * 3], y.data());
+    ASSERT_EQ(pose.joints.size(), 2u);
+    EXPECT_FLOAT_EQ(pose.joints[1].global_translation.z, y[9 + 8]) << "frame " << t;
+    EXPECT_FLOAT_EQ(pose.quality, t == 1 ? 2.f / 3.f : 1.f);
+  }
+  // A window solve of the same frames gives the stream's pose of the target frame.
+  MarkerWindow w{8, 3, x.data(), observed.data()};
+  PoseFrame from_window;
+  ASSERT_TRUE(solver->solve(w, 7, from_window));
+  EXPECT_FLOAT_EQ(from_window.joints[1].global_translation.z, pose.joints[1].global_translation.z);
+}
