@@ -231,6 +231,36 @@ TEST(Tools, LiveRunsTheShippedNetworkOnARealCapture) {
   EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
 }
 
+// The shipped streaming model solves every frame of the real capture (no latest-wins skipping), and
+// on real Vicon markers it stays near the Vicon solve (model card of usolver-cmu41-stream).
+TEST(Tools, LiveStreamsEveryFrameWithTheStreamingModel) {
+  const std::string model = (test::source_dir() / "solver/models/usolver-cmu41-stream.safetensors").string();
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--model", model}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  EXPECT_NE(live.err().find("poses out 240, dropped 0, skipped 0,"), std::string::npos) << live.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  EXPECT_EQ(summary["frames"].get<int>(), 240) << listen.out();
+  EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
+
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  if (!fs::exists(real)) GTEST_SKIP() << "needs ../shared/data/real/cmu-01_01 (not present) for the accuracy check";
+  const auto r = run(dir, "report", {real / "01_01.c3d", "-o", dir / "report.html", "--model", model, "--asf", real / "01.asf",
+                                     "--amc", real / "01_01.amc", "--truth-start", "40"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto at = r.err.find("MPJPE ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_LT(std::stod(r.err.substr(at + 6)), 45.0) << r.err;
+}
+
 // A receiver asks for the Unreal profile and gets it: listen's summary and the engine-style
 // example both see cm, Z up, left-handed poses of the real capture, with the pelvis ~1 m up.
 TEST(Tools, LiveServesTheUnrealProfileToTheExampleReceiver) {
