@@ -1,6 +1,7 @@
 // usolver-bench-solver: the solve alone (Google Benchmark). Per window through the network at
 // batch 1 (what the live pipeline does for every pose) and at batch 16 (offline throughput), the
-// PoseSolver interface per pose for both solvers, and the plugin C ABI round trip per frame.
+// PoseSolver interface per pose for both solvers, the streaming model per frame (with its FLOP
+// rate against a matrix product's), and the plugin C ABI round trip per frame.
 // Windows come from the bundled real capture cmu_01_01.
 #include <benchmark/benchmark.h>
 
@@ -75,8 +76,20 @@ void StreamingFrame(benchmark::State& state) {
     t = (t + 1) % c.slotted.frame_count;
   }
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["MFLOP/frame"] = model.flops_per_frame() / 1e6;
+  state.counters["GFLOP/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * model.flops_per_frame() / 1e9,
+                                                 benchmark::Counter::kIsRate);
 }
 BENCHMARK(StreamingFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// The FLOP-bound reference: a 512 x 512 matrix product through LibTorch's BLAS, one thread.
+void MatmulPeak(benchmark::State& state) {
+  network::configure_torch(1);
+  double gflops = 0;
+  for (auto _ : state) gflops = network::measure_matmul_gflops();
+  state.counters["GFLOP/s"] = gflops;
+}
+BENCHMARK(MatmulPeak)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // One live pose through the PoseSolver interface: the solve of the newest window, target = last.
 void PoseSolverPose(benchmark::State& state, bool network_solver) {

@@ -54,7 +54,8 @@ typedef struct usolver_options {
   const char* solver;            /* "usolver" (the network, default) or "cluster" */
   const char* marker_profile;    /* the cluster solver's marker profile JSON; NULL = shipped */
   int32_t threads;               /* LibTorch threads of the network solver; default 1 */
-  int32_t lookahead_frames;      /* solve frame newest - k; default 0 (causal) */
+  int32_t lookahead_frames;      /* solve frame newest - k; default 0 (causal); a streaming
+                                    (causal) model ignores it and solves every frame */
   int32_t frames_in_flight;      /* frames pushed but not yet solved before pushes are skipped; default 512 */
   int32_t poses_queued;          /* solved poses kept for take_next_pose; the oldest goes; default 256 */
 } usolver_options;

@@ -237,6 +237,22 @@ StreamingModel& StreamingModel::operator=(StreamingModel&&) noexcept = default;
 StreamingModel::~StreamingModel() = default;
 const ModelInfo& StreamingModel::info() const { return info_; }
 
+double StreamingModel::flops_per_frame() const {
+  const auto& c = info_.config;
+  const double D = c.d_model, W = c.lookback, k = c.man_kernel, F = c.ffn_factor * D, M = c.markers, J = c.joints;
+  auto block = [&](double N) {
+    return 2 * N * D * 3 * D * 2        // spatial and temporal q, k, v
+           + 2 * N * D * D * 2          // their output projections
+           + 2 * 2 * N * N * D          // spatial scores and mix
+           + 2 * 2 * N * W * D          // temporal scores and mix
+           + 2 * N * D * (k * 2 * k + 2 * k)  // MAN
+           + 2 * 2 * N * D * F;         // feed-forward
+  };
+  const double blocks = c.stages * c.blocks;
+  return 2 * M * (4 + 3) * D + blocks * (block(M) + block(J)) + 2 * J * M * D * (1 + c.stages) + 2 * 2 * J * D * 2 * D +
+         2 * J * D * 9;
+}
+
 bool StreamingModel::is_causal_model(const std::string& path) {
   try {
     return read_model_info(path, read_safetensors(path)).config.causal;

@@ -9,14 +9,16 @@ namespace usolver {
 
 struct EngineOptions {
   OutputProfile profile = OutputProfile::raw;
-  int lookahead_frames = 0;   ///< solve frame newest - k (k frame periods later); 0 = causal
+  int lookahead_frames = 0;   ///< solve frame newest - k (k frame periods later); 0 = causal;
+                              ///< ignored (with a warning) by a streaming solver
   int frames_in_flight = 512; ///< bound on frames pushed but not yet admitted by the solve thread
   int poses_queued = 256;     ///< bound on solved poses not yet taken; the oldest goes first
 };
 
 /// The solving engine in this process: push() maps labels onto the solver's slots and queues the
 /// frame; a solve thread keeps each subject's ring of the last T frames, solves the newest window
-/// (latest wins when it falls behind), converts to the output profile and queues the pose.
+/// (latest wins when it falls behind) or, with a streaming solver, feeds the subject's stream every
+/// frame and solves each, converts to the output profile and queues the pose.
 /// Never throws after construction; bad frames are counted and logged, rate-limited.
 class SolveEngine final : public Engine {
  public:

@@ -28,6 +28,9 @@ class StreamingModel {
   ~StreamingModel();
 
   const ModelInfo& info() const;
+  /// Floating-point operations of one solve_next_frame (multiply-adds count 2; the attention
+  /// over a full lookback): the FLOP-bound limit is a matrix product's FLOP/s over this.
+  double flops_per_frame() const;
 
   struct Weights;  // internal
   const Weights& weights() const { return *weights_; }
