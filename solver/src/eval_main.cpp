@@ -55,6 +55,7 @@ int evaluate(const Options& o) {
   const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
   if (profile.joints != info.joints) throw BadInputError(o.model + ": its joints are not the skeleton profile's");
   const int J = info.config.joints;
+  const bool causal = info.config.causal;  // one stream is both protocols' solve
   nlohmann::json results = nlohmann::json::array();
   auto report = [&](const std::string& data, const std::string& noise, Protocol p, const Score& s) {
     auto j = s.json();
@@ -72,8 +73,11 @@ int evaluate(const Options& o) {
     for (std::size_t k = 0; k < test.takes.size() && (o.max_takes == 0 || done < o.max_takes); ++k, ++done) {
       const WindowSample s = synthesize_take(test.takes[k], test.profile, layout, o.seed + k, true, corruption);
       const auto slotted = trajectories(s, layout.names());
-      for (Protocol p : {Protocol::offline, Protocol::live})
-        scores[p == Protocol::live].add(solve_take(model, slotted, p, o.batch, o.threads), s.y, s.frames, J, bound, s.marker_offsets_mm.data());
+      std::vector<float> y;
+      for (Protocol p : {Protocol::offline, Protocol::live}) {
+        if (y.empty() || !causal) y = solve_take(model, slotted, p, o.batch, o.threads);
+        scores[p == Protocol::live].add(y, s.y, s.frames, J, bound, s.marker_offsets_mm.data());
+      }
     }
     report("synthetic test (" + std::to_string(done) + " takes, subjects 13 14 hdm05-mm)", noise, Protocol::offline, scores[0]);
     report("synthetic test (" + std::to_string(done) + " takes, subjects 13 14 hdm05-mm)", noise, Protocol::live, scores[1]);
@@ -88,9 +92,11 @@ int evaluate(const Options& o) {
   std::vector<std::string> missing;
   const MarkerTrajectories slotted = to_model_slots(paired.markers, info.markers, &missing);
   const std::vector<float> offsets = flat_offsets_mm(bound);
+  std::vector<float> y;
   for (Protocol pr : {Protocol::offline, Protocol::live}) {
     Score s;
-    s.add(solve_take(model, slotted, pr, o.batch, o.threads), paired.truth, paired.frames(), J, bound, offsets.data());
+    if (y.empty() || !causal) y = solve_take(model, slotted, pr, o.batch, o.threads);
+    s.add(y, paired.truth, paired.frames(), J, bound, offsets.data());
     report("real cmu-01_01 (Vicon markers vs Vicon solve)", "real", pr, s);
   }
 
