@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "test_paths.hpp"
+#include "tiny_model_info.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/transport/errors.hpp"
@@ -14,24 +15,10 @@ using namespace usolver;
 
 namespace {
 
-network::ModelInfo tiny_info(bool causal) {
-  network::ModelInfo info;
-  info.config = {8, 3, 2, 8, 2, 1, 1, 2};
-  info.config.causal = causal;
-  info.config.lookback = 4;
-  info.config.man_kernel = 2;
-  info.markers = {"A", "B", "C"};
-  info.joints = {"root", "head"};
-  info.parents = {-1, 0};
-  info.rest_offsets_mm = {0, 0, 0, 0, 0, 500};
-  info.skeleton_profile = "p";
-  info.layout = "l";
-  return info;
-}
-
 std::string write_model(const test::ScratchDir& dir, bool causal) {
   const std::string path = dir / (causal ? "causal.safetensors" : "window.safetensors");
-  network::Trainer(tiny_info(causal), network::TrainOptions{}).save_model(path, tiny_info(causal));
+  const auto info = test::tiny_model_info(8, causal);
+  network::Trainer(info, network::TrainOptions{}).save_model(path, info);
   return path;
 }
 
@@ -48,20 +35,20 @@ TEST(NetworkSolver, AWindowModelSolvesWindowsAndACausalOneStreams) {
   network::StreamState reference(model);
   auto stream = solver->open_stream();
   ASSERT_NE(stream, nullptr);
-  std::vector<float> x(8 * 3 * 3), y(2 * 9);
-  std::vector<std::uint8_t> observed(8 * 3, 1);
-  observed[5] = 0;
+  std::vector<float> x(8 * 4 * 3), y(2 * 9);
+  std::vector<std::uint8_t> observed(8 * 4, 1);
+  observed[5] = 0;  // frame 1, marker B
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(200 * std::sin(0.4 * i) + 1000);
   PoseFrame pose;
   for (int t = 0; t < 8; ++t) {
-    ASSERT_TRUE(stream->push(&x[t * 9], &observed[t * 3], pose));
-    network::solve_next_frame(model, reference, &x[t * 9], &observed[t * 3], y.data());
+    ASSERT_TRUE(stream->push(&x[t * 12], &observed[t * 4], pose));
+    network::solve_next_frame(model, reference, &x[t * 12], &observed[t * 4], y.data());
     ASSERT_EQ(pose.joints.size(), 2u);
     EXPECT_FLOAT_EQ(pose.joints[1].global_translation.z, y[9 + 8]) << "frame " << t;
-    EXPECT_FLOAT_EQ(pose.quality, t == 1 ? 2.f / 3.f : 1.f);
+    EXPECT_FLOAT_EQ(pose.quality, t == 1 ? 3.f / 4.f : 1.f);
   }
   // A window solve of the same frames gives the stream's pose of the target frame.
-  MarkerWindow w{8, 3, x.data(), observed.data()};
+  MarkerWindow w{8, 4, x.data(), observed.data()};
   PoseFrame from_window;
   ASSERT_TRUE(solver->solve(w, 7, from_window));
   EXPECT_FLOAT_EQ(from_window.joints[1].global_translation.z, pose.joints[1].global_translation.z);

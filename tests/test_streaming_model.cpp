@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "test_paths.hpp"
+#include "tiny_model_info.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/network/trainer.hpp"
@@ -16,20 +19,6 @@ namespace {
 
 constexpr int T = 20, M = 4, J = 2;
 
-ModelInfo tiny_info(bool causal) {
-  ModelInfo info;
-  info.config = {T, M, J, 8, 2, 2, 1, 2};
-  info.config.causal = causal;
-  info.config.lookback = 5;   // shorter than the stream, so the too-distant past is masked too
-  info.config.man_kernel = 3;
-  info.markers = {"A", "B", "C", "D"};
-  info.joints = {"root", "head"};
-  info.parents = {-1, 0};
-  info.rest_offsets_mm = {0, 0, 0, 0, 0, 500};
-  info.skeleton_profile = "p";
-  info.layout = "l";
-  return info;
-}
 
 // A walking subject's markers with gaps: marker 2 missing for frames 6-9, nothing seen at frame 12.
 motion::WindowBatch stream_batch() {
@@ -47,10 +36,11 @@ motion::WindowBatch stream_batch() {
   return b;
 }
 
+// (tiny_model_info's lookback of 5 is shorter than the stream, so the too-distant past is masked.)
 // A causal model whose every weight has moved off its initialisation (the MAN's output layer and
 // the attention bias start at zero), written to `path`.
 void write_trained_model(const std::string& path, bool causal = true) {
-  const ModelInfo info = tiny_info(causal);
+  const ModelInfo info = test::tiny_model_info(T, causal);
   TrainOptions o;
   o.learning_rate = 1e-2;
   Trainer t(info, o);
@@ -102,6 +92,19 @@ TEST(StreamingModel, EarlierFramesIgnoreLaterOnesAndResetForgets) {
   EXPECT_EQ(state.frames_seen(), 0);
   const auto again = stream(model, state, stream_batch(), T);
   EXPECT_EQ(again, first);
+}
+
+TEST(StreamingModel, TrainingStartsFromTheTensorsAWindowModelShares) {
+  test::ScratchDir dir;
+  write_trained_model(dir / "window.safetensors", false);
+  Trainer causal(test::tiny_model_info(T, true), TrainOptions{});
+  const auto fresh = causal.initialise_from(dir / "window.safetensors");
+  for (const char* name : {"step_embed.weight", "encoder.0.temporal_bias", "encoder.0.man.fc1.weight", "decoder.1.man.fc2.bias"})
+    EXPECT_NE(std::find(fresh.begin(), fresh.end(), name), fresh.end()) << name;
+  for (const char* name : {"embed.weight", "encoder.0.spatial.qkv.weight", "head.bias"})
+    EXPECT_EQ(std::find(fresh.begin(), fresh.end(), name), fresh.end()) << name;
+  std::ofstream(dir / "junk.safetensors") << "not a model";
+  EXPECT_THROW(causal.initialise_from(dir / "junk.safetensors"), BadInputError);
 }
 
 TEST(StreamingModel, WindowModelsAndBrokenFilesAreRefused) {

@@ -36,6 +36,24 @@ Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::s
   return {rc, p.out(), p.err()};
 }
 
+// usolver-live with `live_args`, fed frames 40-279 of the demo capture by usolver-replay at its
+// 120 Hz, listened to by usolver-listen; live is stopped with SIGINT. Returns listen's JSON
+// summary and live's log.
+std::pair<nlohmann::json, std::string> live_on_demo_capture(const test::ScratchDir& dir, std::vector<std::string> live_args) {
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  live_args.insert(live_args.begin(), {"--in", in, "--out", out});
+  test::Process live(tool("live"), live_args, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279"});
+  EXPECT_EQ(replay.rc, 0) << replay.err;
+  EXPECT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  return {nlohmann::json::parse(listen.out()), live.err()};
+}
+
 }  // namespace
 
 TEST(Tools, HelpVersionAndBadUsage) {
@@ -213,18 +231,8 @@ TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
 // usolver-live runs the shipped U-Solver model by default, on a real capture at its real rate.
 TEST(Tools, LiveRunsTheShippedNetworkOnARealCapture) {
   test::ScratchDir dir;
-  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  test::Process live(tool("live"), {"--in", in, "--out", out}, dir / "live.out", dir / "live.err");
-  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
-                       dir / "listen.out", dir / "listen.err");
-  std::this_thread::sleep_for(1s);
-  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279"});
-  ASSERT_EQ(replay.rc, 0) << replay.err;
-  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
-  live.signal(SIGINT);
-  EXPECT_EQ(live.wait(10s), 0) << live.err();
-  EXPECT_NE(live.err().find("solver: usolver"), std::string::npos) << live.err();
-  const auto summary = nlohmann::json::parse(listen.out());
+  const auto [summary, log] = live_on_demo_capture(dir, {});
+  EXPECT_NE(log.find("solver: usolver"), std::string::npos) << log;
   const int frames = summary["frames"].get<int>();
   EXPECT_GE(frames, 24);  // latest wins skips frames when a solve takes longer than a frame period
   EXPECT_EQ(frames + summary["dropped"].get<int>(), 240);
@@ -236,19 +244,9 @@ TEST(Tools, LiveRunsTheShippedNetworkOnARealCapture) {
 TEST(Tools, LiveStreamsEveryFrameWithTheStreamingModel) {
   const std::string model = (test::source_dir() / "solver/models/usolver-cmu41-stream.safetensors").string();
   test::ScratchDir dir;
-  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  test::Process live(tool("live"), {"--in", in, "--out", out, "--model", model}, dir / "live.out", dir / "live.err");
-  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
-                       dir / "listen.out", dir / "listen.err");
-  std::this_thread::sleep_for(1s);
-  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279"});
-  ASSERT_EQ(replay.rc, 0) << replay.err;
-  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
-  live.signal(SIGINT);
-  EXPECT_EQ(live.wait(10s), 0) << live.err();
-  EXPECT_NE(live.err().find("poses out 240, dropped 0, skipped 0,"), std::string::npos) << live.err();
-  const auto summary = nlohmann::json::parse(listen.out());
-  EXPECT_EQ(summary["frames"].get<int>(), 240) << listen.out();
+  const auto [summary, log] = live_on_demo_capture(dir, {"--model", model});
+  EXPECT_NE(log.find("poses out 240, dropped 0, skipped 0,"), std::string::npos) << log;
+  EXPECT_EQ(summary["frames"].get<int>(), 240) << summary.dump();
   EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
 
   const auto real = test::shared_dir() / "data/real/cmu-01_01";

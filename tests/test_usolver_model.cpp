@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "test_paths.hpp"
+#include "tiny_model_info.hpp"
 #include "usolver/network/safetensors.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/network/usolver_model.hpp"
@@ -14,14 +15,7 @@ using namespace usolver::network;
 namespace {
 
 ModelInfo tiny_info() {
-  ModelInfo info;
-  info.config = {8, 4, 2, 8, 2, 2, 1, 2};
-  info.markers = {"A", "B", "C", "D"};
-  info.joints = {"root", "head"};
-  info.parents = {-1, 0};
-  info.rest_offsets_mm = {0, 0, 0, 0, 0, 500};
-  info.skeleton_profile = "p";
-  info.layout = "l";
+  ModelInfo info = test::tiny_model_info(8, false);
   info.training = R"({"seed": 3})";
   return info;
 }
