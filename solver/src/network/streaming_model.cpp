@@ -33,6 +33,25 @@ struct Block {
   float alpha = 0;    // sigmoid(alpha_logit)
 };
 
+// Scratch for one frame's N tokens (N = M in the encoder, J in the decoder).
+struct TokenScratch {
+  TokenScratch(int N, const NetworkConfig& c)
+      : h(N, c.d_model), qkv(N, 3 * c.d_model), attn(N, c.d_model), s(N, c.d_model), t(N, c.d_model),
+        scores(N, N), man_window(N * c.d_model, c.man_kernel), man_hidden(N * c.d_model, 2 * c.man_kernel),
+        man_out(N * c.d_model, 1), ffn_hidden(N, c.ffn_factor * c.d_model), slot_scores(1, c.lookback),
+        slot_bias(c.heads, c.lookback), column(N), one(1) {}
+  Mat h, qkv, attn, s, t, scores, man_window, man_hidden, man_out, ffn_hidden, slot_scores, slot_bias;
+  Eigen::VectorXf column, one;  // softmax scratch for N rows and for one
+};
+
+struct BlockState {
+  BlockState(int N, const NetworkConfig& c)
+      : keys(Mat::Zero(c.lookback, N * c.d_model)), values(Mat::Zero(c.lookback, N * c.d_model)),
+        man_inputs(Mat::Zero(c.man_kernel, N * c.d_model)) {}
+  Mat keys, values;  // [lookback, N * D]: frame f in row f % lookback, token-major
+  Mat man_inputs;    // [man_kernel, N * D]: frame f's temporal-attention output in row f % man_kernel
+};
+
 }  // namespace stream_impl
 
 using namespace stream_impl;
@@ -108,28 +127,6 @@ void softmax_rows(Mat& x, Eigen::VectorXf& column) {
 
 }  // namespace
 
-namespace stream_impl {
-
-// Scratch for one frame's N tokens (N = M in the encoder, J in the decoder).
-struct TokenScratch {
-  TokenScratch(int N, const NetworkConfig& c)
-      : h(N, c.d_model), qkv(N, 3 * c.d_model), attn(N, c.d_model), s(N, c.d_model), t(N, c.d_model),
-        scores(N, N), man_window(N * c.d_model, c.man_kernel), man_hidden(N * c.d_model, 2 * c.man_kernel),
-        man_out(N * c.d_model, 1), ffn_hidden(N, c.ffn_factor * c.d_model), slot_scores(1, c.lookback),
-        slot_bias(c.heads, c.lookback), column(N), one(1) {}
-  Mat h, qkv, attn, s, t, scores, man_window, man_hidden, man_out, ffn_hidden, slot_scores, slot_bias;
-  Eigen::VectorXf column, one;  // softmax scratch for N rows and for one
-};
-
-struct BlockState {
-  BlockState(int N, const NetworkConfig& c)
-      : keys(Mat::Zero(c.lookback, N * c.d_model)), values(Mat::Zero(c.lookback, N * c.d_model)),
-        man_inputs(Mat::Zero(c.man_kernel, N * c.d_model)) {}
-  Mat keys, values;  // [lookback, N * D]: frame f in row f % lookback, token-major
-  Mat man_inputs;    // [man_kernel, N * D]: frame f's temporal-attention output in row f % man_kernel
-};
-
-}  // namespace stream_impl
 
 struct StreamState::Buffers {
   Buffers(const StreamingModel& m)
