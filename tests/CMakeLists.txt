@@ -75,7 +75,8 @@ add_executable(test_c_api test_c_api.c)
 set_target_properties(test_c_api PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(test_c_api PRIVATE -Werror)
 target_link_libraries(test_c_api PRIVATE usolver::capi m)
-add_test(NAME CApi.DrivesTheEngineFromC COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME CApi.DrivesTheEngineFromC COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}
+  ${USOLVER_SOURCE_DIR}/solver/models/usolver-cmu41-stream.safetensors)
 set_tests_properties(CApi.DrivesTheEngineFromC PROPERTIES TIMEOUT 120)
 add_test(NAME CApi.ExportsOnlyTheEntryPoint
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exports_only_entry_point.sh $<TARGET_FILE:usolver_capi>)

@@ -1,6 +1,6 @@
 /* The plugin's C ABI, driven from C exactly as a host would: compiled as C99 against usolver.h
- * alone and linked to libusolver.so. argv[1]: a scratch folder. Exits non-zero on the first
- * failed check, naming it. */
+ * alone and linked to libusolver.so. argv[1]: a scratch folder, argv[2]: a streaming model.
+ * Exits non-zero on the first failed check, naming it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -176,6 +176,31 @@ int main(int argc, char** argv) {
   CHECK(counters.unknown_labels == 1);
   api->destroy(engine);
   api->destroy(NULL);
+
+  /* A streaming model (argv[2]): every frame pushed gets its own pose, in order, none skipped. */
+  api->default_options(&options);
+  options.lookahead_frames = 2; /* ignored: the model is causal */
+  engine = NULL;
+  CHECK(api->create(argv[2], "raw", &options, &engine) == USOLVER_OK);
+  if (!engine) {
+    fprintf(stderr, "create failed: %s\n", api->last_error());
+    return 1;
+  }
+  for (frame = 1; frame <= 40; ++frame) {
+    usolver_marker_frame mf = slot_frame(markers, frame);
+    CHECK(api->push_frame(engine, &mf) == USOLVER_OK);
+  }
+  CHECK(api->flush(engine) == USOLVER_OK);
+  poses = 0;
+  while (api->take_next_pose(engine, 0, &pose) == USOLVER_OK) {
+    ++poses;
+    CHECK(pose.frame_number == poses);
+    CHECK(pose.lookahead_frames == 0);
+  }
+  CHECK(poses == 40);
+  CHECK(api->get_counters(engine, &counters) == USOLVER_OK);
+  CHECK(counters.skipped == 0);
+  api->destroy(engine);
 
   /* The classical solver behind the same ABI. */
   api->default_options(&options);
