@@ -98,7 +98,7 @@ TEST(Tools, ReplayLiveListenStreamsARealCaptureInOrder) {
   EXPECT_EQ(frames + summary["dropped"].get<int>(), 600);  // every frame arrived or is counted
   EXPECT_EQ(summary["subjects"][0], "cmu_01_01");
   for (const char* key : {"pipeline_latency_ms", "end_to_end_latency_ms"})
-    for (const char* q : {"p50", "p99", "max"}) EXPECT_GE(summary[key][q].get<double>(), 0.0) << key << q;
+    for (const char* q : {"p50", "p99", "p999", "max"}) EXPECT_GE(summary[key][q].get<double>(), 0.0) << key << q;
   EXPECT_GT(summary["rate_hz"].get<double>(), 130.0);  // --rate 2 ran faster than the capture's 120 Hz
 }
 

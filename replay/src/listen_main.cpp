@@ -14,7 +14,9 @@
 namespace {
 using namespace usolver;
 
-nlohmann::json latency_json(const LatencySummary& s) { return {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}}; }
+nlohmann::json latency_json(const LatencySummary& s) {
+  return {{"p50", s.p50}, {"p99", s.p99}, {"p999", s.p999}, {"max", s.max}};
+}
 
 // The latest `n` samples' summary, for the live line.
 LatencySummary recent(const std::vector<double>& samples, std::size_t n) {

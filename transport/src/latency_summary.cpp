@@ -16,6 +16,7 @@ LatencySummary summarize(std::vector<double> s) {
   };
   out.p50 = rank(0.50);
   out.p99 = rank(0.99);
+  out.p999 = rank(0.999);
   out.max = s.back();
   return out;
 }
