@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
                  "left-handed, Live Link order) or unity (m, Y up, left-handed)")
       ->check(CLI::IsMember({"raw", "unreal", "unity"}))->capture_default_str();
   app.add_option("--profile", engine.marker_profile, "marker profile JSON of the cluster solver (default: shipped)");
-  app.add_option("--threads", engine.threads, "LibTorch threads of the network solver")
+  app.add_option("--threads", engine.threads, "LibTorch threads of a window network solver (a streaming model solves on the solve thread)")
       ->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--lookahead", engine.lookahead_frames, "frames of lookahead (0 = causal)")
       ->check(CLI::Range(0, 63))->capture_default_str();

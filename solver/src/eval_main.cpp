@@ -131,6 +131,6 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));
-  app.add_option("--threads", o.threads, "LibTorch threads")->check(CLI::Range(1, 256));
+  app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 256));
   return tool_main(app, argc, argv, [&] { return evaluate(o); });
 }

@@ -136,6 +136,6 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "C3D frame numbers for the stick figures (default: four spread over the take)")->delimiter(',');
   app.add_option("--joint", o.joint, "joint whose trajectory is plotted")->capture_default_str();
   app.add_flag("--live", o.live, "solve each frame from the window that ends at it, as usolver-live does");
-  app.add_option("--threads", o.threads, "LibTorch threads")->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 64))->capture_default_str();
   return tool_main(app, argc, argv, [&] { return write_report(o); });
 }

@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
   app.add_option("--model", model, "model file (default: the shipped model)")->check(CLI::ExistingFile);
   app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
-  app.add_option("--threads", threads, "LibTorch threads")->check(CLI::Range(1, 256));
+  app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
   app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
   return tool_main(app, argc, argv, [&] { return solve(in, out, model, live, threads, batch); });
 }
