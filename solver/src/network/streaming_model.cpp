@@ -308,8 +308,8 @@ void StreamState::reset() {
 
 void solve_next_frame(const StreamingModel& model, StreamState& state, const float* positions_mm,
                       const std::uint8_t* observed, float* y) {
-  const auto& w = model.weights();
-  auto& b = state.buffers();
+  const auto& w = *model.weights_;
+  auto& b = *state.buffers_;
   const auto& c = b.config;
   const int M = c.markers, J = c.joints, L = c.stages, blocks = c.blocks;
   const std::int64_t frame = b.frames;

@@ -32,10 +32,9 @@ class StreamingModel {
   /// over a full lookback): the FLOP-bound limit is a matrix product's FLOP/s over this.
   double flops_per_frame() const;
 
-  struct Weights;  // internal
-  const Weights& weights() const { return *weights_; }
-
  private:
+  struct Weights;
+  friend void solve_next_frame(const StreamingModel&, StreamState&, const float*, const std::uint8_t*, float*);
   StreamingModel(ModelInfo info, std::unique_ptr<Weights> w);
   ModelInfo info_;
   std::unique_ptr<Weights> weights_;
@@ -53,10 +52,9 @@ class StreamState {
   void reset();
   std::int64_t frames_seen() const;
 
-  struct Buffers;  // internal
-  Buffers& buffers() { return *buffers_; }
-
  private:
+  struct Buffers;
+  friend void solve_next_frame(const StreamingModel&, StreamState&, const float*, const std::uint8_t*, float*);
   std::unique_ptr<Buffers> buffers_;
 };
 
