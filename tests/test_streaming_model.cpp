@@ -6,6 +6,7 @@
 
 #include "test_paths.hpp"
 #include "tiny_model_info.hpp"
+#include "usolver/network/safetensors.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/network/trainer.hpp"
@@ -117,6 +118,26 @@ TEST(StreamingModel, WindowModelsAndBrokenFilesAreRefused) {
     EXPECT_NE(std::string(e.what()).find("not causal"), std::string::npos) << e.what();
   }
   EXPECT_THROW(StreamingModel::load(dir / "none.safetensors"), BadInputError);
+  // A causal model with a tensor missing, or of the wrong shape, names it.
+  write_trained_model(dir / "causal.safetensors");
+  auto error_of = [&](const std::string& path) -> std::string {
+    try {
+      StreamingModel::load(path);
+    } catch (const BadInputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  TensorFile f = read_safetensors(dir / "causal.safetensors");
+  f.tensors.erase("decoder.1.man.fc1.weight");
+  write_safetensors(dir / "missing.safetensors", f);
+  EXPECT_NE(error_of(dir / "missing.safetensors").find("lacks tensor decoder.1.man.fc1.weight"), std::string::npos)
+      << error_of(dir / "missing.safetensors");
+  f = read_safetensors(dir / "causal.safetensors");
+  f.tensors["encoder.0.temporal_bias"].shape = {5, 2};
+  write_safetensors(dir / "shape.safetensors", f);
+  EXPECT_NE(error_of(dir / "shape.safetensors").find("encoder.0.temporal_bias has the wrong shape"), std::string::npos)
+      << error_of(dir / "shape.safetensors");
 }
 
 TEST(StreamingModel, ATakeSolvedOnTwoThreadsEqualsOneStream) {
