@@ -256,7 +256,7 @@ TEST(Tools, LiveStreamsEveryFrameWithTheStreamingModel) {
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto at = r.err.find("MPJPE ");
   ASSERT_NE(at, std::string::npos) << r.err;
-  EXPECT_LT(std::stod(r.err.substr(at + 6)), 80.0) << r.err;
+  EXPECT_LT(std::stod(r.err.substr(at + 6)), 40.0) << r.err;  // model card: 31.8 mm
 }
 
 // A receiver asks for the Unreal profile and gets it: listen's summary and the engine-style
