@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 
@@ -15,6 +16,14 @@
 
 using namespace usolver;
 using namespace usolver::network;
+
+// Counts heap allocations made through malloc (Eigen's and operator new's) by interposing it.
+extern "C" void* __libc_malloc(std::size_t);
+static std::atomic<long> g_mallocs{0};
+extern "C" void* malloc(std::size_t n) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
 
 namespace {
 
@@ -72,6 +81,21 @@ TEST(StreamingModel, EqualsTheNetworkOverTheWholeStream) {
   EXPECT_EQ(state.frames_seen(), T);
   for (std::size_t i = 0; i < whole.size(); ++i)
     EXPECT_NEAR(frame_by_frame[i], whole[i], i % 9 >= 6 ? 1e-2 : 1e-4) << "frame " << i / (J * 9) << " value " << i % 9;
+}
+
+TEST(StreamingModel, AFrameAllocatesNothing) {
+  test::ScratchDir dir;
+  write_trained_model(dir / "causal.safetensors");
+  const StreamingModel model = StreamingModel::load(dir / "causal.safetensors");
+  const auto b = stream_batch();
+  StreamState state(model);
+  std::vector<float> y(J * 9);
+  const long before = g_mallocs.load();
+  for (int t = 0; t < T; ++t) solve_next_frame(model, state, &b.x[t * M * 3], &b.observed[t * M], y.data());
+  state.reset();
+  solve_next_frame(model, state, b.x.data(), b.observed.data(), y.data());
+  EXPECT_EQ(g_mallocs.load() - before, 0);
+  EXPECT_GT(g_mallocs.load(), 0) << "the counter sees allocations at all";
 }
 
 TEST(StreamingModel, EarlierFramesIgnoreLaterOnesAndResetForgets) {

@@ -325,7 +325,8 @@ void solve_next_frame(const StreamingModel& model, StreamState& state, const flo
   b.x.noalias() = b.tokens * w.embed.w.transpose();
   b.x += w.marker_embedding;
   b.step_feature.noalias() = b.step * w.step_embed.w.transpose();
-  b.x.rowwise() += w.embed.b + w.step_embed.b + b.step_feature;
+  b.step_feature.row(0) += w.embed.b + w.step_embed.b;
+  b.x.rowwise() += b.step_feature.row(0);
 
   for (int l = 0; l < L; ++l) {
     for (int k = 0; k < blocks; ++k) block_step(w.encoder[l * blocks + k], b.encoder[l * blocks + k], b.enc, b.x, frame, c);
