@@ -162,6 +162,11 @@ TEST(StreamingModel, WindowModelsAndBrokenFilesAreRefused) {
   write_safetensors(dir / "shape.safetensors", f);
   EXPECT_NE(error_of(dir / "shape.safetensors").find("encoder.0.temporal_bias has the wrong shape"), std::string::npos)
       << error_of(dir / "shape.safetensors");
+  f = read_safetensors(dir / "causal.safetensors");
+  f.tensors["extra.weight"] = {{1}, {0.f}};
+  write_safetensors(dir / "extra.safetensors", f);
+  EXPECT_NE(error_of(dir / "extra.safetensors").find("a different architecture"), std::string::npos)
+      << error_of(dir / "extra.safetensors");
 }
 
 TEST(StreamingModel, ATakeSolvedOnTwoThreadsEqualsOneStream) {

@@ -68,20 +68,23 @@ namespace {
 class Reader {
  public:
   Reader(const std::string& path, const TensorFile& f) : path_(path), f_(f) {}
-  Mat matrix(const std::string& name, std::int64_t rows, std::int64_t cols, bool vector = false) const {
+  Mat matrix(const std::string& name, std::int64_t rows, std::int64_t cols, bool vector = false) {
     const auto it = f_.tensors.find(name);
     if (it == f_.tensors.end()) throw BadInputError(path_ + ": the model file lacks tensor " + name);
     const std::vector<std::int64_t> want = vector ? std::vector<std::int64_t>{cols} : std::vector<std::int64_t>{rows, cols};
     if (it->second.shape != want)
       throw BadInputError(path_ + ": tensor " + name + " has the wrong shape for the model's config");
+    ++used_;
     return Eigen::Map<const Mat>(it->second.values.data(), rows, cols);
   }
-  RowVec vector(const std::string& name, std::int64_t n) const { return matrix(name, 1, n, true); }
-  Linear linear(const std::string& name, std::int64_t out, std::int64_t in) const {
+  /// Tensors read so far: after reading the whole network, any others are foreign to it.
+  std::size_t used() const { return used_; }
+  RowVec vector(const std::string& name, std::int64_t n) { return matrix(name, 1, n, true); }
+  Linear linear(const std::string& name, std::int64_t out, std::int64_t in) {
     return {matrix(name + ".weight", out, in), vector(name + ".bias", out)};
   }
-  Norm norm(const std::string& name, std::int64_t n) const { return {vector(name + ".weight", n), vector(name + ".bias", n)}; }
-  Block block(const std::string& p, const NetworkConfig& c) const {
+  Norm norm(const std::string& name, std::int64_t n) { return {vector(name + ".weight", n), vector(name + ".bias", n)}; }
+  Block block(const std::string& p, const NetworkConfig& c) {
     const int D = c.d_model, k = c.man_kernel;
     Block b;
     b.norm1 = norm(p + "norm1", D);
@@ -102,6 +105,7 @@ class Reader {
  private:
   const std::string& path_;
   const TensorFile& f_;
+  std::size_t used_ = 0;
 };
 
 void add_bias(Mat& y, const RowVec& b) { y.rowwise() += b; }
@@ -264,7 +268,7 @@ StreamingModel StreamingModel::load(const std::string& path) {
   const auto& c = info.config;
   if (!c.causal)
     throw BadInputError(path + ": a window model (not causal); only a causal model (usolver-train --causal) solves frame by frame");
-  const Reader r(path, f);
+  Reader r(path, f);
   auto w = std::make_unique<Weights>();
   const int D = c.d_model, M = c.markers, J = c.joints;
   w->embed = r.linear("embed", D, 4);
@@ -279,12 +283,9 @@ StreamingModel StreamingModel::load(const std::string& path) {
     w->decoder.push_back(r.block("decoder." + std::to_string(i) + ".", c));
   }
   for (int l = 0; l < c.stages; ++l) w->skips.push_back(r.linear("skips." + std::to_string(l), J, M));
-  // embed, step_embed, bottom_tokens, head (2 each), bottom_mlp (4), marker_embedding; 22 per
-  // block; 2 per skip
-  const std::size_t expected = 13 + 22 * 2 * c.stages * c.blocks + 2 * c.stages;
-  if (f.tensors.size() != expected)
+  if (f.tensors.size() != r.used())
     throw BadInputError(path + ": the model file has " + std::to_string(f.tensors.size()) + " tensors, a causal model of this config " +
-                        std::to_string(expected) + " (a different architecture?)");
+                        std::to_string(r.used()) + " (a different architecture?)");
   return StreamingModel(std::move(info), std::move(w));
 }
 
