@@ -1,7 +1,7 @@
 #pragma once
 // Test double for a streaming solver: its one joint's x is how many frames the subject's stream
 // has been fed since it started (missing frames included), its y the frame's mean marker x.
-#include "usolver/solver/pose_solver.hpp"
+#include "one_joint_solver.hpp"
 
 namespace usolver::test {
 
@@ -26,24 +26,11 @@ class CountingStream final : public SolverStream {
   int count_ = 0;
 };
 
-class CountingStreamSolver final : public PoseSolver {
+class CountingStreamSolver final : public OneJointSolver {
  public:
-  CountingStreamSolver() {
-    skeleton_.joint_names = {"root"};
-    skeleton_.parents = {-1};
-    skeleton_.rest_offsets = {{0, 0, 0}};
-  }
-  const SolverInfo& info() const override { return info_; }
-  const std::vector<std::string>& marker_slots() const override { return slots_; }
-  int window_frames() const override { return 8; }
-  const SkeletonDefinition& skeleton() const override { return skeleton_; }
+  CountingStreamSolver() : OneJointSolver("counting") {}
   bool solve(const MarkerWindow&, int, PoseFrame&) noexcept override { return false; }  // never asked
   std::unique_ptr<SolverStream> open_stream() const override { return std::make_unique<CountingStream>(); }
-
- private:
-  SolverInfo info_{"counting", "test double", "test double"};
-  std::vector<std::string> slots_{"A", "B"};
-  SkeletonDefinition skeleton_;
 };
 
 }  // namespace usolver::test

@@ -4,23 +4,15 @@
 #include <chrono>
 #include <thread>
 
-#include "usolver/solver/pose_solver.hpp"
+#include "one_joint_solver.hpp"
 
 namespace usolver::test {
 
 using namespace std::chrono_literals;
 
-class MeanSolver final : public PoseSolver {
+class MeanSolver final : public OneJointSolver {
  public:
-  explicit MeanSolver(std::chrono::milliseconds delay = 0ms) : delay_(delay) {
-    skeleton_.joint_names = {"root"};
-    skeleton_.parents = {-1};
-    skeleton_.rest_offsets = {{0, 0, 0}};
-  }
-  const SolverInfo& info() const override { return info_; }
-  const std::vector<std::string>& marker_slots() const override { return slots_; }
-  int window_frames() const override { return 8; }
-  const SkeletonDefinition& skeleton() const override { return skeleton_; }
+  explicit MeanSolver(std::chrono::milliseconds delay = 0ms) : OneJointSolver("mean"), delay_(delay) {}
   bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
     std::this_thread::sleep_for(delay_);
     float sum = 0;
@@ -37,9 +29,6 @@ class MeanSolver final : public PoseSolver {
 
  private:
   std::chrono::milliseconds delay_;
-  SolverInfo info_{"mean", "test double", "test double"};
-  std::vector<std::string> slots_{"A", "B"};
-  SkeletonDefinition skeleton_;
 };
 
 }  // namespace usolver::test
