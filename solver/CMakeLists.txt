@@ -15,6 +15,13 @@ target_link_libraries(usolver_motion
 target_compile_definitions(usolver_motion PUBLIC
   USOLVER_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 
+# The classical kinematic fit (Eigen only): template body, per-frame Levenberg-Marquardt and the
+# body calibration; the optimisation-based baseline usolver-solve and usolver-eval call "ik".
+add_library(usolver_fit src/fit/kinematic_body.cpp src/fit/body_pose.cpp src/fit/kinematic_fit.cpp src/fit/body_calibration.cpp)
+add_library(usolver::fit ALIAS usolver_fit)
+target_include_directories(usolver_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_fit PUBLIC usolver::motion usolver::errors)
+set_source_files_properties(src/fit/kinematic_fit.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 
 # The U-Solver network (LibTorch, private to this target: nothing above it sees torch headers).
 find_package(Torch CONFIG REQUIRED)

@@ -1,0 +1,30 @@
+#pragma once
+// The classical solver's model of one subject: a rigid-segment skeleton and where each marker
+// sits on it. Positions in mm; every frame is rest-aligned (world axes in the rest pose).
+#include <string>
+#include <vector>
+
+#include "usolver/motion/marker_layout.hpp"
+
+namespace usolver::fit {
+
+using motion::Mat3;
+using motion::Vec3;
+
+struct KinematicBody {
+  std::vector<int> parents;        ///< per joint, parents[j] < j, -1 for the root (joint 0)
+  std::vector<Vec3> bone_mm;       ///< b_j: joint j's rest position relative to its parent (root: 0)
+  std::vector<int> marker_joint;   ///< the joint marker m rides
+  std::vector<Vec3> marker_mm;     ///< o_m: marker m in its joint's frame
+  std::vector<double> marker_sigma_mm;  ///< how far o_m may sit from the template between people
+
+  int joints() const { return static_cast<int>(parents.size()); }
+  int markers() const { return static_cast<int>(marker_joint.size()); }
+};
+
+/// The template body: a reference skeleton (`rest_offsets_mm`, J * 3, parent frame) and a layout
+/// whose markers ride `joints`. Throws BadInputError naming what does not fit together.
+KinematicBody template_body(const std::vector<std::string>& joints, const std::vector<int>& parents,
+                            const std::vector<float>& rest_offsets_mm, const motion::MarkerLayout& layout);
+
+}  // namespace usolver::fit
