@@ -27,12 +27,13 @@ set_source_files_properties(src/fit/kinematic_fit.cpp PROPERTIES COMPILE_OPTIONS
 find_package(Torch CONFIG REQUIRED)
 add_library(usolver_network
   src/network/network_config.cpp src/network/safetensors.cpp src/network/unet.cpp
-  src/network/model_metadata.cpp src/network/model_io.cpp src/network/streaming_model.cpp src/network/usolver_model.cpp src/network/trainer.cpp src/network/take_solver.cpp)
+  src/network/model_metadata.cpp src/network/model_io.cpp src/network/streaming_model.cpp src/network/usolver_model.cpp src/network/trainer.cpp src/network/take_solver.cpp
+  src/network/take_solvers.cpp)
 add_library(usolver::network ALIAS usolver_network)
 target_include_directories(usolver_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_network
   PUBLIC usolver::motion usolver::errors
-  PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  PRIVATE usolver::fit ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 # The streaming model's per-frame pass is the live hot path: small Eigen products, vectorised.
 set_source_files_properties(src/network/streaming_model.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 # Torch's headers warn under -Wpedantic; they are not ours to fix.
@@ -50,13 +51,13 @@ add_executable(usolver-data src/data_main.cpp)
 target_link_libraries(usolver-data PRIVATE usolver::motion usolver::replay)
 target_compile_definitions(usolver-data PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
 
-add_executable(usolver-eval src/eval_main.cpp)
-target_link_libraries(usolver-eval PRIVATE usolver::network usolver::replay nlohmann_json::nlohmann_json)
-target_compile_definitions(usolver-eval PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
-
 # The shipped default model (trained by usolver-train; see solver/models/README.md).
 set(USOLVER_DEFAULT_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41.safetensors")
 set(USOLVER_STREAMING_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41-stream.safetensors")
+
+add_executable(usolver-eval src/eval_main.cpp)
+target_link_libraries(usolver-eval PRIVATE usolver::network usolver::replay nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver-eval PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}" USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
 
 # The solvers behind the PoseSolver interface: U-Solver and the classical cluster solver.
 add_library(usolver_solver src/marker_profile.cpp src/cluster_solver.cpp src/network_solver.cpp)

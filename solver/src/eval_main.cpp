@@ -8,7 +8,7 @@
 #include "usolver/motion/metrics.hpp"
 #include "usolver/motion/paired_take.hpp"
 #include "usolver/motion/window_generator.hpp"
-#include "usolver/network/take_solver.hpp"
+#include "usolver/network/take_solvers.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/transport/tool_main.hpp"
 
@@ -39,15 +39,15 @@ MarkerTrajectories trajectories(const WindowSample& s, const std::vector<std::st
 }
 
 struct Options {
-  std::string model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
+  std::string solver = "usolver", model = USOLVER_DEFAULT_MODEL, data = USOLVER_SOURCE_DIR "/../shared/data", json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
 };
 
 int evaluate(const Options& o) {
   configure_torch(o.threads);
-  UsolverModel model = UsolverModel::load(o.model);
-  const ModelInfo& info = model.info();
+  const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, o.model, o.batch, o.threads);
+  const ModelInfo& info = solver->info();
   const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
   if (layout.names() != info.markers)
     throw BadInputError(o.model + ": its marker slots are not the shipped layout's (" + layout.name + ")");
@@ -55,7 +55,7 @@ int evaluate(const Options& o) {
   const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
   if (profile.joints != info.joints) throw BadInputError(o.model + ": its joints are not the skeleton profile's");
   const int J = info.config.joints;
-  const bool causal = info.config.causal;  // one stream is both protocols' solve
+  const bool causal = solver->causal();  // one stream is both protocols' solve
   nlohmann::json results = nlohmann::json::array();
   auto report = [&](const std::string& data, const std::string& noise, Protocol p, const Score& s) {
     auto j = s.json();
@@ -75,7 +75,7 @@ int evaluate(const Options& o) {
       const auto slotted = trajectories(s, layout.names());
       std::vector<float> y;
       for (Protocol p : {Protocol::offline, Protocol::live}) {
-        if (y.empty() || !causal) y = solve_take(model, slotted, p, o.batch, o.threads);
+        if (y.empty() || !causal) y = solver->solve(slotted, p, test.takes[k].rate_hz);
         scores[p == Protocol::live].add(y, s.y, s.frames, J, bound, s.marker_offsets_mm.data());
       }
     }
@@ -95,12 +95,13 @@ int evaluate(const Options& o) {
   std::vector<float> y;
   for (Protocol pr : {Protocol::offline, Protocol::live}) {
     Score s;
-    if (y.empty() || !causal) y = solve_take(model, slotted, pr, o.batch, o.threads);
+    if (y.empty() || !causal) y = solver->solve(slotted, pr, c3d.rate_hz);
     s.add(y, paired.truth, paired.frames(), J, bound, offsets.data());
     report("real cmu-01_01 (Vicon markers vs Vicon solve)", "real", pr, s);
   }
 
-  std::printf("Model: %s (%lld parameters, T = %d)\n\n", o.model.c_str(), static_cast<long long>(model.parameter_count()), info.config.frames);
+  std::printf("Solver: %s, model %s (%lld parameters, T = %d)\n\n", o.solver.c_str(), o.model.c_str(),
+              static_cast<long long>(solver->parameter_count()), info.config.frames);
   std::printf("| data | noise | protocol | frames | MPJPE mm | MPJRE deg | MPMPE mm | accel error mm/frame^2 |\n");
   std::printf("|---|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& r : results)
@@ -115,7 +116,7 @@ int evaluate(const Options& o) {
   if (!o.json.empty()) {
     std::ofstream out(o.json);
     if (!out) throw BadInputError(o.json + ": cannot write");
-    out << nlohmann::json{{"model", o.model}, {"seed", o.seed}, {"results", results}}.dump(1) << "\n";
+    out << nlohmann::json{{"solver", o.solver}, {"model", o.model}, {"seed", o.seed}, {"results", results}}.dump(1) << "\n";
   }
   return exit_ok;
 }
@@ -125,7 +126,10 @@ int evaluate(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"Scores a model: synthetic held-out test (clean, paper noise) and the real paired take, offline and live.", "usolver-eval"};
   Options o;
-  app.add_option("--model", o.model, "model file")->required()->check(CLI::ExistingFile);
+  std::string solvers;
+  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what;
+  app.add_option("--solver", o.solver, "which solver:" + solvers)->capture_default_str();
+  app.add_option("--model", o.model, "model file (ik: the skeleton it declares)")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
   app.add_option("--json", o.json, "also write the results here");
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");

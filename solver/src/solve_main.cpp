@@ -7,7 +7,7 @@
 
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/world_frame.hpp"
-#include "usolver/network/take_solver.hpp"
+#include "usolver/network/take_solvers.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/transport/tool_main.hpp"
 
@@ -91,28 +91,30 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   }
 }
 
-int solve(const std::string& in, const std::string& out, const std::string& model_path, bool live, int threads, int batch) {
+int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
+          int threads, int batch) {
   configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
   if (!csv && !bvh) throw BadInputError("-o: expected a file ending in .csv or .bvh, got '" + out + "'");
-  UsolverModel model = UsolverModel::load(model_path);
+  const std::unique_ptr<TakeSolver> solver = make_take_solver(solver_name, model_path, batch, threads);
+  const ModelInfo& info = solver->info();
   const C3dTake c3d = read_c3d(in);
   for (const auto& w : c3d.warnings) spdlog::warn("{}: {}", in, w);
   std::vector<std::string> missing;
   const MarkerTrajectories slotted =
-      to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, model.info().markers, &missing);
-  if (missing.size() == model.info().markers.size())
+      to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, info.markers, &missing);
+  if (missing.size() == info.markers.size())
     throw BadInputError(in + ": none of the model's " + std::to_string(missing.size()) + " markers (e.g. " + missing[0] +
                         ") is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto y = solve_take(model, slotted, live ? Protocol::live : Protocol::offline, batch, threads);
+  const auto y = solver->solve(slotted, live ? Protocol::live : Protocol::offline, c3d.rate_hz);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (csv) write_csv(out, c3d, model.info(), y);
-  else write_bvh(out, c3d, model.info(), y);
-  spdlog::info("solved {} frames of {} ({} protocol) in {:.2f} s ({:.0f} frames/s); wrote {}", c3d.frame_count, in,
-               live ? "live" : "offline", s, c3d.frame_count / s, out);
+  if (csv) write_csv(out, c3d, info, y);
+  else write_bvh(out, c3d, info, y);
+  spdlog::info("solved {} frames of {} with {} ({} protocol) in {:.2f} s ({:.0f} frames/s); wrote {}", c3d.frame_count, in,
+               solver_name, live ? "live" : "offline", s, c3d.frame_count / s, out);
   return exit_ok;
 }
 
@@ -120,14 +122,17 @@ int solve(const std::string& in, const std::string& out, const std::string& mode
 
 int main(int argc, char** argv) {
   CLI::App app{"Solves a whole C3D take with U-Solver: CSV of global joint transforms, or BVH.", "usolver-solve"};
-  std::string in, out, model = USOLVER_DEFAULT_MODEL;
+  std::string in, out, solver = "usolver", model = USOLVER_DEFAULT_MODEL;
   bool live = false;
   int threads = 2, batch = 32;
   app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
-  app.add_option("--model", model, "model file (default: the shipped model)")->check(CLI::ExistingFile);
+  std::string solvers;
+  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what;
+  app.add_option("--solver", solver, "which solver:" + solvers)->capture_default_str();
+  app.add_option("--model", model, "model file (default: the shipped model; ik: the skeleton it declares)")->check(CLI::ExistingFile);
   app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
   app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
   app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
-  return tool_main(app, argc, argv, [&] { return solve(in, out, model, live, threads, batch); });
+  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch); });
 }

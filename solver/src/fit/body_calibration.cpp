@@ -41,40 +41,21 @@ struct Problem {
   }
 };
 
-}  // namespace
-
-KinematicBody calibrate_body(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
-                             const FitOptions& fit, const CalibrationOptions& options) {
-  const int J = templ.joints(), M = templ.markers();
-  Problem pr{templ, xyz_mm, observed, {}, fit.robust_mm, 1.0 / (options.residual_mm * options.residual_mm), {}, {}};
-  std::vector<int> usable;
-  for (int t = 0; t < frames; ++t) {
-    int seen = 0;
-    for (int m = 0; m < M; ++m) seen += observed[static_cast<std::size_t>(t) * M + m] != 0;
-    if (seen >= fit.min_markers) usable.push_back(t);
-  }
-  const int F = std::min<int>(options.max_frames, static_cast<int>(usable.size()));
-  for (int i = 0; i < F; ++i) pr.frames.push_back(usable[static_cast<std::size_t>(i) * usable.size() / F]);
-  if (F == 0) return templ;
-  pr.bone_weight.assign(J, 0);
-  for (int j = 1; j < J; ++j) {
-    const double s = options.bone_sigma * templ.bone_mm[j].norm() + 10.0;
-    pr.bone_weight[j] = 1 / (s * s);
-  }
-  for (int m = 0; m < M; ++m) {
-    const double s = std::max(m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : 20.0, 5.0);
-    pr.marker_weight.push_back(1 / (s * s));
-  }
-
-  // Start: every picked frame fitted in order with the template body.
-  KinematicBody body = templ;
+// One pass: track the picked frames with `body`, then bundle-adjust poses and body from there.
+void refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const CalibrationOptions& options) {
+  const KinematicBody& templ = pr.templ;
+  const int J = templ.joints(), M = templ.markers(), F = static_cast<int>(pr.frames.size());
+  const float* xyz_mm = pr.xyz;
+  const std::uint8_t* observed = pr.observed;
   std::vector<BodyPose> poses;
+  // Start: the body so far tracks the whole stretch (small steps from frame to frame), and the
+  // picked frames keep their poses.
   {
-    KinematicFitter fitter(templ, fit);
+    KinematicFitter fitter(body, fit);
     std::vector<float> y(static_cast<std::size_t>(J) * 9);
-    for (int t : pr.frames) {
+    for (int t = 0, next = 0; next < F; ++t) {
       fitter.fit(xyz_mm + static_cast<std::size_t>(t) * M * 3, observed + static_cast<std::size_t>(t) * M, y.data());
-      poses.push_back(fitter.pose());
+      if (t == pr.frames[next]) poses.push_back(fitter.pose()), ++next;
     }
   }
 
@@ -158,6 +139,35 @@ KinematicBody calibrate_body(const KinematicBody& templ, const float* xyz_mm, co
       }
     }
   }
+}
+
+}  // namespace
+
+KinematicBody calibrate_body(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
+                             const FitOptions& fit, const CalibrationOptions& options) {
+  const int J = templ.joints(), M = templ.markers();
+  Problem pr{templ, xyz_mm, observed, {}, fit.robust_mm, 1.0 / (options.residual_mm * options.residual_mm), {}, {}};
+  std::vector<int> usable;
+  for (int t = 0; t < frames; ++t) {
+    int seen = 0;
+    for (int m = 0; m < M; ++m) seen += observed[static_cast<std::size_t>(t) * M + m] != 0;
+    if (seen >= fit.min_markers) usable.push_back(t);
+  }
+  const int F = std::min<int>(options.max_frames, static_cast<int>(usable.size()));
+  for (int i = 0; i < F; ++i) pr.frames.push_back(usable[static_cast<std::size_t>(i) * usable.size() / F]);
+  if (F == 0) return templ;
+  pr.bone_weight.assign(J, 0);
+  for (int j = 1; j < J; ++j) {
+    const double s = options.bone_sigma * templ.bone_mm[j].norm() + 10.0;
+    pr.bone_weight[j] = 1 / (s * s);
+  }
+  for (int m = 0; m < M; ++m) {
+    const double s = std::max(m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : 20.0, 5.0);
+    pr.marker_weight.push_back(1 / (s * s));
+  }
+
+  KinematicBody body = templ;
+  for (int pass = 0; pass < options.passes; ++pass) refine(pr, body, fit, options);
   return body;
 }
 

@@ -8,6 +8,7 @@
 namespace usolver::fit {
 
 struct CalibrationOptions {
+  int passes = 2;             ///< each: track the frames with the body so far, then bundle-adjust
   int iterations = 15;        ///< Levenberg-Marquardt iterations over poses and body together
   int max_frames = 40;        ///< frames used, spread evenly over the stretch
   double residual_mm = 10;    ///< expected marker noise: weighs the data against the priors

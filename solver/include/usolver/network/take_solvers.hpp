@@ -1,0 +1,37 @@
+#pragma once
+// The solvers usolver-solve and usolver-eval run on whole takes, by name: U-Solver from a model
+// file, and the baselines it is compared with (docs/baselines.md).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "usolver/network/take_solver.hpp"
+
+namespace usolver::network {
+
+class TakeSolver {
+ public:
+  virtual ~TakeSolver() = default;
+  /// Marker slots, joints, parents and reference skeleton of what it outputs.
+  virtual const ModelInfo& info() const = 0;
+  /// Every frame of `slotted` (in info().markers order) as frames * J * 9 (6D of R_WJ, p_WJ mm);
+  /// rate_hz is the capture's frame rate.
+  virtual std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol protocol, double rate_hz) = 0;
+  /// True when each frame depends on earlier frames only, so offline and live are one solve.
+  virtual bool causal() const = 0;
+  virtual std::int64_t parameter_count() const = 0;  ///< learnt parameters (0 for a fit)
+};
+
+/// (name, what it is) of every solver make_take_solver knows, for --help.
+const std::vector<std::pair<std::string, std::string>>& take_solver_names();
+
+/// "usolver": the network in `model_path`, `batch` windows a pass on `threads` threads.
+/// "ik": the kinematic fit (usolver/fit), with the skeleton that `model_path` declares (its
+/// joints, parents and reference bone offsets) and the shipped marker layout, calibrated on the
+/// first 2 s of each take. Throws BadInputError for an unknown name or an unusable model file.
+std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model_path, int batch = 16,
+                                             int threads = 1);
+
+}  // namespace usolver::network
