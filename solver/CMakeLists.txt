@@ -6,7 +6,7 @@ add_library(usolver_motion
   src/motion/skeleton_profile.cpp src/motion/marker_layout.cpp src/motion/layout_calibration.cpp
   src/motion/data_split.cpp src/motion/motion_library.cpp
   src/motion/corruption.cpp src/motion/subject_randomizer.cpp src/motion/window_generator.cpp
-  src/motion/window_stream.cpp src/motion/metrics.cpp src/motion/paired_take.cpp)
+  src/motion/window_stream.cpp src/motion/metrics.cpp src/motion/paired_take.cpp src/motion/savitzky_golay.cpp)
 add_library(usolver::motion ALIAS usolver_motion)
 target_include_directories(usolver_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_motion
@@ -36,6 +36,7 @@ target_link_libraries(usolver_network
   PRIVATE usolver::fit ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 # The streaming model's per-frame pass is the live hot path: small Eigen products, vectorised.
 set_source_files_properties(src/network/streaming_model.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+target_compile_definitions(usolver_network PRIVATE USOLVER_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 # Torch's headers warn under -Wpedantic; they are not ours to fix.
 target_compile_options(usolver_network PRIVATE -Wno-pedantic -Wno-unused-parameter)
 
@@ -55,9 +56,16 @@ target_compile_definitions(usolver-data PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SO
 set(USOLVER_DEFAULT_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41.safetensors")
 set(USOLVER_STREAMING_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/models/usolver-cmu41-stream.safetensors")
 
+# Scoring against the test data (the synthetic test split, the real paired take).
+add_library(usolver_evaluation src/network/evaluation.cpp)
+add_library(usolver::evaluation ALIAS usolver_evaluation)
+target_link_libraries(usolver_evaluation PUBLIC usolver::network PRIVATE usolver::replay)
 add_executable(usolver-eval src/eval_main.cpp)
-target_link_libraries(usolver-eval PRIVATE usolver::network usolver::replay nlohmann_json::nlohmann_json)
-target_compile_definitions(usolver-eval PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}" USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}")
+target_link_libraries(usolver-eval PRIVATE usolver::evaluation usolver::transport nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver-eval PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
+add_executable(usolver-compare src/compare_main.cpp)
+target_link_libraries(usolver-compare PRIVATE usolver::evaluation usolver::transport nlohmann_json::nlohmann_json)
+target_compile_definitions(usolver-compare PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
 
 # The solvers behind the PoseSolver interface: U-Solver and the classical cluster solver.
 add_library(usolver_solver src/marker_profile.cpp src/cluster_solver.cpp src/network_solver.cpp)
@@ -71,8 +79,6 @@ target_compile_definitions(usolver_solver PRIVATE
   USOLVER_STREAMING_MODEL="${USOLVER_STREAMING_MODEL}")
 add_executable(usolver-solve src/solve_main.cpp)
 target_link_libraries(usolver-solve PRIVATE usolver::network usolver::replay)
-target_compile_definitions(usolver-solve PRIVATE USOLVER_DEFAULT_MODEL="${USOLVER_DEFAULT_MODEL}"
-  USOLVER_STREAMING_MODEL="${USOLVER_STREAMING_MODEL}")
 
 # The HTML report of a solved take (no torch: it draws what it is given) and usolver-report.
 add_library(usolver_report src/report/html_report.cpp)

@@ -146,3 +146,40 @@ TEST(Trainer, AFixedSeedGivesTheSameRun) {
   Trainer c(info, o);
   EXPECT_NE(c.step(batch).total, Trainer(info, TrainOptions{}).step(batch).total);
 }
+
+// Holden's per-frame network (issue 5's learnt baseline) lives in the same module: it trains,
+// every weight learns, and its file loads and solves like a U-Solver model.
+TEST(Trainer, TheResnetBaselineTrainsSavesAndSolves) {
+  ModelInfo info = tiny_info();
+  info.config.architecture = "resnet";
+  info.config.d_model = 32;
+  info.config.blocks = 2;
+  TrainOptions o;
+  o.learning_rate = 3e-3;
+  o.epoch_windows = 4;
+  o.decay_every_epochs = 1000;
+  Trainer t(info, o);
+  const std::int64_t D = 32, M = 5, J = 3;
+  EXPECT_EQ(t.parameter_count(), (4 * M * D + D) + 2 * 2 * (D * D + D) + (D * 9 * J + 9 * J));
+  EXPECT_TRUE(t.alphas().empty());
+  const auto batch = tiny_batch(info, 4);
+  const double first = t.step(batch).total;
+  EXPECT_EQ(t.parameters_without_gradient(), std::vector<std::string>{});
+  double last = first;
+  for (int i = 0; i < 600 && last > first / 10; ++i) last = t.step(batch).total;
+  EXPECT_LT(last, first / 10) << "after " << t.steps() << " steps";
+
+  const std::string path = (std::filesystem::temp_directory_path() / "usolver_test_resnet.safetensors").string();
+  t.save_model(path, info);
+  UsolverModel model = UsolverModel::load(path);
+  EXPECT_EQ(model.info().config.architecture, "resnet");
+  EXPECT_EQ(model.parameter_count(), t.parameter_count());
+  std::vector<float> y(static_cast<std::size_t>(info.config.frames) * J * 9), expected;
+  model.solve(1, batch.x.data(), batch.observed.data(), y.data());
+  motion::WindowBatch one = batch;
+  one.size = 1;
+  t.predict(one, expected);
+  ASSERT_EQ(expected.size(), y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i], expected[i], 1e-3) << i;
+  std::filesystem::remove(path);
+}

@@ -11,10 +11,6 @@
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/transport/tool_main.hpp"
 
-#ifndef USOLVER_DEFAULT_MODEL
-#error "USOLVER_DEFAULT_MODEL must name the shipped model"
-#endif
-
 namespace {
 
 using namespace usolver;
@@ -122,7 +118,7 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
 
 int main(int argc, char** argv) {
   CLI::App app{"Solves a whole C3D take with U-Solver: CSV of global joint transforms, or BVH.", "usolver-solve"};
-  std::string in, out, solver = "usolver", model = USOLVER_DEFAULT_MODEL;
+  std::string in, out, solver = "usolver", model;
   bool live = false;
   int threads = 2, batch = 32;
   app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
@@ -130,7 +126,7 @@ int main(int argc, char** argv) {
   std::string solvers;
   for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what;
   app.add_option("--solver", solver, "which solver:" + solvers)->capture_default_str();
-  app.add_option("--model", model, "model file (default: the shipped model; ik: the skeleton it declares)")->check(CLI::ExistingFile);
+  app.add_option("--model", model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
   app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
   app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
   app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));

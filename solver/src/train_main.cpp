@@ -191,10 +191,12 @@ int main(int argc, char** argv) {
   app.add_option("--minutes", o.minutes, "stop (and save) after this long, whatever --steps says");
   app.add_option("--batch", o.batch, "windows per step")->check(CLI::Range(1, 4096));
   app.add_option("--frames", o.net.frames, "window length T")->check(CLI::Range(3, 1024));
-  app.add_option("--d-model", o.net.d_model, "token width")->check(CLI::Range(4, 4096));
+  app.add_option("--architecture", o.net.architecture, "usolver, or resnet: Holden 2018's per-frame baseline (--d-model wide, --blocks residual blocks)")
+      ->check(CLI::IsMember({"usolver", "resnet"}))->capture_default_str();
+  app.add_option("--d-model", o.net.d_model, "token width (resnet: layer width)")->check(CLI::Range(4, 4096));
   app.add_option("--heads", o.net.heads, "attention heads")->check(CLI::Range(1, 64));
   app.add_option("--stages", o.net.stages, "U-Net stages L")->check(CLI::Range(1, 8));
-  app.add_option("--blocks", o.net.blocks, "DeST blocks per stage")->check(CLI::Range(1, 8));
+  app.add_option("--blocks", o.net.blocks, "DeST blocks per stage (resnet: residual blocks)")->check(CLI::Range(1, 8));
   app.add_flag("--causal", o.net.causal, "the streaming variant: causal temporal attention and MAN, per-frame centring");
   app.add_option("--lookback", o.net.lookback, "causal: frames a temporal attention sees")->check(CLI::Range(1, 1000));
   app.add_option("--man-kernel", o.net.man_kernel, "causal: frames the MAN sees")->check(CLI::Range(1, 1000));

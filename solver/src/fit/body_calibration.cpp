@@ -16,7 +16,8 @@ struct Problem {
   const std::uint8_t* observed;
   std::vector<int> frames;  // the picked frames
   double robust_mm, data_weight;
-  std::vector<double> bone_weight, marker_weight;  // 1 / sigma^2 of the priors
+  std::vector<Mat3> bone_prior;      // inverse covariance of b_j - template b_j
+  std::vector<double> marker_weight;  // 1 / sigma^2 of o_m - template o_m
 
   int nb() const { return 3 * (templ.joints() - 1); }
   int body_parameters() const { return nb() + 3 * templ.markers(); }
@@ -35,7 +36,10 @@ struct Problem {
       for (int m = 0; m < templ.markers(); ++m)
         if (seen(static_cast<int>(f), m, x))
           sum += data_weight * detail::robust_cost((x - poses[f].marker(body, m)).squaredNorm(), robust_mm);
-    for (int j = 1; j < templ.joints(); ++j) sum += bone_weight[j] * (body.bone_mm[j] - templ.bone_mm[j]).squaredNorm();
+    for (int j = 1; j < templ.joints(); ++j) {
+      const Vec3 d = body.bone_mm[j] - templ.bone_mm[j];
+      sum += d.dot(bone_prior[j] * d);
+    }
     for (int m = 0; m < templ.markers(); ++m) sum += marker_weight[m] * (body.marker_mm[m] - templ.marker_mm[m]).squaredNorm();
     return sum;
   }
@@ -101,8 +105,8 @@ void refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const Calib
       }
     }
     for (int j = 1; j < J; ++j) {
-      V.block<3, 3>(pr.bone(j), pr.bone(j)).diagonal().array() += pr.bone_weight[j];
-      gb.segment<3>(pr.bone(j)) -= pr.bone_weight[j] * (body.bone_mm[j] - templ.bone_mm[j]);
+      V.block<3, 3>(pr.bone(j), pr.bone(j)) += pr.bone_prior[j];
+      gb.segment<3>(pr.bone(j)) -= pr.bone_prior[j] * (body.bone_mm[j] - templ.bone_mm[j]);
     }
     for (int m = 0; m < M; ++m) {
       V.block<3, 3>(pr.marker(m), pr.marker(m)).diagonal().array() += pr.marker_weight[m];
@@ -156,10 +160,15 @@ KinematicBody calibrate_body(const KinematicBody& templ, const float* xyz_mm, co
   const int F = std::min<int>(options.max_frames, static_cast<int>(usable.size()));
   for (int i = 0; i < F; ++i) pr.frames.push_back(usable[static_cast<std::size_t>(i) * usable.size() / F]);
   if (F == 0) return templ;
-  pr.bone_weight.assign(J, 0);
+  // A bone may change its length freely but its direction hardly: the direction is the rest
+  // pose's convention, which markers cannot tell (turning a joint's frame and its children's
+  // offsets together moves no marker), so leaving it free would only blur the rotations.
+  pr.bone_prior.assign(J, Mat3::Zero());
   for (int j = 1; j < J; ++j) {
-    const double s = options.bone_sigma * templ.bone_mm[j].norm() + 10.0;
-    pr.bone_weight[j] = 1 / (s * s);
+    const double length = templ.bone_mm[j].norm(), along = options.bone_sigma * length + 10.0;
+    const Vec3 u = length > 1e-6 ? Vec3(templ.bone_mm[j] / length) : Vec3::Zero();
+    pr.bone_prior[j] = u * u.transpose() / (along * along) +
+                       (Mat3::Identity() - u * u.transpose()) / (options.bone_across_mm * options.bone_across_mm);
   }
   for (int m = 0; m < M; ++m) {
     const double s = std::max(m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : 20.0, 5.0);

@@ -9,6 +9,7 @@ namespace usolver::network {
 std::string NetworkConfig::to_json() const {
   nlohmann::json j{{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
                    {"heads", heads},   {"stages", stages},   {"blocks", blocks}, {"ffn_factor", ffn_factor}};
+  if (architecture != "usolver") j["architecture"] = architecture;  // likewise
   if (causal) {  // only then: the window models' files and checkpoints keep their config text
     j["causal"] = true;
     j["lookback"] = lookback;
@@ -25,6 +26,7 @@ NetworkConfig NetworkConfig::from_json(const std::string& text) {
                                {"d_model", &c.d_model}, {"heads", &c.heads}, {"stages", &c.stages},
                                {"blocks", &c.blocks}, {"ffn_factor", &c.ffn_factor}})
       *field = j.at(name).get<int>();
+    c.architecture = j.value("architecture", std::string("usolver"));
     c.causal = j.value("causal", false);
     if (c.causal) {
       c.lookback = j.at("lookback").get<int>();
@@ -43,6 +45,9 @@ void NetworkConfig::validate() const {
     if (v <= 0 || v > 100000) throw BadInputError(std::string("network config: expected a positive ") + name + ", got " + std::to_string(v));
   for (auto [name, v] : {std::pair{"lookback", lookback}, {"man_kernel", man_kernel}})
     if (v <= 0 || v > 1000) throw BadInputError(std::string("network config: expected a positive ") + name + " up to 1000, got " + std::to_string(v));
+  if (architecture != "usolver" && architecture != "resnet")
+    throw BadInputError("network config: expected architecture usolver or resnet, got '" + architecture + "'");
+  if (resnet() && causal) throw BadInputError("network config: the resnet baseline has no causal variant");
   if (frames < 3) throw BadInputError("network config: expected frames >= 3 (the acceleration loss), got " + std::to_string(frames));
   if (d_model % heads != 0)
     throw BadInputError("network config: expected d_model a multiple of heads, got " + std::to_string(d_model) + " and " + std::to_string(heads));

@@ -2,6 +2,8 @@
 
 #include "model_metadata.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
+#include "usolver/motion/joint_values.hpp"
+#include "usolver/motion/savitzky_golay.hpp"
 #include "usolver/network/safetensors.hpp"
 #include "usolver/transport/errors.hpp"
 
@@ -9,19 +11,30 @@ namespace usolver::network {
 
 namespace {
 
+// A network from a model file; `smooth` adds the Savitzky-Golay post-filter (causal in the live
+// protocol, where no later frame exists yet).
 class NetworkTakeSolver final : public TakeSolver {
  public:
-  NetworkTakeSolver(const std::string& path, int batch, int threads)
-      : model_(UsolverModel::load(path)), batch_(batch), threads_(threads) {}
+  NetworkTakeSolver(const std::string& path, const std::string& architecture, bool smooth, int batch, int threads)
+      : model_(UsolverModel::load(path)), smooth_(smooth), batch_(batch), threads_(threads) {
+    if (model_.info().config.architecture != architecture)
+      throw BadInputError(path + ": a " + model_.info().config.architecture + " model, not the " + architecture + " this solver runs");
+  }
   const ModelInfo& info() const override { return model_.info(); }
   std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol protocol, double) override {
-    return solve_take(model_, slotted, protocol, batch_, threads_);
+    // A per-frame network gives every frame the same output whichever window holds it.
+    const bool per_frame = model_.info().config.resnet();
+    std::vector<float> y = solve_take(model_, slotted, per_frame ? Protocol::offline : protocol, batch_, threads_);
+    if (smooth_)
+      motion::savitzky_golay({15, 2, protocol == Protocol::live}, slotted.frame_count, model_.info().config.joints * motion::kJointValues, y);
+    return y;
   }
-  bool causal() const override { return model_.info().config.causal; }
+  bool causal() const override { return model_.info().config.causal || (model_.info().config.resnet() && !smooth_); }
   std::int64_t parameter_count() const override { return model_.parameter_count(); }
 
  private:
   UsolverModel model_;
+  bool smooth_;
   int batch_, threads_;
 };
 
@@ -50,16 +63,24 @@ class KinematicTakeSolver final : public TakeSolver {
 
 const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
   static const std::vector<std::pair<std::string, std::string>> names{
-      {"usolver", "U-Solver, the network in --model (the default)"},
-      {"ik", "kinematic fit: per-frame robust Levenberg-Marquardt on --model's skeleton and the shipped layout, "
-             "bones and marker offsets calibrated on each take's first 2 s"},
+      {"usolver", "U-Solver, the network in --model (default: the shipped usolver-cmu41)"},
+      {"resnet", "Holden 2018's per-frame ResNet, trained here (default model: resnet-cmu41)"},
+      {"resnet-sg", "the ResNet with a Savitzky-Golay post-filter (15 frames, order 2; causal when live)"},
+      {"ik", "kinematic fit: per-frame robust Levenberg-Marquardt on the skeleton --model declares and the shipped "
+             "layout, bones and marker offsets calibrated on each take's first 2 s"},
   };
   return names;
 }
 
-std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model_path, int batch, int threads) {
-  if (name == "usolver") return std::make_unique<NetworkTakeSolver>(model_path, batch, threads);
-  if (name == "ik") return std::make_unique<KinematicTakeSolver>(model_path);
+std::string default_take_solver_model(const std::string& name) {
+  return std::string(USOLVER_MODEL_DIR) + (name.rfind("resnet", 0) == 0 ? "/resnet-cmu41.safetensors" : "/usolver-cmu41.safetensors");
+}
+
+std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {
+  const std::string path = model.empty() ? default_take_solver_model(name) : model;
+  if (name == "usolver") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+  if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
+  if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
   std::string known;
   for (const auto& [n, _] : take_solver_names()) known += (known.empty() ? "" : ", ") + n;
   throw BadInputError("no solver named '" + name + "' (known: " + known + ")");

@@ -74,17 +74,25 @@ torch::Tensor DestBlockImpl::forward(const torch::Tensor& x) {
   return mixed + ffn->forward(norm2->forward(mixed));
 }
 
-UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c)
-    : config(c),
-      embed(register_module("embed", nn::Linear(4, c.d_model))),
-      marker_embedding(register_parameter("marker_embedding", torch::randn({c.markers, c.d_model}) * 0.02)),
-      encoder(register_module("encoder", nn::ModuleList())),
-      decoder(register_module("decoder", nn::ModuleList())),
-      skips(register_module("skips", nn::ModuleList())),
-      bottom_tokens(register_module("bottom_tokens", nn::Linear(c.markers, c.joints))),
-      bottom_mlp(register_module("bottom_mlp", nn::Sequential(nn::Linear(c.d_model, 2 * c.d_model), nn::GELU(),
-                                                              nn::Linear(2 * c.d_model, c.d_model)))),
-      head(register_module("head", nn::Linear(c.d_model, 9))) {
+UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c) : config(c) {
+  if (c.resnet()) {
+    resnet_in = register_module("resnet_in", nn::Linear(4 * c.markers, c.d_model));
+    resnet_blocks = register_module("resnet_blocks", nn::ModuleList());
+    for (int b = 0; b < c.blocks; ++b)
+      resnet_blocks->push_back(nn::Sequential(nn::Linear(c.d_model, c.d_model), nn::ReLU(), nn::Linear(c.d_model, c.d_model)));
+    head = register_module("head", nn::Linear(c.d_model, 9 * c.joints));
+    return;
+  }
+  // Registered in the order the members were once initialised in, so a seed gives the same weights.
+  embed = register_module("embed", nn::Linear(4, c.d_model));
+  marker_embedding = register_parameter("marker_embedding", torch::randn({c.markers, c.d_model}) * 0.02);
+  encoder = register_module("encoder", nn::ModuleList());
+  decoder = register_module("decoder", nn::ModuleList());
+  skips = register_module("skips", nn::ModuleList());
+  bottom_tokens = register_module("bottom_tokens", nn::Linear(c.markers, c.joints));
+  bottom_mlp = register_module("bottom_mlp", nn::Sequential(nn::Linear(c.d_model, 2 * c.d_model), nn::GELU(),
+                                                             nn::Linear(2 * c.d_model, c.d_model)));
+  head = register_module("head", nn::Linear(c.d_model, 9));
   for (int l = 0; l < c.stages * c.blocks; ++l) {
     encoder->push_back(DestBlock(c));
     decoder->push_back(DestBlock(c));
@@ -95,6 +103,12 @@ UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c)
 }
 
 torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::Tensor& anchor_step) {
+  if (config.resnet()) {  // every frame on its own: [B, T, M * 4] -> [B, T, J, 9]
+    const auto B = input.size(0), T = input.size(1);
+    auto h = torch::relu(resnet_in->forward(input.reshape({B, T, -1})));
+    for (const auto& block : *resnet_blocks) h = h + block->as<nn::SequentialImpl>()->forward(h);
+    return head->forward(h).view({B, T, config.joints, 9});
+  }
   const int L = config.stages, blocks = config.blocks;
   // [B, T, M, D]: the token, its slot, and when (window models) or how the frame moved (causal)
   auto h = embed->forward(input) + marker_embedding +
@@ -117,6 +131,7 @@ torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::T
 
 std::vector<torch::Tensor> UsolverNetImpl::alphas() const {
   std::vector<torch::Tensor> out;
+  if (config.resnet()) return out;
   for (const auto& list : {encoder, decoder})
     for (const auto& m : *list) out.push_back(m->as<DestBlockImpl>()->alpha());
   return out;
@@ -154,7 +169,8 @@ Centred centre_frames(const torch::Tensor& x_mm, const torch::Tensor& observed) 
 }
 
 Centred centre_input(const NetworkConfig& config, const torch::Tensor& x_mm, const torch::Tensor& observed) {
-  return config.causal ? centre_frames(x_mm, observed) : centre_window(x_mm, observed);
+  // The per-frame baseline sees one frame at a time, so its centre is that frame's own.
+  return config.causal || config.resnet() ? centre_frames(x_mm, observed) : centre_window(x_mm, observed);
 }
 
 torch::Tensor to_centred(const torch::Tensor& y_mm, const torch::Tensor& centre) {

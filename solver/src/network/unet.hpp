@@ -50,7 +50,9 @@ TORCH_MODULE(DestBlock);
 
 /// The U-Net: marker tokens through L encoder stages, projected (marker axis -> joint axis) into
 /// the bottom MLP and into every matching decoder stage (skips), joint tokens through L decoder
-/// stages, then a head to 9 values per joint.
+/// stages, then a head to 9 values per joint. With config.resnet() the same module holds the
+/// per-frame baseline instead (resnet_in, resnet_blocks, head), so training, files and solving
+/// are shared.
 struct UsolverNetImpl : torch::nn::Module {
   explicit UsolverNetImpl(const NetworkConfig& c);
   /// input [B, T, M, 4] (centred metres + observed flag) -> [B, T, J, 9] (6D, centred metres);
@@ -65,6 +67,8 @@ struct UsolverNetImpl : torch::nn::Module {
   torch::nn::Linear bottom_tokens{nullptr};
   torch::nn::Sequential bottom_mlp{nullptr};
   torch::nn::Linear head{nullptr};
+  torch::nn::Linear resnet_in{nullptr};       ///< resnet: M * 4 -> d_model
+  torch::nn::ModuleList resnet_blocks{nullptr};  ///< resnet: x + Linear(ReLU(Linear(x)))
 };
 TORCH_MODULE(UsolverNet);
 

@@ -8,11 +8,12 @@
 namespace usolver::fit {
 
 struct CalibrationOptions {
-  int passes = 2;             ///< each: track the frames with the body so far, then bundle-adjust
+  int passes = 1;             ///< each: track the frames with the body so far, then bundle-adjust
   int iterations = 15;        ///< Levenberg-Marquardt iterations over poses and body together
   int max_frames = 40;        ///< frames used, spread evenly over the stretch
   double residual_mm = 10;    ///< expected marker noise: weighs the data against the priors
-  double bone_sigma = 0.15;   ///< prior: a bone within this fraction of the template's (plus 10 mm)
+  double bone_sigma = 0.15;   ///< prior: a bone's length within this fraction of the template's (plus 10 mm)
+  double bone_across_mm = 5;  ///< and its end within this of the template's direction
 };
 
 /// Bundle adjustment over a stretch of `frames` frames (markers * 3 floats and markers flags

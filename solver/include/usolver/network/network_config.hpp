@@ -21,9 +21,14 @@ struct NetworkConfig {
   bool causal = false;
   int lookback = 32;     ///< W, frames a causal temporal attention sees (the newest included)
   int man_kernel = 8;    ///< k, frames the causal MAN sees
+  /// "usolver", or "resnet": Holden 2018's per-frame denoising network, the learnt baseline of
+  /// docs/baselines.md (each frame alone: its markers -> d_model wide ReLU layers with `blocks`
+  /// residual blocks -> joints; heads, stages and the causal fields unused).
+  std::string architecture = "usolver";
 
   /// Frames of history the newest frame's output depends on (causal models): every block looks
   /// back lookback - 1 frames in attention and man_kernel - 1 more in its MAN.
+  bool resnet() const { return architecture == "resnet"; }
   int receptive_field() const { return 1 + 2 * stages * blocks * (lookback - 1 + man_kernel - 1); }
 
   std::string to_json() const;

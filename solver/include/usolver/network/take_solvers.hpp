@@ -27,11 +27,15 @@ class TakeSolver {
 /// (name, what it is) of every solver make_take_solver knows, for --help.
 const std::vector<std::pair<std::string, std::string>>& take_solver_names();
 
-/// "usolver": the network in `model_path`, `batch` windows a pass on `threads` threads.
-/// "ik": the kinematic fit (usolver/fit), with the skeleton that `model_path` declares (its
-/// joints, parents and reference bone offsets) and the shipped marker layout, calibrated on the
-/// first 2 s of each take. Throws BadInputError for an unknown name or an unusable model file.
-std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model_path, int batch = 16,
+/// The shipped model a solver runs when given none (ik: the one whose skeleton it borrows).
+std::string default_take_solver_model(const std::string& name);
+
+/// "usolver" / "resnet": the network in `model_path` (empty: the default), `batch` windows a
+/// pass on `threads` threads; "resnet-sg" adds the post-filter. "ik": the kinematic fit
+/// (usolver/fit) with the skeleton `model_path` declares (joints, parents, reference bone
+/// offsets) and the shipped marker layout, calibrated on the first 2 s of each take. Throws
+/// BadInputError for an unknown name, an unusable model file or one of another architecture.
+std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model_path = {}, int batch = 16,
                                              int threads = 1);
 
 }  // namespace usolver::network

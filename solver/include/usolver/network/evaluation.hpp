@@ -1,0 +1,55 @@
+#pragma once
+// usolver-eval's and usolver-compare's scoring: a take solver on the held-out synthetic test split
+// (at a given noise) and on the real paired take cmu-01_01, in both protocols (docs/network.md).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "usolver/motion/corruption.hpp"
+#include "usolver/motion/marker_layout.hpp"
+#include "usolver/motion/motion_library.hpp"
+#include "usolver/motion/paired_take.hpp"
+#include "usolver/network/take_solvers.hpp"
+
+namespace usolver::network {
+
+struct EvalResult {
+  std::string data, noise, protocol;
+  double frames = 0, mpjpe_mm = 0, mpjre_deg = 0, mpmpe_mm = 0, accel_error_mm = 0;
+  double solve_seconds = 0;  ///< time spent in the solver, this protocol
+};
+
+/// The test data, loaded once and scored against any number of solvers.
+class Evaluation {
+ public:
+  /// data_dir is ../shared/data; max_takes limits the synthetic takes (0 = all 49); seed picks
+  /// the synthetic subjects and noise. Throws BadInputError naming a missing or broken file.
+  Evaluation(const std::string& data_dir, int max_takes = 0, std::uint64_t seed = 7);
+
+  /// Every synthetic test take as one stream with a random subject, corrupted by `noise`.
+  std::vector<EvalResult> synthetic(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise) const;
+  /// The real capture's markers against the Vicon solve.
+  std::vector<EvalResult> real(TakeSolver& solver) const;
+
+  int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
+  std::string synthetic_label() const;
+  /// Markers of the shipped layout that the real capture lacks (never observed).
+  const std::vector<std::string>& real_missing() const { return missing_; }
+
+ private:
+  void check(const TakeSolver& solver) const;
+
+  std::uint64_t seed_;
+  motion::MarkerLayout layout_;
+  motion::BoundLayout bound_;
+  motion::MotionLibrary test_;
+  motion::PairedTake real_;
+  motion::MarkerTrajectories real_slotted_;
+  double real_rate_hz_ = 120;
+  std::vector<std::string> missing_;
+};
+
+/// The noises the tables use: none, and the paper's (sigma_o = sigma_s = 0.1, beta = 0.3 m).
+motion::CorruptionConfig clean_noise();
+
+}  // namespace usolver::network
