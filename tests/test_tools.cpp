@@ -58,7 +58,7 @@ std::pair<nlohmann::json, std::string> live_on_demo_capture(const test::ScratchD
 
 TEST(Tools, HelpVersionAndBadUsage) {
   test::ScratchDir dir;
-  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "report"}) {
+  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "report", "compare"}) {
     SCOPED_TRACE(verb);
     const auto help = run(dir, verb, {"--help"});
     EXPECT_EQ(help.rc, 0);
@@ -306,13 +306,11 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 }  // namespace
 
-// usolver-solve on a real capture: the CSV contract (header, one row per frame and joint, C3D
-// frame numbers, ASF names, mm in the C3D frame, unit quaternions) and a BVH that reads back.
-TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
-  test::ScratchDir dir;
-  const auto csv = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv"}, 120s);
-  ASSERT_EQ(csv.rc, 0) << csv.err;
-  std::ifstream in(dir / "take.csv");
+// usolver-solve's CSV of the demo capture: the contract (header, one row per frame and joint, C3D
+// frame numbers, ASF names, unit quaternions); returns the solved root's mean distance (mm) from
+// the capture's waist markers, which shows positions in mm in the C3D frame.
+double check_solved_csv(const fs::path& csv) {
+  std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "frame,joint,x,y,z,qw,qx,qy,qz");
@@ -328,13 +326,13 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
   int waist_frames = 0;
   while (std::getline(in, line)) {
     const auto f = split_csv(line);
-    ASSERT_EQ(f.size(), 9u) << line;
+    if (f.size() != 9u) return ADD_FAILURE() << line, 1e9;
     const std::int64_t frame = std::stoll(f[0]);
-    ASSERT_EQ(frame, take.first_frame + static_cast<std::int64_t>(rows / joints.size()));
-    ASSERT_EQ(f[1], joints[rows % joints.size()]);
+    if (frame != take.first_frame + static_cast<std::int64_t>(rows / joints.size()) || f[1] != joints[rows % joints.size()])
+      return ADD_FAILURE() << "row " << rows << ": " << line, 1e9;
     double norm = 0;
     for (int k = 5; k < 9; ++k) norm += std::stod(f[k]) * std::stod(f[k]);
-    ASSERT_NEAR(norm, 1.0, 2e-4);
+    EXPECT_NEAR(norm, 1.0, 2e-4) << line;
     const auto t = frame - take.first_frame;
     if (f[1] == "root" && take.is_valid(t, lfwt) && take.is_valid(t, rbwt)) {
       const float* a = take.position(t, lfwt);
@@ -345,8 +343,18 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
     ++rows;
   }
   EXPECT_EQ(rows, static_cast<std::size_t>(take.frame_count) * joints.size());
-  ASSERT_GT(waist_frames, 1000);
-  EXPECT_LT(root_to_waist / waist_frames, 500.0);  // the solved pelvis is where the capture's waist is
+  EXPECT_GT(waist_frames, 1000);
+  return root_to_waist / std::max(waist_frames, 1);
+}
+
+// usolver-solve on a real capture: the CSV contract and a BVH that reads back.
+TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
+  test::ScratchDir dir;
+  const auto csv = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv"}, 120s);
+  ASSERT_EQ(csv.rc, 0) << csv.err;
+  EXPECT_LT(check_solved_csv(dir / "take.csv"), 500.0);  // the solved pelvis is where the capture's waist is
+  const C3dTake take = read_c3d(demo_capture());
+  const auto joints = usolver::motion::load_skeleton_profile(usolver::motion::default_skeleton_profile_path()).joints;
 
   const auto bvh = run(dir, "solve", {demo_capture(), "-o", dir / "take.bvh"}, 120s);
   ASSERT_EQ(bvh.rc, 0) << bvh.err;
@@ -356,6 +364,51 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
   EXPECT_NEAR(read.motion.rate_hz, 120.0, 0.01);
   EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "take.txt"}).rc, 3);
   EXPECT_EQ(run(dir, "solve", {dir / "take.csv", "-o", dir / "x.csv"}).rc, 3);
+}
+
+// Every baseline through usolver-solve --solver: the same CSV contract, the pelvis on the waist.
+TEST(Tools, SolveRunsEveryBaselineToTheSameCsv) {
+  test::ScratchDir dir;
+  for (const char* solver : {"ik", "resnet", "resnet-sg", "usolver-stream"}) {
+    SCOPED_TRACE(solver);
+    const auto r = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv", "--solver", solver}, 120s);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_NE(r.err.find(std::string("with ") + solver), std::string::npos) << r.err;
+    EXPECT_LT(check_solved_csv(dir / "take.csv"), 150.0);
+  }
+  EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "x.csv", "--solver", "nope"}).rc, 2);
+  // A model file of another architecture than the solver's is bad input, named.
+  const auto wrong = run(dir, "solve", {demo_capture(), "-o", dir / "x.csv", "--solver", "usolver", "--model",
+                                        (test::source_dir() / "solver/models/resnet-cmu41.safetensors").string()});
+  EXPECT_EQ(wrong.rc, 3);
+  EXPECT_NE(wrong.err.find("resnet-cmu41.safetensors: a resnet model"), std::string::npos) << wrong.err;
+}
+
+// usolver-eval and usolver-compare on the real data (a short run: one synthetic take): the
+// table, the JSON and the robustness SVG with a line per solver and noise.
+TEST(Tools, EvalAndCompareScoreTheBaselines) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const std::string data = (test::shared_dir() / "data").string();
+  const auto eval = run(dir, "eval", {"--solver", "ik", "--max-takes", "1", "--data", data, "--json", dir / "ik.json"}, 300s);
+  ASSERT_EQ(eval.rc, 0) << eval.err;
+  EXPECT_NE(eval.out.find("| real cmu-01_01 (Vicon markers vs Vicon solve) | real | live |"), std::string::npos) << eval.out;
+  const auto scores = nlohmann::json::parse(std::ifstream(dir / "ik.json"));
+  ASSERT_EQ(scores["results"].size(), 6u);
+  EXPECT_LT(scores["results"][4]["mpjpe_mm"].get<double>(), 40.0);  // the fit on the real take
+
+  const auto compare = run(dir, "compare", {"--solvers", "ik,resnet", "--max-takes", "1", "--curve-takes", "1", "--data", data,
+                                            "--robustness", dir / "curve.svg", "--json", dir / "all.json"}, 600s);
+  ASSERT_EQ(compare.rc, 0) << compare.err;
+  EXPECT_NE(compare.out.find("| resnet | 621775 | 222016 | real cmu-01_01 | live |"), std::string::npos) << compare.out;
+  const auto all = nlohmann::json::parse(std::ifstream(dir / "all.json"));
+  EXPECT_EQ(all["table"].size(), 8u);       // 2 solvers x (synthetic, real) x (offline, live)
+  EXPECT_EQ(all["robustness"].size(), 30u);  // 3 noises x 5 values x 2 solvers
+  std::ifstream svg_in(dir / "curve.svg");
+  const std::string svg((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
+  std::size_t lines = 0;
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
+  EXPECT_EQ(lines, 6u);
 }
 
 // usolver-report on the real paired take, looked at by a browser: headless Chromium renders the

@@ -15,7 +15,7 @@ using namespace usolver;
 using namespace usolver::network;
 
 struct Options {
-  std::vector<std::string> solvers{"usolver", "resnet", "resnet-sg", "ik"};
+  std::vector<std::string> solvers{"usolver", "usolver-stream", "resnet", "resnet-sg", "ik"};
   std::string data = USOLVER_SOURCE_DIR "/../shared/data", json, robustness;
   int max_takes = 0, curve_takes = 12, threads = 2;
 };
@@ -104,7 +104,7 @@ int compare(const Options& o) {
         {"shift range beta", "(m)", {0.1, 0.2, 0.3, 0.4, 0.5}, [](motion::CorruptionConfig& c, double v) { c.beta_mm = 1000 * v; }}};
     std::vector<std::string> curve_solvers;
     for (const auto& s : o.solvers)
-      if (s != "resnet-sg") curve_solvers.push_back(s);
+      if (s != "resnet-sg" && s != "usolver-stream") curve_solvers.push_back(s);  // the paper's three
     const Evaluation few(o.data, o.curve_takes);
     std::vector<std::vector<std::vector<double>>> mpjpe(sweeps.size(), std::vector<std::vector<double>>(curve_solvers.size()));
     std::printf("\nRobustness (%s, offline protocol): MPJPE mm\n\n| noise | value |", few.synthetic_label().c_str());
@@ -120,7 +120,7 @@ int compare(const Options& o) {
         sweeps[p].apply(c, v);
         std::printf("| %s | %g |", sweeps[p].name.c_str(), v);
         for (std::size_t s = 0; s < solvers.size(); ++s) {
-          const double e = few.synthetic(*solvers[s], sweeps[p].name, c)[0].mpjpe_mm;
+          const double e = few.synthetic(*solvers[s], sweeps[p].name, c, false)[0].mpjpe_mm;
           mpjpe[p][s].push_back(e);
           std::printf(" %.1f |", e);
           curve.push_back({{"noise", sweeps[p].name}, {"value", v}, {"solver", curve_solvers[s]}, {"mpjpe_mm", e}});
@@ -146,8 +146,10 @@ int main(int argc, char** argv) {
   CLI::App app{"U-Solver against its baselines on the same data and protocols: a markdown table (and the robustness curve).", "usolver-compare"};
   Options o;
   std::string solvers;
-  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what;
-  app.add_option("--solvers", o.solvers, "solvers to compare, each with its shipped model:" + solvers)->delimiter(',')->capture_default_str();
+  std::vector<std::string> names;
+  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what, names.push_back(name);
+  app.add_option("--solvers", o.solvers, "solvers to compare, each with its shipped model:" + solvers)
+      ->delimiter(',')->check(CLI::IsMember(names))->capture_default_str();
   app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");
   app.add_option("--robustness", o.robustness, "also sweep the noise (the paper's Fig. 8) and draw it into this SVG");

@@ -33,10 +33,12 @@ struct Score {
 
 // Solves both protocols (once for a causal solver: it is the same solve) and scores each.
 template <typename ScoreFn>
-void both_protocols(TakeSolver& solver, const MarkerTrajectories& slotted, double rate_hz, Score (&scores)[2], ScoreFn score) {
+void both_protocols(TakeSolver& solver, const MarkerTrajectories& slotted, double rate_hz, Score (&scores)[2], ScoreFn score,
+                    bool live = true) {
   std::vector<float> y;
   double seconds = 0;
   for (Protocol p : {Protocol::offline, Protocol::live}) {
+    if (p == Protocol::live && !live) break;
     if (y.empty() || !solver.causal()) {
       const auto t0 = std::chrono::steady_clock::now();
       y = solver.solve(slotted, p, rate_hz);
@@ -81,7 +83,8 @@ std::string Evaluation::synthetic_label() const {
   return "synthetic test (" + std::to_string(test_.takes.size()) + " takes, subjects 13 14 hdm05-mm)";
 }
 
-std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise) const {
+std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
+                                              bool live) const {
   check(solver);
   const int J = test_.profile.size();
   Score scores[2];
@@ -90,9 +93,11 @@ std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::str
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     both_protocols(solver, slotted, test_.takes[k].rate_hz, scores, [&](Score& sc, const std::vector<float>& y) {
       sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
-    });
+    }, live);
   }
-  return {scores[0].result(synthetic_label(), noise_name, Protocol::offline), scores[1].result(synthetic_label(), noise_name, Protocol::live)};
+  std::vector<EvalResult> out{scores[0].result(synthetic_label(), noise_name, Protocol::offline)};
+  if (live) out.push_back(scores[1].result(synthetic_label(), noise_name, Protocol::live));
+  return out;
 }
 
 std::vector<EvalResult> Evaluation::real(TakeSolver& solver) const {

@@ -64,6 +64,7 @@ class KinematicTakeSolver final : public TakeSolver {
 const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
   static const std::vector<std::pair<std::string, std::string>> names{
       {"usolver", "U-Solver, the network in --model (default: the shipped usolver-cmu41)"},
+      {"usolver-stream", "U-Solver's streaming variant (default model: usolver-cmu41-stream), what usolver-live runs per frame"},
       {"resnet", "Holden 2018's per-frame ResNet, trained here (default model: resnet-cmu41)"},
       {"resnet-sg", "the ResNet with a Savitzky-Golay post-filter (15 frames, order 2; causal when live)"},
       {"ik", "kinematic fit: per-frame robust Levenberg-Marquardt on the skeleton --model declares and the shipped "
@@ -73,12 +74,13 @@ const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
 }
 
 std::string default_take_solver_model(const std::string& name) {
-  return std::string(USOLVER_MODEL_DIR) + (name.rfind("resnet", 0) == 0 ? "/resnet-cmu41.safetensors" : "/usolver-cmu41.safetensors");
+  const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41" : name == "usolver-stream" ? "usolver-cmu41-stream" : "usolver-cmu41";
+  return std::string(USOLVER_MODEL_DIR) + "/" + file + ".safetensors";
 }
 
 std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {
   const std::string path = model.empty() ? default_take_solver_model(name) : model;
-  if (name == "usolver") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+  if (name == "usolver" || name == "usolver-stream") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
   if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
   if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
   std::string known;

@@ -26,8 +26,10 @@ class Evaluation {
   /// the synthetic subjects and noise. Throws BadInputError naming a missing or broken file.
   Evaluation(const std::string& data_dir, int max_takes = 0, std::uint64_t seed = 7);
 
-  /// Every synthetic test take as one stream with a random subject, corrupted by `noise`.
-  std::vector<EvalResult> synthetic(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise) const;
+  /// Every synthetic test take as one stream with a random subject, corrupted by `noise`: the
+  /// offline result, then (unless !live) the live one.
+  std::vector<EvalResult> synthetic(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise,
+                                    bool live = true) const;
   /// The real capture's markers against the Vicon solve.
   std::vector<EvalResult> real(TakeSolver& solver) const;
 
