@@ -183,3 +183,41 @@ TEST(Trainer, TheResnetBaselineTrainsSavesAndSolves) {
   for (std::size_t i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i], expected[i], 1e-3) << i;
   std::filesystem::remove(path);
 }
+
+// The paper's Table 5 ablations: each is a network that trains, with every weight learning, and
+// a file that loads back with its ablation; quaternion outputs are valid rotations.
+TEST(Trainer, EveryAblationTrainsWithGradientsEverywhereAndRoundTrips) {
+  const Trainer full(tiny_info(), TrainOptions{});
+  for (const char* ablation : {"no-man", "tcn-man", "joint-2d", "no-temporal", "no-spatial", "quaternion"}) {
+    SCOPED_TRACE(ablation);
+    ModelInfo info = tiny_info();
+    info.config.ablation = ablation;
+    Trainer t(info, TrainOptions{});
+    EXPECT_NE(t.parameter_count(), full.parameter_count());
+    const auto batch = tiny_batch(info, 2);
+    const double first = t.step(batch).total;
+    EXPECT_EQ(t.parameters_without_gradient(), std::vector<std::string>{});
+    double last = first;
+    for (int i = 0; i < 30; ++i) last = t.step(batch).total;
+    EXPECT_LT(last, first);
+    const std::string path = (std::filesystem::temp_directory_path() / "usolver_test_ablation.safetensors").string();
+    t.save_model(path, info);
+    UsolverModel model = UsolverModel::load(path);
+    EXPECT_EQ(model.info().config.ablation, ablation);
+    std::vector<float> y(static_cast<std::size_t>(info.config.frames) * info.config.joints * 9);
+    model.solve(1, batch.x.data(), batch.observed.data(), y.data());
+    for (std::size_t j = 0; j < y.size(); j += 9) {
+      const double c0 = std::hypot(y[j], y[j + 1], y[j + 2]), c1 = std::hypot(y[j + 3], y[j + 4], y[j + 5]);
+      if (std::string(ablation) == "quaternion") {
+        ASSERT_NEAR(c0, 1.0, 1e-4);
+        ASSERT_NEAR(c1, 1.0, 1e-4);
+        ASSERT_NEAR(y[j] * y[j + 3] + y[j + 1] * y[j + 4] + y[j + 2] * y[j + 5], 0.0, 1e-4);
+      }
+      for (int k = 0; k < 9; ++k) ASSERT_TRUE(std::isfinite(y[j + k]));
+    }
+    std::filesystem::remove(path);
+  }
+  ModelInfo bad = tiny_info();
+  bad.config.ablation = "no-such";
+  EXPECT_THROW(Trainer(bad, TrainOptions{}), BadInputError);
+}

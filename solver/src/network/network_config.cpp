@@ -1,5 +1,7 @@
 #include "usolver/network/network_config.hpp"
 
+#include <algorithm>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "usolver/transport/errors.hpp"
@@ -10,6 +12,7 @@ std::string NetworkConfig::to_json() const {
   nlohmann::json j{{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
                    {"heads", heads},   {"stages", stages},   {"blocks", blocks}, {"ffn_factor", ffn_factor}};
   if (architecture != "usolver") j["architecture"] = architecture;  // likewise
+  if (!ablation.empty()) j["ablation"] = ablation;
   if (causal) {  // only then: the window models' files and checkpoints keep their config text
     j["causal"] = true;
     j["lookback"] = lookback;
@@ -27,6 +30,7 @@ NetworkConfig NetworkConfig::from_json(const std::string& text) {
                                {"blocks", &c.blocks}, {"ffn_factor", &c.ffn_factor}})
       *field = j.at(name).get<int>();
     c.architecture = j.value("architecture", std::string("usolver"));
+    c.ablation = j.value("ablation", std::string());
     c.causal = j.value("causal", false);
     if (c.causal) {
       c.lookback = j.at("lookback").get<int>();
@@ -48,6 +52,11 @@ void NetworkConfig::validate() const {
   if (architecture != "usolver" && architecture != "resnet")
     throw BadInputError("network config: expected architecture usolver or resnet, got '" + architecture + "'");
   if (resnet() && causal) throw BadInputError("network config: the resnet baseline has no causal variant");
+  static const char* ablations[] = {"", "no-man", "tcn-man", "joint-2d", "no-temporal", "no-spatial", "quaternion"};
+  if (std::find(std::begin(ablations), std::end(ablations), ablation) == std::end(ablations))
+    throw BadInputError("network config: unknown ablation '" + ablation + "' (no-man, tcn-man, joint-2d, no-temporal, no-spatial, quaternion)");
+  if (!ablation.empty() && (causal || resnet()))
+    throw BadInputError("network config: ablation " + ablation + " is of the window U-Solver, not of a causal or resnet model");
   if (frames < 3) throw BadInputError("network config: expected frames >= 3 (the acceleration loss), got " + std::to_string(frames));
   if (d_model % heads != 0)
     throw BadInputError("network config: expected d_model a multiple of heads, got " + std::to_string(d_model) + " and " + std::to_string(heads));

@@ -41,16 +41,27 @@ torch::Tensor MotionAwareImpl::forward(const torch::Tensor& x) {
   return (y + fc2->forward(torch::gelu(fc1->forward(windows))).squeeze(-1)).permute({0, 3, 1, 2});
 }
 
-DestBlockImpl::DestBlockImpl(const NetworkConfig& c)
-    : config(c),
-      norm1(register_module("norm1", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
-      norm2(register_module("norm2", nn::LayerNorm(nn::LayerNormOptions({c.d_model})))),
-      spatial(register_module("spatial", SelfAttention(c.d_model, c.heads))),
-      temporal(register_module("temporal", SelfAttention(c.d_model, c.heads))),
-      man(register_module("man", MotionAware(c.frames, c.causal ? c.man_kernel : 0))),
-      ffn(register_module("ffn", nn::Sequential(nn::Linear(c.d_model, c.ffn_factor * c.d_model), nn::GELU(),
-                                                nn::Linear(c.ffn_factor * c.d_model, c.d_model)))),
-      alpha_logit(register_parameter("alpha_logit", torch::zeros({1}))) {
+TemporalConvImpl::TemporalConvImpl(int d)
+    : conv(register_module("conv", nn::Conv1d(nn::Conv1dOptions(d, d, 7).padding(3)))) {}
+
+torch::Tensor TemporalConvImpl::forward(const torch::Tensor& x) {
+  const auto B = x.size(0), T = x.size(1), N = x.size(2), D = x.size(3);
+  const auto y = x.permute({0, 2, 3, 1}).reshape({B * N, D, T});
+  return x + conv->forward(y).view({B, N, D, T}).permute({0, 3, 1, 2});
+}
+
+// Registered in the order the members were once initialised in, so a seed gives the same weights.
+DestBlockImpl::DestBlockImpl(const NetworkConfig& c) : config(c) {
+  const std::string& ab = c.ablation;
+  norm1 = register_module("norm1", nn::LayerNorm(nn::LayerNormOptions({c.d_model})));
+  norm2 = register_module("norm2", nn::LayerNorm(nn::LayerNormOptions({c.d_model})));
+  if (ab != "no-spatial") spatial = register_module("spatial", SelfAttention(c.d_model, c.heads));  // joint-2d: over T x N
+  if (ab != "no-temporal" && ab != "joint-2d") temporal = register_module("temporal", SelfAttention(c.d_model, c.heads));
+  if (ab != "no-man" && ab != "tcn-man") man = register_module("man", MotionAware(c.frames, c.causal ? c.man_kernel : 0));
+  if (ab == "tcn-man") tcn = register_module("tcn", TemporalConv(c.d_model));
+  ffn = register_module("ffn", nn::Sequential(nn::Linear(c.d_model, c.ffn_factor * c.d_model), nn::GELU(),
+                                              nn::Linear(c.ffn_factor * c.d_model, c.d_model)));
+  if (spatial && (temporal || man) && ab != "joint-2d") alpha_logit = register_parameter("alpha_logit", torch::zeros({1}));
   if (c.causal) temporal_bias = register_parameter("temporal_bias", torch::zeros({c.heads, c.lookback}));
 }
 
@@ -65,14 +76,45 @@ torch::Tensor DestBlockImpl::causal_bias(std::int64_t frames) const {
 torch::Tensor DestBlockImpl::forward(const torch::Tensor& x) {
   const auto B = x.size(0), T = x.size(1), N = x.size(2), D = x.size(3);
   const auto h = norm1->forward(x);
-  const auto s = spatial->forward(h.reshape({B * T, N, D})).view({B, T, N, D});
-  const auto bias = config.causal ? causal_bias(T) : torch::Tensor();
-  auto t = temporal->forward(h.permute({0, 2, 1, 3}).reshape({B * N, T, D}), bias).view({B, N, T, D}).permute({0, 2, 1, 3});
-  t = man->forward(t);
-  const auto a = alpha();
-  const auto mixed = x + (1 - a) * s + a * t;
+  torch::Tensor s, t;  // the spatial and the temporal branch, [B, T, N, D]
+  if (config.ablation == "joint-2d") {
+    t = spatial->forward(h.reshape({B, T * N, D})).view({B, T, N, D});  // every token with every token
+  } else {
+    if (spatial) s = spatial->forward(h.reshape({B * T, N, D})).view({B, T, N, D});
+    if (temporal) {
+      const auto bias = config.causal ? causal_bias(T) : torch::Tensor();
+      t = temporal->forward(h.permute({0, 2, 1, 3}).reshape({B * N, T, D}), bias).view({B, N, T, D}).permute({0, 2, 1, 3});
+    } else {
+      t = h;  // no-temporal: MAN alone mixes the frames
+    }
+  }
+  if (man) t = man->forward(t);
+  if (tcn) t = tcn->forward(t);
+  torch::Tensor mixed;
+  if (alpha_logit.defined()) {
+    const auto a = alpha();
+    mixed = x + (1 - a) * s + a * t;
+  } else {
+    mixed = x + (s.defined() && config.ablation == "no-temporal" ? s : t);
+  }
   return mixed + ffn->forward(norm2->forward(mixed));
 }
+
+namespace {
+
+// [..., 7] (quaternion w x y z, unnormalised; position) -> [..., 9] (the 6D of its rotation: the
+// first two columns of R, r00 r10 r20 r01 r11 r21; position).
+torch::Tensor quaternion_to_joint_values(const torch::Tensor& v) {
+  using torch::indexing::Slice;
+  const auto q = v.index({"...", Slice(0, 4)});
+  const auto n = q / q.norm(2, -1, true).clamp_min(1e-8);
+  const auto w = n.index({"...", 0}), x = n.index({"...", 1}), y = n.index({"...", 2}), z = n.index({"...", 3});
+  const auto sixd = torch::stack({1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
+                       2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)}, -1);
+  return torch::cat({sixd, v.index({"...", Slice(4, 7)})}, -1);
+}
+
+}  // namespace
 
 UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c) : config(c) {
   if (c.resnet()) {
@@ -92,7 +134,7 @@ UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c) : config(c) {
   bottom_tokens = register_module("bottom_tokens", nn::Linear(c.markers, c.joints));
   bottom_mlp = register_module("bottom_mlp", nn::Sequential(nn::Linear(c.d_model, 2 * c.d_model), nn::GELU(),
                                                              nn::Linear(2 * c.d_model, c.d_model)));
-  head = register_module("head", nn::Linear(c.d_model, 9));
+  head = register_module("head", nn::Linear(c.d_model, c.ablation == "quaternion" ? 7 : 9));
   for (int l = 0; l < c.stages * c.blocks; ++l) {
     encoder->push_back(DestBlock(c));
     decoder->push_back(DestBlock(c));
@@ -126,14 +168,16 @@ torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::T
     g = g + to_joints(*skips[l]->as<nn::LinearImpl>(), stage_out[l]);
     for (int b = 0; b < blocks; ++b) g = decoder[l * blocks + b]->as<DestBlockImpl>()->forward(g);
   }
-  return head->forward(g);
+  const auto out = head->forward(g);
+  return config.ablation == "quaternion" ? quaternion_to_joint_values(out) : out;
 }
 
 std::vector<torch::Tensor> UsolverNetImpl::alphas() const {
   std::vector<torch::Tensor> out;
   if (config.resnet()) return out;
   for (const auto& list : {encoder, decoder})
-    for (const auto& m : *list) out.push_back(m->as<DestBlockImpl>()->alpha());
+    for (const auto& m : *list)
+      if (m->as<DestBlockImpl>()->alpha_logit.defined()) out.push_back(m->as<DestBlockImpl>()->alpha());
   return out;
 }
 

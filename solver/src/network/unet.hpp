@@ -28,20 +28,29 @@ struct MotionAwareImpl : torch::nn::Module {
 };
 TORCH_MODULE(MotionAware);
 
+/// The tcn-man ablation's stand-in for MAN: a residual 1-D convolution over time (kernel 7).
+struct TemporalConvImpl : torch::nn::Module {
+  explicit TemporalConvImpl(int d_model);
+  torch::Tensor forward(const torch::Tensor& x);  ///< [B, T, N, D] -> same
+  torch::nn::Conv1d conv{nullptr};
+};
+TORCH_MODULE(TemporalConv);
+
 /// DeST: spatial attention among a frame's N tokens, temporal attention across T frames of each
 /// token followed by MAN, mixed as (1 - a) S + a MAN(T) with a = sigmoid(alpha_logit) in [0, 1];
 /// then a feed-forward layer; pre-norm residuals.
 struct DestBlockImpl : torch::nn::Module {
   DestBlockImpl(const NetworkConfig& c);
   torch::Tensor forward(const torch::Tensor& x);  ///< [B, T, N, D] -> same
-  torch::Tensor alpha() const { return torch::sigmoid(alpha_logit); }
+  torch::Tensor alpha() const { return torch::sigmoid(alpha_logit); }  ///< blocks with both branches only
   /// Causal models: [heads, T, T] scores bias, temporal_bias[h, t - s] for 0 <= t - s < lookback,
   /// -inf elsewhere (the future and the too-distant past).
   torch::Tensor causal_bias(std::int64_t frames) const;
   NetworkConfig config;
   torch::nn::LayerNorm norm1{nullptr}, norm2{nullptr};
   SelfAttention spatial{nullptr}, temporal{nullptr};
-  MotionAware man{nullptr};
+  MotionAware man{nullptr};  ///< absent in the no-man and tcn-man ablations
+  TemporalConv tcn{nullptr};  ///< tcn-man only
   torch::nn::Sequential ffn{nullptr};
   torch::Tensor alpha_logit;
   torch::Tensor temporal_bias;  ///< [heads, lookback], causal models only

@@ -28,6 +28,14 @@ struct NetworkConfig {
 
   /// Frames of history the newest frame's output depends on (causal models): every block looks
   /// back lookback - 1 frames in attention and man_kernel - 1 more in its MAN.
+  /// One of the paper's Table 5 ablations of a window model (docs/baselines.md), or "" for none:
+  /// "no-man" (temporal attention alone), "tcn-man" (MAN -> a 1-D convolution over 7 frames),
+  /// "joint-2d" (one attention over all T x N tokens instead of DeST's two), "no-temporal"
+  /// (spatial attention and MAN on the tokens), "no-spatial" (temporal attention and MAN),
+  /// "quaternion" (the head predicts a unit quaternion, turned into the 6D it is scored on).
+  /// w/o L_acc is a training option (usolver-train --acc-weight 0).
+  std::string ablation = {};
+
   bool resnet() const { return architecture == "resnet"; }
   int receptive_field() const { return 1 + 2 * stages * blocks * (lookback - 1 + man_kernel - 1); }
 
