@@ -2,12 +2,21 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <limits>
 #include <random>
 
 #include "toy_body.hpp"
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/transport/errors.hpp"
+
+// Counts heap allocations made through malloc (Eigen's and operator new's) by interposing it.
+extern "C" void* __libc_malloc(std::size_t);
+static std::atomic<long> g_mallocs{0};
+extern "C" void* malloc(std::size_t n) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
 
 namespace {
 
@@ -94,6 +103,21 @@ TEST(KinematicFitter, TooFewMarkersKeepThePreviousPoseAndSaySo) {
   std::fill(seen.begin() + 3, seen.end(), 0);  // three markers left
   EXPECT_FALSE(fitter.fit(toy::markers(body, toy::pose(body, 9)).data(), seen.data(), y.data()));
   EXPECT_EQ(y, before);
+}
+
+TEST(KinematicFitter, AFrameAllocatesNothing) {
+  const KinematicBody body = toy::body();
+  KinematicFitter fitter(body);
+  std::vector<float> y(body.joints() * motion::kJointValues);
+  std::vector<std::uint8_t> seen(body.markers(), 1);
+  std::vector<std::vector<float>> frames;
+  for (int t = 0; t < 20; ++t) frames.push_back(toy::markers(body, toy::pose(body, t)));
+  fitter.fit(frames[0].data(), seen.data(), y.data());  // the start from the rest pose
+  seen[5] = 0;
+  const long before = g_mallocs.load();
+  for (int t = 1; t < 20; ++t) fitter.fit(frames[t].data(), seen.data(), y.data());
+  EXPECT_EQ(g_mallocs.load() - before, 0);
+  EXPECT_GT(g_mallocs.load(), 0) << "the counter sees allocations at all";
 }
 
 TEST(KinematicFitter, RefusesABodyWhoseMarkersRideNoJoint) {
