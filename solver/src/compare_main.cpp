@@ -145,11 +145,8 @@ int compare(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"U-Solver against its baselines on the same data and protocols: a markdown table (and the robustness curve).", "usolver-compare"};
   Options o;
-  std::string solvers;
-  std::vector<std::string> names;
-  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what, names.push_back(name);
-  app.add_option("--solvers", o.solvers, "solvers to compare, each with its shipped model:" + solvers)
-      ->delimiter(',')->check(CLI::IsMember(names))->capture_default_str();
+  app.add_option("--solvers", o.solvers, "solvers to compare, each with its shipped model:" + take_solver_help())
+      ->delimiter(',')->check(CLI::IsMember(take_solver_list()))->capture_default_str();
   app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");
   app.add_option("--robustness", o.robustness, "also sweep the noise (the paper's Fig. 8) and draw it into this SVG");

@@ -56,10 +56,7 @@ int evaluate(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"Scores a solver: synthetic held-out test (clean, paper noise) and the real paired take, offline and live.", "usolver-eval"};
   Options o;
-  std::string solvers;
-  std::vector<std::string> names;
-  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what, names.push_back(name);
-  app.add_option("--solver", o.solver, "which solver:" + solvers)->check(CLI::IsMember(names))->capture_default_str();
+  app.add_option("--solver", o.solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
   app.add_option("--model", o.model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
   app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
   app.add_option("--json", o.json, "also write the results here");

@@ -123,10 +123,7 @@ int main(int argc, char** argv) {
   int threads = 2, batch = 32;
   app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
-  std::string solvers;
-  std::vector<std::string> names;
-  for (const auto& [name, what] : take_solver_names()) solvers += "\n  " + name + ": " + what, names.push_back(name);
-  app.add_option("--solver", solver, "which solver:" + solvers)->check(CLI::IsMember(names))->capture_default_str();
+  app.add_option("--solver", solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
   app.add_option("--model", model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
   app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
   app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));

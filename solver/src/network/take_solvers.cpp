@@ -73,6 +73,18 @@ const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
   return names;
 }
 
+std::vector<std::string> take_solver_list() {
+  std::vector<std::string> out;
+  for (const auto& [name, what] : take_solver_names()) out.push_back(name);
+  return out;
+}
+
+std::string take_solver_help() {
+  std::string out;
+  for (const auto& [name, what] : take_solver_names()) out += "\n  " + name + ": " + what;
+  return out;
+}
+
 std::string default_take_solver_model(const std::string& name) {
   const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41" : name == "usolver-stream" ? "usolver-cmu41-stream" : "usolver-cmu41";
   return std::string(USOLVER_MODEL_DIR) + "/" + file + ".safetensors";
@@ -84,7 +96,7 @@ std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std:
   if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
   if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
   std::string known;
-  for (const auto& [n, _] : take_solver_names()) known += (known.empty() ? "" : ", ") + n;
+  for (const auto& n : take_solver_list()) known += (known.empty() ? "" : ", ") + n;
   throw BadInputError("no solver named '" + name + "' (known: " + known + ")");
 }
 

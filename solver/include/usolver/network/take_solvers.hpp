@@ -24,8 +24,11 @@ class TakeSolver {
   virtual std::int64_t parameter_count() const = 0;  ///< learnt parameters (0 for a fit)
 };
 
-/// (name, what it is) of every solver make_take_solver knows, for --help.
+/// (name, what it is) of every solver make_take_solver knows.
 const std::vector<std::pair<std::string, std::string>>& take_solver_names();
+/// The names alone, and the lines "  name: what it is" for a tool's --help.
+std::vector<std::string> take_solver_list();
+std::string take_solver_help();
 
 /// The shipped model a solver runs when given none (ik: the one whose skeleton it borrows).
 std::string default_take_solver_model(const std::string& name);
