@@ -2,21 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <limits>
 #include <random>
 
 #include "toy_body.hpp"
 #include "usolver/motion/joint_values.hpp"
+#include "malloc_counter.hpp"
 #include "usolver/transport/errors.hpp"
-
-// Counts heap allocations made through malloc (Eigen's and operator new's) by interposing it.
-extern "C" void* __libc_malloc(std::size_t);
-static std::atomic<long> g_mallocs{0};
-extern "C" void* malloc(std::size_t n) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
 
 namespace {
 

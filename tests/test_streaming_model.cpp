@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <fstream>
 
@@ -12,18 +11,11 @@
 #include "usolver/network/take_solver.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/network/usolver_model.hpp"
+#include "malloc_counter.hpp"
 #include "usolver/transport/errors.hpp"
 
 using namespace usolver;
 using namespace usolver::network;
-
-// Counts heap allocations made through malloc (Eigen's and operator new's) by interposing it.
-extern "C" void* __libc_malloc(std::size_t);
-static std::atomic<long> g_mallocs{0};
-extern "C" void* malloc(std::size_t n) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
 
 namespace {
 

@@ -192,9 +192,9 @@ int main(int argc, char** argv) {
   app.add_option("--batch", o.batch, "windows per step")->check(CLI::Range(1, 4096));
   app.add_option("--frames", o.net.frames, "window length T")->check(CLI::Range(3, 1024));
   app.add_option("--architecture", o.net.architecture, "usolver, or resnet: Holden 2018's per-frame baseline (--d-model wide, --blocks residual blocks)")
-      ->check(CLI::IsMember({"usolver", "resnet"}))->capture_default_str();
+      ->check(CLI::IsMember(NetworkConfig::architectures()))->capture_default_str();
   app.add_option("--ablation", o.net.ablation, "one of the paper's Table 5 ablations (docs/baselines.md)")
-      ->check(CLI::IsMember({"no-man", "tcn-man", "joint-2d", "no-temporal", "no-spatial", "quaternion"}));
+      ->check(CLI::IsMember(NetworkConfig::ablations()));
   app.add_option("--d-model", o.net.d_model, "token width (resnet: layer width)")->check(CLI::Range(4, 4096));
   app.add_option("--heads", o.net.heads, "attention heads")->check(CLI::Range(1, 64));
   app.add_option("--stages", o.net.stages, "U-Net stages L")->check(CLI::Range(1, 8));

@@ -1,12 +1,21 @@
 #include "usolver/network/network_config.hpp"
 
 #include <algorithm>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "usolver/transport/errors.hpp"
 
 namespace usolver::network {
+
+const std::vector<std::string>& NetworkConfig::architectures() {
+  static const std::vector<std::string> names{"usolver", "resnet"};
+  return names;
+}
+
+const std::vector<std::string>& NetworkConfig::ablations() {
+  static const std::vector<std::string> names{"no-man", "tcn-man", "joint-2d", "no-temporal", "no-spatial", "quaternion"};
+  return names;
+}
 
 std::string NetworkConfig::to_json() const {
   nlohmann::json j{{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
@@ -49,11 +58,13 @@ void NetworkConfig::validate() const {
     if (v <= 0 || v > 100000) throw BadInputError(std::string("network config: expected a positive ") + name + ", got " + std::to_string(v));
   for (auto [name, v] : {std::pair{"lookback", lookback}, {"man_kernel", man_kernel}})
     if (v <= 0 || v > 1000) throw BadInputError(std::string("network config: expected a positive ") + name + " up to 1000, got " + std::to_string(v));
-  if (architecture != "usolver" && architecture != "resnet")
+  const auto known = [](const std::vector<std::string>& names, const std::string& v) {
+    return std::find(names.begin(), names.end(), v) != names.end();
+  };
+  if (!known(architectures(), architecture))
     throw BadInputError("network config: expected architecture usolver or resnet, got '" + architecture + "'");
   if (resnet() && causal) throw BadInputError("network config: the resnet baseline has no causal variant");
-  static const char* ablations[] = {"", "no-man", "tcn-man", "joint-2d", "no-temporal", "no-spatial", "quaternion"};
-  if (std::find(std::begin(ablations), std::end(ablations), ablation) == std::end(ablations))
+  if (!ablation.empty() && !known(ablations(), ablation))
     throw BadInputError("network config: unknown ablation '" + ablation + "' (no-man, tcn-man, joint-2d, no-temporal, no-spatial, quaternion)");
   if (!ablation.empty() && (causal || resnet()))
     throw BadInputError("network config: ablation " + ablation + " is of the window U-Solver, not of a causal or resnet model");

@@ -95,7 +95,7 @@ torch::Tensor DestBlockImpl::forward(const torch::Tensor& x) {
     const auto a = alpha();
     mixed = x + (1 - a) * s + a * t;
   } else {
-    mixed = x + (s.defined() && config.ablation == "no-temporal" ? s : t);
+    mixed = x + t;  // no-spatial and joint-2d: the one branch there is
   }
   return mixed + ffn->forward(norm2->forward(mixed));
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The shape of a U-Solver network (paper defaults where it gives them: L = 2 stages).
 #include <string>
+#include <vector>
 
 namespace usolver::network {
 
@@ -26,8 +27,6 @@ struct NetworkConfig {
   /// residual blocks -> joints; heads, stages and the causal fields unused).
   std::string architecture = "usolver";
 
-  /// Frames of history the newest frame's output depends on (causal models): every block looks
-  /// back lookback - 1 frames in attention and man_kernel - 1 more in its MAN.
   /// One of the paper's Table 5 ablations of a window model (docs/baselines.md), or "" for none:
   /// "no-man" (temporal attention alone), "tcn-man" (MAN -> a 1-D convolution over 7 frames),
   /// "joint-2d" (one attention over all T x N tokens instead of DeST's two), "no-temporal"
@@ -36,7 +35,13 @@ struct NetworkConfig {
   /// w/o L_acc is a training option (usolver-train --acc-weight 0).
   std::string ablation = {};
 
+  /// The values `architecture` and `ablation` may take ("" is no ablation).
+  static const std::vector<std::string>& architectures();
+  static const std::vector<std::string>& ablations();
+
   bool resnet() const { return architecture == "resnet"; }
+  /// Frames of history the newest frame's output depends on (causal models): every block looks
+  /// back lookback - 1 frames in attention and man_kernel - 1 more in its MAN.
   int receptive_field() const { return 1 + 2 * stages * blocks * (lookback - 1 + man_kernel - 1); }
 
   std::string to_json() const;
