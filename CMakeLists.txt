@@ -20,6 +20,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+include(cmake/instruction_set.cmake)
 # The source tree's root, so tools and tests find the shipped profile and demo capture.
 set(USOLVER_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 

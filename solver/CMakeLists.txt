@@ -35,7 +35,8 @@ target_link_libraries(usolver_network
   PUBLIC usolver::motion usolver::errors
   PRIVATE usolver::fit ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 # The streaming model's per-frame pass is the live hot path: small Eigen products, vectorised.
-set_source_files_properties(src/network/streaming_model.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+# -fopenmp-simd: the attention's `#pragma omp simd` reductions (no OpenMP runtime involved)
+set_source_files_properties(src/network/streaming_model.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 target_compile_definitions(usolver_network PRIVATE USOLVER_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 # Torch's headers warn under -Wpedantic; they are not ours to fix.
 target_compile_options(usolver_network PRIVATE -Wno-pedantic -Wno-unused-parameter)

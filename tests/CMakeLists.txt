@@ -26,6 +26,7 @@ function(usolver_test name)
 endfunction()
 
 usolver_test(test_codec usolver::transport)
+usolver_test(test_cpu_features usolver::transport)
 usolver_test(test_message_kind usolver::transport)
 usolver_test(test_timecode usolver::transport)
 usolver_test(test_latency_summary usolver::transport)

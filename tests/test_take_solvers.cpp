@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "test_paths.hpp"
+#include "usolver/network/network_config.hpp"
 #include "usolver/transport/errors.hpp"
 
 using namespace usolver;
@@ -42,4 +45,21 @@ TEST(TakeSolvers, AnUnknownNameOrAnotherArchitecturesFileIsBadInput) {
   EXPECT_THROW(make_take_solver("usolver", shipped("resnet-cmu41.safetensors")), BadInputError);
   EXPECT_THROW(make_take_solver("resnet", shipped("usolver-cmu41.safetensors")), BadInputError);
   EXPECT_THROW(make_take_solver("ik", shipped("usolver-cmu41.md")), BadInputError);
+}
+
+TEST(TakeSolvers, EveryAblationHasANameThatChecksItsFile) {
+  const auto names = take_solver_list();
+  for (const auto& ablation : NetworkConfig::ablations())
+    EXPECT_NE(std::find(names.begin(), names.end(), "usolver-" + ablation), names.end()) << ablation;
+  EXPECT_NE(std::find(names.begin(), names.end(), "usolver-no-acc"), names.end());
+  EXPECT_EQ(default_take_solver_model("usolver-tcn-man"), shipped("ablations/tcn-man.safetensors"));
+  // The shipped model has no ablation: it is what no-acc's file looks like, and no other's.
+  EXPECT_NO_THROW(make_take_solver("usolver-no-acc", shipped("usolver-cmu41.safetensors")));
+  try {
+    make_take_solver("usolver-no-man", shipped("usolver-cmu41.safetensors"));
+    FAIL() << "no error";
+  } catch (const BadInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no ablation, not the no-man this solver runs"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_take_solver("usolver-no-spatial", shipped("ablations/no-temporal.safetensors")), BadInputError);
 }

@@ -409,6 +409,17 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
   std::size_t lines = 0;
   for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
   EXPECT_EQ(lines, 6u);
+
+  // Another model file for a solver, and the offline protocol alone (what Table 5 is made with).
+  const std::string resnet = (test::source_dir() / "solver/models/resnet-cmu41.safetensors").string();
+  const auto offline = run(dir, "compare", {"--solvers", "resnet=" + resnet + ",usolver-no-acc", "--offline", "--max-takes", "1",
+                                            "--data", data, "--json", dir / "offline.json"}, 300s);
+  ASSERT_EQ(offline.rc, 0) << offline.err;
+  EXPECT_NE(offline.out.find("| resnet (resnet-cmu41) | 621775 | 222016 | real cmu-01_01 | offline |"), std::string::npos) << offline.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "offline.json"))["table"].size(), 4u);  // 2 solvers x 2 data, offline
+  const auto unknown = run(dir, "compare", {"--solvers", "holden=" + resnet});
+  EXPECT_EQ(unknown.rc, 2);
+  EXPECT_NE(unknown.err.find("no solver named 'holden'"), std::string::npos) << unknown.err;
 }
 
 // usolver-report on the real paired take, looked at by a browser: headless Chromium renders the

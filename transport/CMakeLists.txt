@@ -5,8 +5,12 @@ add_library(usolver_errors INTERFACE)
 target_include_directories(usolver_errors INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_library(usolver::errors ALIAS usolver_errors)
 
+# The CPU check runs before the rest can, so it is built for the baseline instruction set (the
+# last -march on the command line wins).
+set_source_files_properties(src/cpu_features.cpp src/cpu_check_at_start.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+
 if(USOLVER_TRAINER_ONLY)  # what usolver-train needs: the tool frame (CLI11, spdlog, signals)
-  add_library(usolver_transport src/shutdown.cpp)
+  add_library(usolver_transport src/shutdown.cpp src/cpu_features.cpp src/cpu_check_at_start.cpp)
   add_library(usolver::transport ALIAS usolver_transport)
   target_include_directories(usolver_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(usolver_transport PUBLIC Threads::Threads spdlog::spdlog CLI11::CLI11)
@@ -33,7 +37,8 @@ add_custom_target(usolver_schemas DEPENDS ${GENERATED})
 
 add_library(usolver_transport
   src/codec.cpp src/message_kind.cpp src/timecode.cpp src/skeleton_definition.cpp
-  src/output_profile.cpp src/clock.cpp src/latency_summary.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp)
+  src/output_profile.cpp src/clock.cpp src/latency_summary.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp
+  src/cpu_features.cpp src/cpu_check_at_start.cpp)
 add_library(usolver::transport ALIAS usolver_transport)
 add_dependencies(usolver_transport usolver_schemas)
 target_include_directories(usolver_transport

@@ -1,7 +1,9 @@
 // usolver-compare: U-Solver and its baselines side by side on the same data and protocols
 // (docs/baselines.md): one markdown table, and with --robustness the paper's Fig. 8 as an SVG.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -18,6 +20,16 @@ struct Options {
   std::vector<std::string> solvers{"usolver", "usolver-stream", "resnet", "resnet-sg", "ik"};
   std::string data = USOLVER_SOURCE_DIR "/../shared/data", json, robustness;
   int max_takes = 0, curve_takes = 12, threads = 2;
+  bool offline_only = false;
+};
+
+// "NAME" or "NAME=MODEL": a solver and the model file it runs (empty: its shipped one).
+struct SolverSpec {
+  std::string name, model;
+  explicit SolverSpec(const std::string& s)
+      : name(s.substr(0, s.find('='))), model(s.find('=') == std::string::npos ? "" : s.substr(s.find('=') + 1)) {}
+  std::string label() const { return model.empty() ? name : name + " (" + std::filesystem::path(model).stem().string() + ")"; }
+  std::unique_ptr<TakeSolver> make(int threads) const { return make_take_solver(name, model, 16, threads); }
 };
 
 // One line of the robustness curve: the noise varied and its values.
@@ -79,10 +91,12 @@ int compare(const Options& o) {
   std::printf("| solver | parameters | training windows | data | protocol | MPJPE mm | MPJRE deg | MPMPE mm | accel error mm/frame^2 | solve rate frames/s |\n");
   std::printf("|---|---:|---:|---|---|---:|---:|---:|---:|---:|\n");
   nlohmann::json rows = nlohmann::json::array();
-  for (const auto& name : o.solvers) {
-    const auto solver = make_take_solver(name, {}, 16, o.threads);
-    auto results = eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", paper);
-    for (const auto& r : eval.real(*solver)) results.push_back(r);
+  for (const auto& spec : o.solvers) {
+    const SolverSpec s(spec);
+    const std::string name = s.label();
+    const auto solver = s.make(o.threads);
+    auto results = eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", paper, !o.offline_only);
+    for (const auto& r : eval.real(*solver, !o.offline_only)) results.push_back(r);
     for (const auto& r : results) {
       const bool synthetic = r.noise != "real";
       std::printf("| %s | %lld | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.0f |\n", name.c_str(),
@@ -90,9 +104,10 @@ int compare(const Options& o) {
                   synthetic ? "synthetic test, paper noise" : "real cmu-01_01", r.protocol.c_str(), r.mpjpe_mm, r.mpjre_deg,
                   r.mpmpe_mm, r.accel_error_mm, r.frames / std::max(r.solve_seconds, 1e-9));
       std::fflush(stdout);
-      rows.push_back({{"solver", name}, {"parameters", solver->parameter_count()}, {"data", r.data}, {"noise", r.noise},
-                      {"protocol", r.protocol}, {"mpjpe_mm", r.mpjpe_mm}, {"mpjre_deg", r.mpjre_deg}, {"mpmpe_mm", r.mpmpe_mm},
-                      {"accel_error_mm", r.accel_error_mm}, {"frames", r.frames}, {"solve_seconds", r.solve_seconds}});
+      nlohmann::json row = r;
+      row["solver"] = name;
+      row["parameters"] = solver->parameter_count();
+      rows.push_back(std::move(row));
     }
   }
   nlohmann::json curve = nlohmann::json::array();
@@ -102,25 +117,28 @@ int compare(const Options& o) {
         {"occlusion sigma_o", "", {0.0, 0.1, 0.2, 0.3, 0.4}, [](motion::CorruptionConfig& c, double v) { c.sigma_occlusion = v; }},
         {"shift sigma_s", "", {0.0, 0.1, 0.2, 0.3, 0.4}, [](motion::CorruptionConfig& c, double v) { c.sigma_shift = v; }},
         {"shift range beta", "(m)", {0.1, 0.2, 0.3, 0.4, 0.5}, [](motion::CorruptionConfig& c, double v) { c.beta_mm = 1000 * v; }}};
+    std::vector<SolverSpec> specs;
     std::vector<std::string> curve_solvers;
     for (const auto& s : o.solvers)
-      if (s != "resnet-sg" && s != "usolver-stream") curve_solvers.push_back(s);  // the paper's three
-    const Evaluation few(o.data, o.curve_takes);
+      if (SolverSpec(s).name != "resnet-sg" && SolverSpec(s).name != "usolver-stream") {  // the paper's three
+        specs.emplace_back(s);
+        curve_solvers.push_back(specs.back().label());
+      }
     std::vector<std::vector<std::vector<double>>> mpjpe(sweeps.size(), std::vector<std::vector<double>>(curve_solvers.size()));
-    std::printf("\nRobustness (%s, offline protocol): MPJPE mm\n\n| noise | value |", few.synthetic_label().c_str());
+    std::printf("\nRobustness (%s, offline protocol): MPJPE mm\n\n| noise | value |", eval.synthetic_label(o.curve_takes).c_str());
     for (const auto& s : curve_solvers) std::printf(" %s |", s.c_str());
     std::string rule = "|---|---:|";
     for (std::size_t s = 0; s < curve_solvers.size(); ++s) rule += "---:|";
     std::printf("\n%s\n", rule.c_str());
     std::vector<std::unique_ptr<TakeSolver>> solvers;
-    for (const auto& s : curve_solvers) solvers.push_back(make_take_solver(s, {}, 16, o.threads));
+    for (const auto& s : specs) solvers.push_back(s.make(o.threads));
     for (std::size_t p = 0; p < sweeps.size(); ++p)
       for (double v : sweeps[p].values) {
         motion::CorruptionConfig c = paper;
         sweeps[p].apply(c, v);
         std::printf("| %s | %g |", sweeps[p].name.c_str(), v);
         for (std::size_t s = 0; s < solvers.size(); ++s) {
-          const double e = few.synthetic(*solvers[s], sweeps[p].name, c, false)[0].mpjpe_mm;
+          const double e = eval.synthetic(*solvers[s], sweeps[p].name, c, false, o.curve_takes)[0].mpjpe_mm;
           mpjpe[p][s].push_back(e);
           std::printf(" %.1f |", e);
           curve.push_back({{"noise", sweeps[p].name}, {"value", v}, {"solver", curve_solvers[s]}, {"mpjpe_mm", e}});
@@ -145,8 +163,17 @@ int compare(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"U-Solver against its baselines on the same data and protocols: a markdown table (and the robustness curve).", "usolver-compare"};
   Options o;
-  app.add_option("--solvers", o.solvers, "solvers to compare, each with its shipped model:" + take_solver_help())
-      ->delimiter(',')->check(CLI::IsMember(take_solver_list()))->capture_default_str();
+  const CLI::Validator known_solver(
+      [](std::string& spec) {
+        const auto names = take_solver_list();
+        const std::string name = SolverSpec(spec).name;
+        return std::find(names.begin(), names.end(), name) != names.end() ? std::string() : "no solver named '" + name + "'";
+      },
+      "NAME[=MODEL]");
+  app.add_option("--solvers", o.solvers,
+                 "solvers to compare, each with its shipped model or NAME=MODEL with another file:" + take_solver_help())
+      ->delimiter(',')->check(known_solver)->capture_default_str();
+  app.add_flag("--offline", o.offline_only, "the offline protocol alone (live solves a window per frame: minutes per window model)");
   app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");
   app.add_option("--robustness", o.robustness, "also sweep the noise (the paper's Fig. 8) and draw it into this SVG");

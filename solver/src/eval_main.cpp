@@ -35,8 +35,7 @@ int evaluate(const Options& o) {
   for (const auto& r : results) {
     std::printf("| %s | %s | %s | %.0f | %.1f | %.1f | %.1f | %.2f |\n", r.data.c_str(), r.noise.c_str(), r.protocol.c_str(),
                 r.frames, r.mpjpe_mm, r.mpjre_deg, r.mpmpe_mm, r.accel_error_mm);
-    rows.push_back({{"data", r.data}, {"noise", r.noise}, {"protocol", r.protocol}, {"frames", r.frames}, {"mpjpe_mm", r.mpjpe_mm},
-                    {"mpjre_deg", r.mpjre_deg}, {"mpmpe_mm", r.mpmpe_mm}, {"accel_error_mm", r.accel_error_mm}});
+    rows.push_back(r);
   }
   if (!eval.real_missing().empty()) {
     std::string m;

@@ -1,6 +1,8 @@
 #include "usolver/network/evaluation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <nlohmann/json.hpp>
 
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/metrics.hpp"
@@ -52,6 +54,12 @@ void both_protocols(TakeSolver& solver, const MarkerTrajectories& slotted, doubl
 
 }  // namespace
 
+void to_json(nlohmann::json& j, const EvalResult& r) {
+  j = {{"data", r.data},           {"noise", r.noise},         {"protocol", r.protocol},
+       {"frames", r.frames},       {"mpjpe_mm", r.mpjpe_mm},   {"mpjre_deg", r.mpjre_deg},
+       {"mpmpe_mm", r.mpmpe_mm},   {"accel_error_mm", r.accel_error_mm}, {"solve_seconds", r.solve_seconds}};
+}
+
 CorruptionConfig clean_noise() {
   CorruptionConfig c;
   c.sigma_occlusion = c.sigma_shift = 0;
@@ -79,36 +87,42 @@ void Evaluation::check(const TakeSolver& solver) const {
   if (solver.info().joints != test_.profile.joints) throw BadInputError("evaluation: the solver's joints are not the skeleton profile's");
 }
 
-std::string Evaluation::synthetic_label() const {
-  return "synthetic test (" + std::to_string(test_.takes.size()) + " takes, subjects 13 14 hdm05-mm)";
+namespace {
+std::size_t take_count(std::size_t loaded, int takes) { return takes > 0 ? std::min(loaded, static_cast<std::size_t>(takes)) : loaded; }
+}  // namespace
+
+std::string Evaluation::synthetic_label(int takes) const {
+  return "synthetic test (" + std::to_string(take_count(test_.takes.size(), takes)) + " takes, subjects 13 14 hdm05-mm)";
 }
 
 std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
-                                              bool live) const {
+                                              bool live, int takes) const {
   check(solver);
   const int J = test_.profile.size();
   Score scores[2];
-  for (std::size_t k = 0; k < test_.takes.size(); ++k) {
+  for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     both_protocols(solver, slotted, test_.takes[k].rate_hz, scores, [&](Score& sc, const std::vector<float>& y) {
       sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
     }, live);
   }
-  std::vector<EvalResult> out{scores[0].result(synthetic_label(), noise_name, Protocol::offline)};
-  if (live) out.push_back(scores[1].result(synthetic_label(), noise_name, Protocol::live));
+  std::vector<EvalResult> out{scores[0].result(synthetic_label(takes), noise_name, Protocol::offline)};
+  if (live) out.push_back(scores[1].result(synthetic_label(takes), noise_name, Protocol::live));
   return out;
 }
 
-std::vector<EvalResult> Evaluation::real(TakeSolver& solver) const {
+std::vector<EvalResult> Evaluation::real(TakeSolver& solver, bool live) const {
   check(solver);
   const std::vector<float> offsets = flat_offsets_mm(bound_);
   Score scores[2];
   both_protocols(solver, real_slotted_, real_rate_hz_, scores, [&](Score& sc, const std::vector<float>& y) {
     sc.add(y, real_.truth, real_.frames(), test_.profile.size(), bound_, offsets.data());
-  });
+  }, live);
   const std::string label = "real cmu-01_01 (Vicon markers vs Vicon solve)";
-  return {scores[0].result(label, "real", Protocol::offline), scores[1].result(label, "real", Protocol::live)};
+  std::vector<EvalResult> out{scores[0].result(label, "real", Protocol::offline)};
+  if (live) out.push_back(scores[1].result(label, "real", Protocol::live));
+  return out;
 }
 
 }  // namespace usolver::network

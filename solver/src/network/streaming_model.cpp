@@ -37,19 +37,22 @@ struct Block {
 struct TokenScratch {
   TokenScratch(int N, const NetworkConfig& c)
       : h(N, c.d_model), qkv(N, 3 * c.d_model), attn(N, c.d_model), s(N, c.d_model), t(N, c.d_model),
-        scores(N, N), man_window(N * c.d_model, c.man_kernel), man_hidden(N * c.d_model, 2 * c.man_kernel),
-        man_out(N * c.d_model, 1), ffn_hidden(N, c.ffn_factor * c.d_model), slot_scores(1, c.lookback),
-        slot_bias(c.heads, c.lookback), column(N), one(1) {}
-  Mat h, qkv, attn, s, t, scores, man_window, man_hidden, man_out, ffn_hidden, slot_scores, slot_bias;
-  Eigen::VectorXf column, one;  // softmax scratch for N rows and for one
+        scores(N, N), man_weights(2 * c.man_kernel, c.man_kernel), man_hidden(N * c.d_model, 2 * c.man_kernel),
+        man_out(N * c.d_model, 1), ffn_hidden(N, c.ffn_factor * c.d_model), slot_scores(N * c.heads, c.lookback),
+        slot_bias(c.heads, c.lookback) {}
+  Mat h, qkv, attn, s, t, scores, man_weights, man_hidden, man_out, ffn_hidden;
+  Mat slot_scores;  // [N * heads, lookback]: token n's head h in row n * heads + h
+  Mat slot_bias;    // [heads, lookback]
 };
 
 struct BlockState {
   BlockState(int N, const NetworkConfig& c)
-      : keys(Mat::Zero(c.lookback, N * c.d_model)), values(Mat::Zero(c.lookback, N * c.d_model)),
-        man_inputs(Mat::Zero(c.man_kernel, N * c.d_model)) {}
-  Mat keys, values;  // [lookback, N * D]: frame f in row f % lookback, token-major
-  Mat man_inputs;    // [man_kernel, N * D]: frame f's temporal-attention output in row f % man_kernel
+      : keys(Mat::Zero(N * c.d_model, c.lookback)), values(Mat::Zero(N * c.d_model, c.lookback)),
+        man_inputs(Mat::Zero(N * c.d_model, c.man_kernel)) {}
+  // [N * D, lookback]: token n's channel c in row n * D + c, frame f in column f % lookback, so
+  // that the loops over the lookback run along contiguous memory
+  Mat keys, values;
+  Mat man_inputs;  // [N * D, man_kernel]: frame f's temporal-attention output in column f % man_kernel
 };
 
 }  // namespace stream_impl
@@ -120,13 +123,14 @@ void layer_norm(const Mat& x, const Norm& n, Mat& out) {
   }
 }
 
-// Softmax of each row, in place; `column` is scratch of x.rows() values.
-void softmax_rows(Mat& x, Eigen::VectorXf& column) {
-  column = x.rowwise().maxCoeff();
-  x.colwise() -= column;
-  x.array() = x.array().exp();
-  column = x.rowwise().sum();
-  x.array().colwise() /= column.array();
+// Softmax of each row, in place. Row by row: a row-major row is contiguous, so each one is a
+// single vectorised exp (the column-wise form was a fifth of a frame's time).
+void softmax_rows(Mat& x) {
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    auto row = x.row(r).array();
+    row = (row - row.maxCoeff()).exp();
+    row *= 1.f / row.sum();
+  }
 }
 
 }  // namespace
@@ -166,49 +170,68 @@ void block_step(const Block& b, BlockState& st, TokenScratch& s, Mat& x, std::in
   s.qkv.noalias() = s.h * b.spatial_qkv.w.transpose();
   add_bias(s.qkv, b.spatial_qkv.b);
   for (int hd = 0; hd < H; ++hd) {
-    s.scores.noalias() = (s.qkv.middleCols(hd * dh, dh) * s.qkv.middleCols(D + hd * dh, dh).transpose()) * scale;
-    softmax_rows(s.scores, s.column);
+    // Scaled apart: a scaled product expression is evaluated into a heap temporary.
+    s.scores.noalias() = s.qkv.middleCols(hd * dh, dh) * s.qkv.middleCols(D + hd * dh, dh).transpose();
+    s.scores *= scale;
+    softmax_rows(s.scores);
     s.attn.middleCols(hd * dh, dh).noalias() = s.scores * s.qkv.middleCols(2 * D + hd * dh, dh);
   }
   s.s.noalias() = s.attn * b.spatial_out.w.transpose();
   add_bias(s.s, b.spatial_out.b);
 
   // Temporal attention: each token's query against its own keys of the last W frames, kept in
-  // ring rows (slot = frame % W); the relative-position bias is laid out by slot once per frame,
-  // and slots of frames before the stream's first get -inf.
+  // ring columns (slot = frame % W); the relative-position bias is laid out by slot once per
+  // frame, and slots of frames before the stream's first get -inf.
   s.qkv.noalias() = s.h * b.temporal_qkv.w.transpose();
   add_bias(s.qkv, b.temporal_qkv.b);
   const int slot = static_cast<int>(frame % W);
   for (int n = 0; n < N; ++n) {
-    st.keys.row(slot).segment(n * D, D) = s.qkv.row(n).segment(D, D);
-    st.values.row(slot).segment(n * D, D) = s.qkv.row(n).segment(2 * D, D);
+    st.keys.col(slot).segment(n * D, D) = s.qkv.row(n).segment(D, D).transpose();
+    st.values.col(slot).segment(n * D, D) = s.qkv.row(n).segment(2 * D, D).transpose();
   }
   for (int r = 0; r < W; ++r) {
     const std::int64_t lag = ((slot - r) % W + W) % W;
     for (int hd = 0; hd < H; ++hd)
       s.slot_bias(hd, r) = lag <= frame ? b.temporal_bias(hd, lag) : -std::numeric_limits<float>::infinity();
   }
-  using Strided = Eigen::Map<const Mat, 0, Eigen::OuterStride<>>;
-  for (int n = 0; n < N; ++n)
+  // Every (token, head) at once, in plain loops along the lookback: per pair the products are
+  // 1 x dh by dh x W, too small for a matrix-product call to pay off.
+  for (int n = 0; n < N; ++n) {
+    const float* q = s.qkv.row(n).data();
     for (int hd = 0; hd < H; ++hd) {
-      const Strided keys(st.keys.data() + n * D + hd * dh, W, dh, Eigen::OuterStride<>(N * D));
-      const Strided values(st.values.data() + n * D + hd * dh, W, dh, Eigen::OuterStride<>(N * D));
-      s.slot_scores.noalias() = (s.qkv.row(n).segment(hd * dh, dh) * keys.transpose()) * scale;
-      s.slot_scores += s.slot_bias.row(hd);
-      softmax_rows(s.slot_scores, s.one);
-      s.attn.row(n).segment(hd * dh, dh).noalias() = s.slot_scores * values;
+      float* scores = s.slot_scores.row(n * H + hd).data();
+      const float* bias = s.slot_bias.row(hd).data();
+      for (int r = 0; r < W; ++r) scores[r] = bias[r];
+      for (int i = hd * dh; i < (hd + 1) * dh; ++i) {
+        const float qi = q[i] * scale;
+        const float* k = st.keys.row(n * D + i).data();
+        for (int r = 0; r < W; ++r) scores[r] += qi * k[r];
+      }
+    }
+  }
+  softmax_rows(s.slot_scores);
+  for (int n = 0; n < N; ++n)
+    for (int i = 0; i < D; ++i) {
+      const float* p = s.slot_scores.row(n * H + i / dh).data();
+      const float* v = st.values.row(n * D + i).data();
+      float sum = 0;
+#pragma omp simd reduction(+ : sum)
+      for (int r = 0; r < W; ++r) sum += p[r] * v[r];
+      s.attn(n, i) = sum;
     }
   s.t.noalias() = s.attn * b.temporal_out.w.transpose();
   add_bias(s.t, b.temporal_out.b);
 
-  // Causal MAN over each (token, channel)'s last K temporal outputs, oldest first; rows of frames
+  // Causal MAN over each (token, channel)'s last K temporal outputs, oldest first; columns of frames
   // before the stream's first are still the zeros reset() left, LibTorch's zero padding.
-  st.man_inputs.row(frame % K) = Eigen::Map<const RowVec>(s.t.data(), N * D);
+  // The ring is multiplied as it lies, with fc1's columns (oldest frame first) permuted to the
+  // ring's order, rather than gathered into a window: a copy of N * D * K floats saved per block.
+  st.man_inputs.col(frame % K) = Eigen::Map<const Eigen::VectorXf>(s.t.data(), N * D);
   for (int i = 0; i < K; ++i) {
     const std::int64_t f = frame - K + 1 + i;
-    s.man_window.col(i) = st.man_inputs.row(static_cast<int>(((f % K) + K) % K)).transpose();
+    s.man_weights.col(static_cast<int>(((f % K) + K) % K)) = b.man1.w.col(i);
   }
-  s.man_hidden.noalias() = s.man_window * b.man1.w.transpose();
+  s.man_hidden.noalias() = st.man_inputs * s.man_weights.transpose();
   add_bias(s.man_hidden, b.man1.b);
   gelu(s.man_hidden);
   s.man_out.noalias() = s.man_hidden * b.man2.w.transpose();

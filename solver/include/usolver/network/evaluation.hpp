@@ -2,6 +2,7 @@
 // usolver-eval's and usolver-compare's scoring: a take solver on the held-out synthetic test split
 // (at a given noise) and on the real paired take cmu-01_01, in both protocols (docs/network.md).
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct EvalResult {
   double frames = 0, mpjpe_mm = 0, mpjre_deg = 0, mpmpe_mm = 0, accel_error_mm = 0;
   double solve_seconds = 0;  ///< time spent in the solver, this protocol
 };
+/// Every field, as usolver-eval's and usolver-compare's JSON write it (`nlohmann::json j = r`).
+void to_json(nlohmann::json& j, const EvalResult& r);
 
 /// The test data, loaded once and scored against any number of solvers.
 class Evaluation {
@@ -26,15 +29,16 @@ class Evaluation {
   /// the synthetic subjects and noise. Throws BadInputError naming a missing or broken file.
   Evaluation(const std::string& data_dir, int max_takes = 0, std::uint64_t seed = 7);
 
-  /// Every synthetic test take as one stream with a random subject, corrupted by `noise`: the
-  /// offline result, then (unless !live) the live one.
+  /// Every synthetic test take (or the first `takes`, when positive) as one stream with a random
+  /// subject, corrupted by `noise`: the offline result, then (unless !live) the live one.
   std::vector<EvalResult> synthetic(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise,
-                                    bool live = true) const;
-  /// The real capture's markers against the Vicon solve.
-  std::vector<EvalResult> real(TakeSolver& solver) const;
+                                    bool live = true, int takes = 0) const;
+  /// The real capture's markers against the Vicon solve: offline, then (unless !live) live.
+  std::vector<EvalResult> real(TakeSolver& solver, bool live = true) const;
 
   int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
-  std::string synthetic_label() const;
+  /// "synthetic test (N takes, subjects ...)", N = `takes` when positive and fewer than loaded.
+  std::string synthetic_label(int takes = 0) const;
   /// Markers of the shipped layout that the real capture lacks (never observed).
   const std::vector<std::string>& real_missing() const { return missing_; }
 

@@ -9,6 +9,7 @@ enum ExitCode : int {
   exit_bad_input = 3,     ///< an input file (capture, recording, profile, model) is unusable
   exit_bind_failure = 4,  ///< an endpoint could not be bound or connected
   exit_runtime = 5,       ///< anything else that went wrong while running
+  exit_unsupported_cpu = 6,  ///< built for instructions this CPU lacks (cpu_features.hpp)
 };
 
 }  // namespace usolver

@@ -5,6 +5,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "usolver/transport/cpu_features.hpp"
 #include "usolver/transport/errors.hpp"
 #include "usolver/transport/exit_code.hpp"
 #include "usolver/transport/shutdown.hpp"
@@ -13,6 +14,7 @@ namespace usolver {
 
 template <typename Body>
 int tool_main(CLI::App& app, int argc, char** argv, Body body) {
+  (void)cpu_checked_at_start;  // links the check that ran before main
   app.set_version_flag("--version", app.get_name() + " " USOLVER_VERSION);
   try {
     app.parse(argc, argv);

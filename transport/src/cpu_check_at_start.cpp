@@ -1,0 +1,27 @@
+// The start-up half of cpu_features.hpp, apart from missing_cpu_features so that libraries
+// (libusolver.so) can ask without exiting their host. Built for the baseline x86-64.
+#include <cstdio>
+#include <cstdlib>
+
+#include "usolver/transport/cpu_features.hpp"
+#include "usolver/transport/exit_code.hpp"
+
+namespace usolver {
+
+namespace {
+// Priority 101: before the program's ordinary static initialisers, whose code may already use the
+// instructions in question.
+__attribute__((constructor(101))) void exit_unless_this_cpu_runs_the_build() {
+  const char* missing = missing_cpu_features();
+  if (missing[0] == '\0') return;
+  std::fprintf(stderr,
+               "usolver was built for instructions this CPU lacks: %s. Rebuild it on this machine, or with "
+               "cmake -DUSOLVER_ARCH=x86-64 for any x86-64 CPU (README, Building).\n",
+               missing);
+  std::_Exit(exit_unsupported_cpu);
+}
+}  // namespace
+
+const bool cpu_checked_at_start = true;
+
+}  // namespace usolver
