@@ -2,8 +2,8 @@
 # Trains the paper's Table 5 ablations and the unablated reference at one equal budget: the shipped
 # usolver-cmu41 configuration (d_model 32, 4 heads, L = 2, T = 32, batch 32, seed 1, one LibTorch
 # thread each), STEPS optimiser steps of 32 windows. Two queues run side by side, each pinned to one
-# core; joint-2d (attention over all T x N tokens) costs as much as the rest together, so it has a
-# queue of its own. Writes OUT_DIR/<name>.safetensors and OUT_DIR/<name>.curves.csv; a run that was
+# core; joint-2d (attention over all T x N tokens) costs as much as the other seven together, so it
+# has a queue of its own. Writes OUT_DIR/<name>.safetensors and OUT_DIR/<name>.curves.csv; a run that was
 # stopped resumes from OUT_DIR/ckpt-<name>. Usage: scripts/train-ablations.sh OUT_DIR [STEPS=1000]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +25,7 @@ train() {  # core name
   local core=$1 name=$2
   local pin=()
   if command -v taskset > /dev/null && (( $(nproc) > core )); then pin=(taskset -c "$core"); fi
-  # shellcheck disable=SC2046
+  # $(flags_of ...) unquoted on purpose: the flags split into words
   "${pin[@]}" build/bin/usolver-train -o "$out_dir/$name.safetensors" \
     --checkpoint "$out_dir/ckpt-$name" --resume --checkpoint-every 100 \
     --d-model 32 --frames 32 --heads 4 --stages 2 --batch 32 --steps "$steps" \
@@ -40,6 +40,6 @@ queue() {  # core names...
   for name in "$@"; do train "$core" "$name"; done
 }
 
-queue 0 joint-2d no-acc &
-queue 1 reference no-man no-spatial no-temporal tcn-man quaternion &
+queue 0 joint-2d &
+queue 1 reference no-man no-spatial no-temporal tcn-man quaternion no-acc &
 wait

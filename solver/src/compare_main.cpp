@@ -26,8 +26,11 @@ struct Options {
 // "NAME" or "NAME=MODEL": a solver and the model file it runs (empty: its shipped one).
 struct SolverSpec {
   std::string name, model;
-  explicit SolverSpec(const std::string& s)
-      : name(s.substr(0, s.find('='))), model(s.find('=') == std::string::npos ? "" : s.substr(s.find('=') + 1)) {}
+  explicit SolverSpec(const std::string& s) {
+    const auto eq = s.find('=');
+    name = s.substr(0, eq);
+    if (eq != std::string::npos) model = s.substr(eq + 1);
+  }
   std::string label() const { return model.empty() ? name : name + " (" + std::filesystem::path(model).stem().string() + ")"; }
   std::unique_ptr<TakeSolver> make(int threads) const { return make_take_solver(name, model, 16, threads); }
 };
@@ -119,11 +122,12 @@ int compare(const Options& o) {
         {"shift range beta", "(m)", {0.1, 0.2, 0.3, 0.4, 0.5}, [](motion::CorruptionConfig& c, double v) { c.beta_mm = 1000 * v; }}};
     std::vector<SolverSpec> specs;
     std::vector<std::string> curve_solvers;
-    for (const auto& s : o.solvers)
-      if (SolverSpec(s).name != "resnet-sg" && SolverSpec(s).name != "usolver-stream") {  // the paper's three
-        specs.emplace_back(s);
-        curve_solvers.push_back(specs.back().label());
-      }
+    for (const auto& s : o.solvers) {
+      SolverSpec spec(s);
+      if (spec.name == "resnet-sg" || spec.name == "usolver-stream") continue;  // the paper's three
+      curve_solvers.push_back(spec.label());
+      specs.push_back(std::move(spec));
+    }
     std::vector<std::vector<std::vector<double>>> mpjpe(sweeps.size(), std::vector<std::vector<double>>(curve_solvers.size()));
     std::printf("\nRobustness (%s, offline protocol): MPJPE mm\n\n| noise | value |", eval.synthetic_label(o.curve_takes).c_str());
     for (const auto& s : curve_solvers) std::printf(" %s |", s.c_str());

@@ -34,10 +34,13 @@ std::string take_solver_help();
 std::string default_take_solver_model(const std::string& name);
 
 /// "usolver" / "resnet": the network in `model_path` (empty: the default), `batch` windows a
-/// pass on `threads` threads; "resnet-sg" adds the post-filter. "ik": the kinematic fit
+/// pass on `threads` threads; "resnet-sg" adds the post-filter; "usolver-<ablation>" (Table 5:
+/// no-man, tcn-man, joint-2d, no-temporal, no-spatial, no-acc, quaternion) a U-Solver file of
+/// that ablation (default: solver/models/ablations/<ablation>). "ik": the kinematic fit
 /// (usolver/fit) with the skeleton `model_path` declares (joints, parents, reference bone
 /// offsets) and the shipped marker layout, calibrated on the first 2 s of each take. Throws
-/// BadInputError for an unknown name, an unusable model file or one of another architecture.
+/// BadInputError for an unknown name, an unusable model file or one of another architecture or
+/// ablation.
 std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model_path = {}, int batch = 16,
                                              int threads = 1);
 
