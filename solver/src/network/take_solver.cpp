@@ -35,9 +35,14 @@ std::vector<float> solve_stream(const StreamingModel& model, const motion::Marke
   const int warm_up = model.info().config.receptive_field();
   std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
   const int pieces = std::clamp(threads, 1, std::max(1, F / (4 * warm_up)));  // warm-up stays a small share
+  // Equal work per piece: every piece but the first also solves its warm-up frames, so the first
+  // takes `share` frames and the others share - warm_up.
+  const std::int64_t share = (static_cast<std::int64_t>(F) + static_cast<std::int64_t>(pieces - 1) * warm_up) / pieces;
+  auto boundary = [&](int piece) {
+    return piece == 0 ? 0 : piece == pieces ? F : static_cast<int>(share + (piece - 1) * (share - warm_up));
+  };
   auto solve_piece = [&](int piece) {
-    const int first = static_cast<int>(static_cast<std::int64_t>(F) * piece / pieces);
-    const int end = static_cast<int>(static_cast<std::int64_t>(F) * (piece + 1) / pieces);
+    const int first = boundary(piece), end = boundary(piece + 1);
     StreamState state(model);
     std::vector<float> scratch(static_cast<std::size_t>(J) * 9);
     for (int t = std::max(0, first - warm_up); t < end; ++t)
