@@ -123,8 +123,8 @@ void layer_norm(const Mat& x, const Norm& n, Mat& out) {
   }
 }
 
-// Softmax of each row, in place. Row by row: a row-major row is contiguous, so each one is a
-// single vectorised exp (the column-wise form was a fifth of a frame's time).
+// Softmax of each row, in place, row by row: a row-major row is contiguous, so each is one
+// vectorised pass.
 void softmax_rows(Mat& x) {
   for (Eigen::Index r = 0; r < x.rows(); ++r) {
     auto row = x.row(r).array();
