@@ -1,7 +1,5 @@
 #include "usolver/network/take_solvers.hpp"
 
-#include <optional>
-
 #include "model_metadata.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/motion/joint_values.hpp"
@@ -13,46 +11,50 @@ namespace usolver::network {
 
 namespace {
 
-// The Table 5 ablations (docs/baselines.md), each "usolver-" + its name; "no-acc" is U-Solver
-// trained without L_acc, a training option rather than a network config.
-const std::vector<std::pair<std::string, std::string>>& ablation_solvers() {
-  static const std::vector<std::pair<std::string, std::string>> names{
-      {"no-man", "temporal attention without MAN"},
-      {"tcn-man", "MAN replaced by a 1-D convolution over 7 frames"},
-      {"joint-2d", "one attention over all T x N tokens in place of DeST's two"},
-      {"no-temporal", "no temporal attention (spatial attention and MAN)"},
-      {"no-spatial", "no spatial attention (temporal attention and MAN)"},
-      {"no-acc", "trained without the acceleration loss"},
-      {"quaternion", "a quaternion head instead of 6D"},
+// The Table 5 ablations (docs/baselines.md), each run as "usolver-" + its name, and the
+// NetworkConfig::ablation its file must have: "no-acc" is U-Solver trained without L_acc, a
+// training option rather than a network config.
+struct AblationSolver {
+  std::string name, config_ablation, what;
+};
+
+const std::vector<AblationSolver>& ablation_solvers() {
+  static const std::vector<AblationSolver> ablations{
+      {"no-man", "no-man", "temporal attention without MAN"},
+      {"tcn-man", "tcn-man", "MAN replaced by a 1-D convolution over 7 frames"},
+      {"joint-2d", "joint-2d", "one attention over all T x N tokens in place of DeST's two"},
+      {"no-temporal", "no-temporal", "no temporal attention (spatial attention and MAN)"},
+      {"no-spatial", "no-spatial", "no spatial attention (temporal attention and MAN)"},
+      {"no-acc", "", "trained without the acceleration loss"},
+      {"quaternion", "quaternion", "a quaternion head instead of 6D"},
   };
-  return names;
+  return ablations;
 }
 
 constexpr char kAblationPrefix[] = "usolver-";
 
-// The ablation a solver name runs ("usolver-no-man" -> "no-man"), or nothing.
-std::optional<std::string> ablation_of(const std::string& name) {
-  if (name.rfind(kAblationPrefix, 0) != 0) return std::nullopt;
+// The ablation a solver name runs ("usolver-no-man" -> no-man's entry), or none.
+const AblationSolver* ablation_of(const std::string& name) {
+  if (name.rfind(kAblationPrefix, 0) != 0) return nullptr;
   const std::string rest = name.substr(sizeof(kAblationPrefix) - 1);
-  for (const auto& [ablation, what] : ablation_solvers())
-    if (ablation == rest) return ablation;
-  return std::nullopt;
+  for (const auto& a : ablation_solvers())
+    if (a.name == rest) return &a;
+  return nullptr;
 }
 
 // A network from a model file; `smooth` adds the Savitzky-Golay post-filter (causal in the live
-// protocol, where no later frame exists yet); `ablation`, when given, is the one the file must be
-// ("no-acc": none).
+// protocol, where no later frame exists yet); `ablation`, when given, is the one the file must be.
 class NetworkTakeSolver final : public TakeSolver {
  public:
   NetworkTakeSolver(const std::string& path, const std::string& architecture, bool smooth, int batch, int threads,
-                    const std::optional<std::string>& ablation = std::nullopt)
+                    const AblationSolver* ablation = nullptr)
       : model_(UsolverModel::load(path)), smooth_(smooth), batch_(batch), threads_(threads) {
     const NetworkConfig& c = model_.info().config;
     if (c.architecture != architecture)
       throw BadInputError(path + ": a " + c.architecture + " model, not the " + architecture + " this solver runs");
-    if (ablation && c.ablation != (*ablation == "no-acc" ? "" : *ablation))
+    if (ablation && c.ablation != ablation->config_ablation)
       throw BadInputError(path + ": " + (c.ablation.empty() ? "no ablation" : "the " + c.ablation + " ablation") + ", not the " +
-                          *ablation + " this solver runs");
+                          ablation->name + " this solver runs");
   }
   const ModelInfo& info() const override { return model_.info(); }
   std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol protocol, double) override {
@@ -105,8 +107,8 @@ const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
         {"ik", "kinematic fit: per-frame robust Levenberg-Marquardt on the skeleton --model declares and the shipped "
                "layout, bones and marker offsets calibrated on each take's first 2 s"},
     };
-    for (const auto& [ablation, what] : ablation_solvers())
-      out.emplace_back(kAblationPrefix + ablation, "Table 5 ablation: " + what + " (default model: ablations/" + ablation + ")");
+    for (const auto& a : ablation_solvers())
+      out.emplace_back(kAblationPrefix + a.name, "Table 5 ablation: " + a.what + " (default model: ablations/" + a.name + ")");
     return out;
   }();
   return names;
@@ -125,7 +127,7 @@ std::string take_solver_help() {
 }
 
 std::string default_take_solver_model(const std::string& name) {
-  if (const auto ablation = ablation_of(name)) return std::string(USOLVER_MODEL_DIR) + "/ablations/" + *ablation + ".safetensors";
+  if (const auto* ablation = ablation_of(name)) return std::string(USOLVER_MODEL_DIR) + "/ablations/" + ablation->name + ".safetensors";
   const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41" : name == "usolver-stream" ? "usolver-cmu41-stream" : "usolver-cmu41";
   return std::string(USOLVER_MODEL_DIR) + "/" + file + ".safetensors";
 }
@@ -135,7 +137,7 @@ std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std:
   if (name == "usolver" || name == "usolver-stream") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
   if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
   if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
-  if (const auto ablation = ablation_of(name))
+  if (const auto* ablation = ablation_of(name))
     return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads, ablation);
   std::string known;
   for (const auto& n : take_solver_list()) known += (known.empty() ? "" : ", ") + n;
