@@ -61,11 +61,16 @@ void NetworkConfig::validate() const {
   const auto known = [](const std::vector<std::string>& names, const std::string& v) {
     return std::find(names.begin(), names.end(), v) != names.end();
   };
+  const auto listed = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  };
   if (!known(architectures(), architecture))
-    throw BadInputError("network config: expected architecture usolver or resnet, got '" + architecture + "'");
+    throw BadInputError("network config: expected architecture " + listed(architectures()) + ", got '" + architecture + "'");
   if (resnet() && causal) throw BadInputError("network config: the resnet baseline has no causal variant");
   if (!ablation.empty() && !known(ablations(), ablation))
-    throw BadInputError("network config: unknown ablation '" + ablation + "' (no-man, tcn-man, joint-2d, no-temporal, no-spatial, quaternion)");
+    throw BadInputError("network config: unknown ablation '" + ablation + "' (" + listed(ablations()) + ")");
   if (!ablation.empty() && (causal || resnet()))
     throw BadInputError("network config: ablation " + ablation + " is of the window U-Solver, not of a causal or resnet model");
   if (frames < 3) throw BadInputError("network config: expected frames >= 3 (the acceleration loss), got " + std::to_string(frames));
