@@ -10,3 +10,7 @@ find_package(benchmark CONFIG REQUIRED)
 add_executable(usolver-bench-solver solver_speed.cpp)
 target_link_libraries(usolver-bench-solver PRIVATE usolver::network usolver::solver usolver::replay usolver::capi
   benchmark::benchmark)
+add_executable(usolver-bench-cpu-gaps cpu_gaps.cpp)
+target_link_libraries(usolver-bench-cpu-gaps PRIVATE usolver::transport)
+add_executable(usolver-bench-paced paced_stream.cpp)
+target_link_libraries(usolver-bench-paced PRIVATE usolver::network usolver::solver usolver::replay)

@@ -32,6 +32,7 @@ PoseFrame pose(const std::string& subject, std::int64_t n, std::uint64_t version
   p.frame_number = n;
   p.skeleton_version = version;
   p.receive_time_ns = 1'000'000;
+  p.solve_start_ns = 1'500'000;   // 0.5 ms queued for the solve thread
   p.publish_time_ns = 3'000'000;  // 2 ms in the pipeline
   p.joints.resize(2);
   p.joints[0].global_translation.x = static_cast<float>(n);
@@ -103,7 +104,9 @@ TEST(Receiver, KeepsEachSubjectsSkeletonAndLatestPose) {
   live.send(a);
   live.send(b);
   for (int n = 1; n <= 5; ++n) live.send(pose("Bastian", n, a.version));
-  live.send(pose("Anna", 7, b.version));
+  auto unstamped = pose("Anna", 7, b.version);
+  unstamped.solve_start_ns = 0;  // an engine that does not say when it solved
+  live.send(unstamped);
   ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 6; }));
   ASSERT_NE(r.skeleton("Bastian"), nullptr);
   EXPECT_EQ(r.skeleton("Bastian")->version, a.version);
@@ -114,6 +117,9 @@ TEST(Receiver, KeepsEachSubjectsSkeletonAndLatestPose) {
   EXPECT_EQ(r.counters().dropped, 0u);
   ASSERT_EQ(r.pipeline_latency_ms().size(), 6u);
   EXPECT_DOUBLE_EQ(r.pipeline_latency_ms()[0], 2.0);
+  ASSERT_EQ(r.waiting_latency_ms().size(), 5u);  // the unstamped pose counts in the total only
+  EXPECT_DOUBLE_EQ(r.waiting_latency_ms()[0], 0.5);
+  EXPECT_DOUBLE_EQ(r.solving_latency_ms()[4], 1.5);
   EXPECT_EQ(r.latest_pose("nobody"), nullptr);
 }
 

@@ -118,12 +118,14 @@ TEST(Trainer, CheckpointResumesExactly) {
   const auto batch = tiny_batch(info, 4);
   Trainer a(info, TrainOptions{});
   for (int i = 0; i < 3; ++i) a.step(batch);
-  a.save_checkpoint(dir / "ckpt");
+  EXPECT_EQ(a.checkpoint_train_seconds(), 0.0);
+  a.save_checkpoint(dir / "ckpt", 12.5);
   const double next_a = a.step(batch).total;
   Trainer b(info, TrainOptions{});
   b.load_checkpoint(dir / "ckpt");
   EXPECT_EQ(b.steps(), 3);
   EXPECT_EQ(b.windows_seen(), 12);
+  EXPECT_EQ(b.checkpoint_train_seconds(), 12.5);  // a resumed run adds its own time to it
   EXPECT_NEAR(b.step(batch).total, next_a, 1e-6);  // same weights and Adam state
   ModelInfo other = info;
   other.config.d_model = 8;

@@ -37,7 +37,7 @@ add_custom_target(usolver_schemas DEPENDS ${GENERATED})
 
 add_library(usolver_transport
   src/codec.cpp src/message_kind.cpp src/timecode.cpp src/skeleton_definition.cpp
-  src/output_profile.cpp src/clock.cpp src/latency_summary.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp
+  src/output_profile.cpp src/clock.cpp src/latency_summary.cpp src/latency_histogram.cpp src/shutdown.cpp src/rate_limited_log.cpp src/publisher.cpp src/subscriber.cpp
   src/cpu_features.cpp src/cpu_check_at_start.cpp)
 add_library(usolver::transport ALIAS usolver_transport)
 add_dependencies(usolver_transport usolver_schemas)

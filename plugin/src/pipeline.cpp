@@ -10,6 +10,7 @@
 
 #include "usolver/transport/clock.hpp"
 #include "usolver/transport/codec.hpp"
+#include "usolver/transport/latency_histogram.hpp"
 #include "usolver/transport/message_kind.hpp"
 #include "usolver/transport/publisher.hpp"
 #include "usolver/transport/rate_limited_log.hpp"
@@ -29,8 +30,7 @@ struct Pipeline::Impl {
   std::atomic<std::uint64_t> rejected{0}, published{0}, publish_failures{0};
 
   mutable std::mutex latency_mutex;
-  std::vector<double> latencies_us;  // whole run, capped
-  static constexpr std::size_t max_latency_samples = 4'000'000;
+  LatencyHistogram latencies_us;  // the whole run, in constant memory
 
   Impl(std::unique_ptr<Engine> e, PipelineOptions o) : engine(std::move(e)), options(std::move(o)) {}
 
@@ -88,7 +88,7 @@ struct Pipeline::Impl {
           const double us = static_cast<double>(pose.publish_time_ns - pose.receive_time_ns) / 1e3;
           period_latency.push_back(us);
           std::lock_guard<std::mutex> lock(latency_mutex);
-          if (latencies_us.size() < max_latency_samples) latencies_us.push_back(us);
+          latencies_us.add(us);
         } else {
           ++publish_failures;
           send_log.warn("a subscriber is not keeping up: ZeroMQ refused a pose");
@@ -171,7 +171,7 @@ PipelineCounters Pipeline::counters() const noexcept {
 
 LatencySummary Pipeline::latency_us() const {
   std::lock_guard<std::mutex> lock(impl_->latency_mutex);
-  return summarize(impl_->latencies_us);
+  return impl_->latencies_us.summary();
 }
 
 const EngineInfo& Pipeline::info() const noexcept { return impl_->engine->info(); }

@@ -114,6 +114,8 @@ int main(int argc, char** argv) {
         {"solver", status ? status->solver : ""},
         {"pipeline_latency_ms", latency_json(pl)},
         {"end_to_end_latency_ms", latency_json(e2e)},
+        {"waiting_latency_ms", latency_json(summarize(receiver.waiting_latency_ms()))},
+        {"solving_latency_ms", latency_json(summarize(receiver.solving_latency_ms()))},
     };
     if (json) {
       std::printf("%s\n", summary.dump().c_str());

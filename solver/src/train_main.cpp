@@ -133,15 +133,16 @@ int train(const Options& o, const std::string& command) {
   double running = 0;
   Validation last;
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto train_seconds = [&] { return trainer.checkpoint_train_seconds() + elapsed(); };  // every run so far
   auto finish_model = [&] {
     ModelInfo out = info;
     out.training = nlohmann::json{{"command", command}, {"seed", o.train.seed}, {"steps", trainer.steps()},
                                   {"windows", trainer.windows_seen()}, {"batch", o.batch},
-                                  {"epoch_windows", to.epoch_windows}, {"train_seconds_this_run", elapsed()},
+                                  {"epoch_windows", to.epoch_windows}, {"train_seconds_this_run", elapsed()}, {"train_seconds", train_seconds()},
                                   {"machine", machine()}, {"data", "../shared/data/motion, splits.json train"},
                                   {"val_mpjpe_mm", last.mpjpe}, {"val_mpjre_deg", last.mpjre}}.dump();
     trainer.save_model(o.output, out);
-    if (!o.checkpoint.empty()) trainer.save_checkpoint(o.checkpoint);
+    if (!o.checkpoint.empty()) trainer.save_checkpoint(o.checkpoint, train_seconds());
   };
   while (trainer.steps() < o.steps && !stop_requested()) {
     if (o.minutes > 0 && elapsed() > o.minutes * 60) {
@@ -162,7 +163,7 @@ int train(const Options& o, const std::string& command) {
     if (csv)
       csv << s << "," << trainer.windows_seen() << "," << static_cast<double>(trainer.windows_seen()) / to.epoch_windows << ","
           << trainer.learning_rate() << "," << l.total << "," << l.l1 << "," << l.acc << ","
-          << (val ? std::to_string(last.mpjpe) : "") << "," << (val ? std::to_string(last.mpjre) : "") << "," << elapsed() << "\n"
+          << (val ? std::to_string(last.mpjpe) : "") << "," << (val ? std::to_string(last.mpjre) : "") << "," << train_seconds() << "\n"
           << std::flush;
     if (val || s % o.checkpoint_every == 0) finish_model();
   }

@@ -35,7 +35,7 @@ struct Receiver::Impl {
   std::map<std::string, SubjectState> subjects;
   std::string last_subject;
   ReceiverCounters counters;
-  std::vector<double> pipeline_ms, end_to_end_ms;
+  std::vector<double> pipeline_ms, end_to_end_ms, waiting_ms, solving_ms;
   std::uint64_t last_message_ns = 0;  // monotonic; 0 = nothing since the socket was made
 
   explicit Impl(ReceiverOptions o) : options(std::move(o)) { connect(); }
@@ -79,6 +79,10 @@ struct Receiver::Impl {
     if (pipeline_ms.size() < max_latency_samples) {
       pipeline_ms.push_back(static_cast<double>(pose.publish_time_ns - pose.receive_time_ns) / 1e6);
       end_to_end_ms.push_back((static_cast<double>(message.receive_time_ns) - static_cast<double>(pose.capture_time_ns)) / 1e6);
+      if (pose.solve_start_ns >= pose.receive_time_ns && pose.publish_time_ns >= pose.solve_start_ns) {
+        waiting_ms.push_back(static_cast<double>(pose.solve_start_ns - pose.receive_time_ns) / 1e6);
+        solving_ms.push_back(static_cast<double>(pose.publish_time_ns - pose.solve_start_ns) / 1e6);
+      }
     }
     if (s.latest) std::swap(*s.latest, pose);  // keeps both buffers: no allocation in steady state
     else s.latest = pose;
@@ -157,5 +161,7 @@ const StatusReport* Receiver::status() const { return impl_->status ? &*impl_->s
 const ReceiverCounters& Receiver::counters() const noexcept { return impl_->counters; }
 const std::vector<double>& Receiver::pipeline_latency_ms() const noexcept { return impl_->pipeline_ms; }
 const std::vector<double>& Receiver::end_to_end_latency_ms() const noexcept { return impl_->end_to_end_ms; }
+const std::vector<double>& Receiver::waiting_latency_ms() const noexcept { return impl_->waiting_ms; }
+const std::vector<double>& Receiver::solving_latency_ms() const noexcept { return impl_->solving_ms; }
 
 }  // namespace usolver

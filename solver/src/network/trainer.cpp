@@ -18,6 +18,7 @@ struct Trainer::Impl {
   UsolverNet net{nullptr};
   std::unique_ptr<torch::optim::Adam> adam;
   std::int64_t steps = 0, windows = 0;
+  double checkpoint_seconds = 0;  // training time before this run, from the checkpoint
 
   double lr() const {
     const double period = static_cast<double>(options.epoch_windows) * options.decay_every_epochs;
@@ -128,7 +129,7 @@ void Trainer::save_model(const std::string& path, const ModelInfo& info) const {
   network::save_model(path, cpu, info);
 }
 
-void Trainer::save_checkpoint(const std::string& dir) const {
+void Trainer::save_checkpoint(const std::string& dir, double train_seconds) const {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
   save_model(dir + "/model.safetensors", impl_->info);
@@ -136,10 +137,13 @@ void Trainer::save_checkpoint(const std::string& dir) const {
   fs::rename(dir + "/optimizer.pt.tmp", dir + "/optimizer.pt");
   {
     std::ofstream out(dir + "/state.json.tmp");
-    out << nlohmann::json{{"steps", impl_->steps}, {"windows", impl_->windows}, {"config", impl_->info.config.to_json()}}.dump(1);
+    out << nlohmann::json{{"steps", impl_->steps}, {"windows", impl_->windows}, {"train_seconds", train_seconds},
+                          {"config", impl_->info.config.to_json()}}.dump(1);
   }
   fs::rename(dir + "/state.json.tmp", dir + "/state.json");
 }
+
+double Trainer::checkpoint_train_seconds() const { return impl_->checkpoint_seconds; }
 
 void Trainer::load_checkpoint(const std::string& dir) {
   auto& m = *impl_;
@@ -156,6 +160,7 @@ void Trainer::load_checkpoint(const std::string& dir) {
     torch::load(*m.adam, dir + "/optimizer.pt", m.device);
     m.steps = state.at("steps").get<std::int64_t>();
     m.windows = state.at("windows").get<std::int64_t>();
+    m.checkpoint_seconds = state.value("train_seconds", 0.0);
   } catch (const nlohmann::json::exception& e) {
     throw BadInputError(dir + "/state.json: " + e.what());
   } catch (const c10::Error& e) {

@@ -52,9 +52,13 @@ class Trainer {
 
   void save_model(const std::string& path, const ModelInfo& info) const;
   /// dir/model.safetensors, dir/optimizer.pt, dir/state.json; each written then renamed.
-  void save_checkpoint(const std::string& dir) const;
+  /// `train_seconds`: wall time spent training so far, every run included, in s.
+  void save_checkpoint(const std::string& dir, double train_seconds) const;
   /// Throws BadInputError when the checkpoint is missing, partial or of another architecture.
   void load_checkpoint(const std::string& dir);
+  /// The training time the loaded checkpoint recorded, in s (0: a fresh run, or a checkpoint
+  /// written before checkpoints recorded it).
+  double checkpoint_train_seconds() const;
 
  private:
   struct Impl;

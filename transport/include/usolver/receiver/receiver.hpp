@@ -51,6 +51,10 @@ class Receiver {
   /// Per accepted pose: publish - receive at usolver-live, and arrival here - capture, in ms.
   const std::vector<double>& pipeline_latency_ms() const noexcept;
   const std::vector<double>& end_to_end_latency_ms() const noexcept;
+  /// The pipeline latency in two parts, where the pose carries its solve start (0: it does not):
+  /// receive -> solve start (queued for the solve thread) and solve start -> publish, in ms.
+  const std::vector<double>& waiting_latency_ms() const noexcept;
+  const std::vector<double>& solving_latency_ms() const noexcept;
 
  private:
   struct Impl;
