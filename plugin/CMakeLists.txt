@@ -10,7 +10,9 @@ target_link_libraries(usolver_engine
 
 # libusolver.so: the C ABI of include/usolver.h. Only usolver_get_api is exported; everything
 # linked in (engine, solvers, transport) stays hidden behind the version script.
-add_library(usolver_capi SHARED src/c_api.cpp)
+add_library(usolver_capi SHARED src/c_api_entry.cpp src/c_api.cpp)
+# The entry point runs on any x86-64 CPU, to refuse one that lacks the build's instructions.
+set_source_files_properties(src/c_api_entry.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
 add_library(usolver::capi ALIAS usolver_capi)
 set_target_properties(usolver_capi PROPERTIES
   OUTPUT_NAME usolver

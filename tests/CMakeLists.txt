@@ -27,6 +27,11 @@ endfunction()
 
 usolver_test(test_codec usolver::transport)
 usolver_test(test_cpu_features usolver::transport)
+# The C ABI's host for an older CPU, which test_cpu_features runs under qemu-x86_64.
+add_executable(c_api_on_old_cpu c_api_on_old_cpu.c)
+set_source_files_properties(c_api_on_old_cpu.c PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+target_link_libraries(c_api_on_old_cpu PRIVATE usolver::capi)
+add_dependencies(test_cpu_features c_api_on_old_cpu usolver-replay)
 usolver_test(test_message_kind usolver::transport)
 usolver_test(test_timecode usolver::transport)
 usolver_test(test_latency_summary usolver::transport)

@@ -38,7 +38,9 @@ typedef enum usolver_result {
   USOLVER_ERROR_ARGUMENT = -1,     /* a null pointer, a bad count, an unknown name */
   USOLVER_ERROR_INPUT = -2,        /* a model or marker profile file it cannot use */
   USOLVER_ERROR_CAPACITY = -3,     /* the caller's joint arrays are too small */
-  USOLVER_ERROR_INTERNAL = -4      /* anything else (e.g. out of memory) */
+  USOLVER_ERROR_INTERNAL = -4,     /* anything else (e.g. out of memory) */
+  USOLVER_ERROR_CPU = -5           /* the library was built for instructions this CPU lacks
+                                      (every call of the table fails so; last_error names them) */
 } usolver_result;
 
 typedef enum usolver_marker_validity {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "c_api_table.hpp"
 #include "c_conversions.hpp"
 #include "usolver/plugin/solve_engine.hpp"
 #include "usolver/solver/cluster_solver.hpp"
@@ -48,23 +49,13 @@ usolver_result guarded(Body body) noexcept {
   }
 }
 
-void default_options(usolver_options* out) {
-  if (!out) return;
-  *out = usolver_options{};
-  out->struct_size = sizeof(usolver_options);
-  out->solver = "usolver";
-  out->threads = 1;
-  out->frames_in_flight = 512;
-  out->poses_queued = 256;
-}
-
 usolver_result create(const char* model_path, const char* output_profile, const usolver_options* user,
                       usolver_engine** out) {
   return guarded([&]() -> usolver_result {
     if (!out) return fail(USOLVER_ERROR_ARGUMENT, "create: the output pointer is NULL");
     *out = nullptr;
     usolver_options o;
-    default_options(&o);
+    c_abi::default_options(&o);
     if (user) {
       if (user->struct_size < sizeof(usolver_options))
         return fail(USOLVER_ERROR_ARGUMENT, "create: options.struct_size is " + std::to_string(user->struct_size) +
@@ -251,13 +242,11 @@ const char* version() { return USOLVER_VERSION; }
 const char* last_error() { return last_error_message.c_str(); }
 
 const usolver_api api_v1 = {
-    USOLVER_ABI_VERSION, sizeof(usolver_api), version, default_options, create, destroy,
+    USOLVER_ABI_VERSION, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters, last_error,
 };
 
 }  // namespace
 
-extern "C" const usolver_api* usolver_get_api(std::uint32_t abi_version) {
-  return abi_version == USOLVER_ABI_VERSION ? &api_v1 : nullptr;
-}
+const usolver_api* usolver::c_abi::working_api() { return &api_v1; }  // usolver_get_api: c_api_entry.cpp

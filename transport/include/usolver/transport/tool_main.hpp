@@ -14,7 +14,9 @@ namespace usolver {
 
 template <typename Body>
 int tool_main(CLI::App& app, int argc, char** argv, Body body) {
-  (void)cpu_checked_at_start;  // links the check that ran before main
+  // A real read, so the linker pulls in the check that ran before main (a discarded (void) read
+  // emits no reference, and the check silently went missing).
+  if (!cpu_checked_at_start) return exit_runtime;
   app.set_version_flag("--version", app.get_name() + " " USOLVER_VERSION);
   try {
     app.parse(argc, argv);
