@@ -113,6 +113,7 @@ TEST(Receiver, KeepsEachSubjectsSkeletonAndLatestPose) {
   EXPECT_EQ(r.latest_pose("Bastian")->frame_number, 5);
   EXPECT_EQ(r.latest_pose("Anna")->frame_number, 7);
   EXPECT_EQ(r.subjects(), (std::vector<std::string>{"Anna", "Bastian"}));
+  EXPECT_EQ(&r.subjects(), &r.subjects());  // the receiver's own list, not a copy per call
   EXPECT_EQ(r.counters().poses_without_skeleton, 0u);
   EXPECT_EQ(r.counters().dropped, 0u);
   ASSERT_EQ(r.pipeline_latency_ms().size(), 6u);

@@ -1,5 +1,6 @@
 #include "usolver/receiver/receiver.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <zmq.hpp>
 
@@ -33,12 +34,19 @@ struct Receiver::Impl {
   StatusReport incoming_status;
   std::optional<StatusReport> status;
   std::map<std::string, SubjectState> subjects;
+  std::vector<std::string> subject_names;  // the map's keys in order, kept for subjects()
   std::string last_subject;
   ReceiverCounters counters;
   std::vector<double> pipeline_ms, end_to_end_ms, waiting_ms, solving_ms;
   std::uint64_t last_message_ns = 0;  // monotonic; 0 = nothing since the socket was made
 
   explicit Impl(ReceiverOptions o) : options(std::move(o)) { connect(); }
+
+  SubjectState& subject_state(const std::string& name) {
+    const auto [it, added] = subjects.try_emplace(name);
+    if (added) subject_names.insert(std::lower_bound(subject_names.begin(), subject_names.end(), name), name);
+    return it->second;
+  }
 
   std::string topic_of(MessageKind kind) const {
     return options.subject.empty() ? topic_prefix(kind) : topic(kind, options.subject);
@@ -58,7 +66,7 @@ struct Receiver::Impl {
   ReceiverEvent on_pose() {
     if (decode(message.bytes(), pose) != DecodeError::none) return reject();
     if (!wanted(pose.subject)) return ReceiverEvent::none;
-    auto& s = subjects[pose.subject];
+    auto& s = subject_state(pose.subject);
     last_subject = pose.subject;
     ++counters.poses;
     if (s.last_frame) {
@@ -92,7 +100,7 @@ struct Receiver::Impl {
   ReceiverEvent on_skeleton() {
     if (decode(message.bytes(), definition) != DecodeError::none) return reject();
     if (!wanted(definition.subject)) return ReceiverEvent::none;
-    auto& s = subjects[definition.subject];
+    auto& s = subject_state(definition.subject);
     last_subject = definition.subject;
     if (!s.skeleton || s.skeleton->version != definition.version) {
       s.skeleton = definition;
@@ -141,11 +149,7 @@ Receiver& Receiver::operator=(Receiver&&) noexcept = default;
 ReceiverEvent Receiver::poll(std::chrono::milliseconds timeout) { return impl_->poll(timeout); }
 const std::string& Receiver::last_subject() const noexcept { return impl_->last_subject; }
 
-std::vector<std::string> Receiver::subjects() const {
-  std::vector<std::string> names;
-  for (const auto& [name, s] : impl_->subjects) names.push_back(name);
-  return names;
-}
+const std::vector<std::string>& Receiver::subjects() const noexcept { return impl_->subject_names; }
 
 const PoseFrame* Receiver::latest_pose(const std::string& subject) const {
   const auto it = impl_->subjects.find(subject);

@@ -39,7 +39,9 @@ class Receiver {
 
   /// The subject of the message poll() last handled.
   const std::string& last_subject() const noexcept;
-  std::vector<std::string> subjects() const;
+  /// Every subject seen so far, sorted, without allocating; poll() may add one, so iterate
+  /// between polls.
+  const std::vector<std::string>& subjects() const noexcept;
   /// nullptr until the subject's first pose.
   const PoseFrame* latest_pose(const std::string& subject) const;
   /// The definition the subject's poses index into; nullptr until it arrived.
