@@ -2,12 +2,11 @@
 // other processes or the hypervisor). No software on this machine can answer a frame faster than
 // the longest such gap, so it bounds the live solver's max latency from below.
 // Usage: usolver-bench-cpu-gaps [seconds=60] [cpu=-1 (no pinning)]
-#include <sched.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
+#include "pin_to_cpu.hpp"
 #include "usolver/transport/clock.hpp"
 #include "usolver/transport/latency_summary.hpp"
 
@@ -15,15 +14,7 @@ int main(int argc, char** argv) {
   using namespace usolver;
   const double seconds = argc > 1 ? std::atof(argv[1]) : 60.0;
   const int cpu = argc > 2 ? std::atoi(argv[2]) : -1;
-  if (cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    if (sched_setaffinity(0, sizeof set, &set) != 0) {
-      std::fprintf(stderr, "usolver-bench-cpu-gaps: cannot pin to cpu %d\n", cpu);
-      return 2;
-    }
-  }
+  if (!pin_to_cpu(cpu, "usolver-bench-cpu-gaps")) return 2;
   constexpr std::uint64_t gap_floor_ns = 20'000;  // shorter ones are cache misses and timer ticks
   std::vector<double> gaps_us;
   gaps_us.reserve(1 << 20);

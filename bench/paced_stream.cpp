@@ -3,14 +3,13 @@
 // time recorded. Then a control: fixed arithmetic of the same median cost on the same schedule.
 // If the control's tail is as long as the solver's, the tail is the machine's, not the solver's.
 // Usage: usolver-bench-paced [seconds=30] [rate_hz=240] [cpu=-1 (no pinning)]
-#include <sched.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <functional>
 #include <vector>
 
+#include "pin_to_cpu.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -85,15 +84,7 @@ int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 30.0;
   const double rate_hz = argc > 2 ? std::atof(argv[2]) : 240.0;
   const int cpu = argc > 3 ? std::atoi(argv[3]) : -1;
-  if (cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    if (sched_setaffinity(0, sizeof set, &set) != 0) {
-      std::fprintf(stderr, "usolver-bench-paced: cannot pin to cpu %d\n", cpu);
-      return 2;
-    }
-  }
+  if (!pin_to_cpu(cpu, "usolver-bench-paced")) return 2;
   const C3dTake take = read_c3d(USOLVER_DEMO_CAPTURE);
   const auto model = network::StreamingModel::load(default_streaming_model_path());
   std::vector<std::string> missing;
