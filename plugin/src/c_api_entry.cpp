@@ -54,9 +54,10 @@ extern "C" const usolver_api* usolver_get_api(std::uint32_t abi_version) {
   if (abi_version != USOLVER_ABI_VERSION) return nullptr;
   const char* missing = missing_cpu_features();
   if (missing[0] == '\0') return c_abi::working_api();
-  std::snprintf(c_abi::cpu_message, sizeof c_abi::cpu_message,
-                "libusolver.so was built for instructions this CPU lacks: %s. Rebuild it on this machine, or "
-                "with cmake -DUSOLVER_ARCH=x86-64 for any x86-64 CPU",
-                missing);
-  return &c_abi::unsupported_cpu_api;
+  static const int written = std::snprintf(  // once, however many threads ask
+      c_abi::cpu_message, sizeof c_abi::cpu_message,
+      "libusolver.so was built for instructions this CPU lacks: %s. Rebuild it on this machine, or "
+      "with cmake -DUSOLVER_ARCH=x86-64 for any x86-64 CPU",
+      missing);
+  return written > 0 ? &c_abi::unsupported_cpu_api : nullptr;
 }
