@@ -3,6 +3,7 @@
 // time recorded. Then a control: fixed arithmetic of the same median cost on the same schedule.
 // If the control's tail is as long as the solver's, the tail is the machine's, not the solver's.
 // Usage: usolver-bench-paced [seconds=30] [rate_hz=240] [cpu=-1 (no pinning)]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
