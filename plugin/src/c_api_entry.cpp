@@ -3,7 +3,6 @@
 // on its first instruction the CPU lacks. Built for the baseline x86-64 (CMakeLists.txt) and, like
 // cpu_features.cpp, without inline library code, which would be shared with the other half.
 #include <cstdint>
-#include <cstdio>
 
 #include "c_api_table.hpp"
 #include "usolver/transport/cpu_features.hpp"
@@ -52,12 +51,8 @@ const usolver_api unsupported_cpu_api = {
 extern "C" const usolver_api* usolver_get_api(std::uint32_t abi_version) {
   using namespace usolver;
   if (abi_version != USOLVER_ABI_VERSION) return nullptr;
-  const char* missing = missing_cpu_features();
-  if (missing[0] == '\0') return c_abi::working_api();
-  static const int written = std::snprintf(  // once, however many threads ask
-      c_abi::cpu_message, sizeof c_abi::cpu_message,
-      "libusolver.so was built for instructions this CPU lacks: %s. Rebuild it on this machine, or "
-      "with cmake -DUSOLVER_ARCH=x86-64 for any x86-64 CPU",
-      missing);
+  if (missing_cpu_features()[0] == '\0') return c_abi::working_api();
+  static const int written =  // once, however many threads ask
+      describe_missing_cpu_features("libusolver.so", c_abi::cpu_message, sizeof c_abi::cpu_message);
   return written > 0 ? &c_abi::unsupported_cpu_api : nullptr;
 }

@@ -12,12 +12,10 @@ namespace {
 // Priority 101: before the program's ordinary static initialisers, whose code may already use the
 // instructions in question.
 __attribute__((constructor(101))) void exit_unless_this_cpu_runs_the_build() {
-  const char* missing = missing_cpu_features();
-  if (missing[0] == '\0') return;
-  std::fprintf(stderr,
-               "usolver was built for instructions this CPU lacks: %s. Rebuild it on this machine, or with "
-               "cmake -DUSOLVER_ARCH=x86-64 for any x86-64 CPU (README, Building).\n",
-               missing);
+  if (missing_cpu_features()[0] == '\0') return;
+  char message[320];
+  describe_missing_cpu_features("usolver", message, sizeof message);
+  std::fprintf(stderr, "%s\n", message);
   std::_Exit(exit_unsupported_cpu);
 }
 }  // namespace

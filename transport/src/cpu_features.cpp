@@ -1,5 +1,7 @@
 #include "usolver/transport/cpu_features.hpp"
 
+#include <cstdio>
+
 namespace usolver {
 
 const char* missing_cpu_features() {
@@ -9,6 +11,13 @@ const char* missing_cpu_features() {
     return "AVX2 FMA BMI2 (x86-64-v3)";
 #endif
   return "";
+}
+
+int describe_missing_cpu_features(const char* program, char* out, std::size_t size) {
+  return std::snprintf(out, size,
+                       "%s was built for instructions this CPU lacks: %s. Rebuild it on this machine, or with "
+                       "cmake -DUSOLVER_ARCH=x86-64 for any x86-64 CPU (README, Quick start).",
+                       program, missing_cpu_features());
 }
 
 }  // namespace usolver
