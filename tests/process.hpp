@@ -72,4 +72,18 @@ class Process {
   bool done_ = false;
 };
 
+/// A program run to its end: exit code (as Process::wait gives it) and what it wrote.
+struct Run {
+  int rc;
+  std::string out, err;
+};
+
+/// Runs `program` with `args` until it exits or `timeout` passes, output captured to the files.
+inline Run run_to_end(const std::string& program, std::vector<std::string> args, const std::string& out_path,
+                      const std::string& err_path, std::chrono::milliseconds timeout) {
+  Process p(program, std::move(args), out_path, err_path);
+  const int rc = p.wait(timeout);
+  return {rc, p.out(), p.err()};
+}
+
 }  // namespace usolver::test

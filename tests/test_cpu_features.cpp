@@ -29,18 +29,11 @@ std::string on_path(const std::string& program) {
   return "";
 }
 
-struct Run {
-  int rc;
-  std::string out, err;
-};
-
 // `binary` under qemu-x86_64 emulating a Nehalem: SSE4.2, no AVX, AVX2, FMA or BMI2.
-Run on_nehalem(const std::string& qemu, const test::ScratchDir& dir, const std::string& binary,
-               std::vector<std::string> args) {
+test::Run on_nehalem(const std::string& qemu, const test::ScratchDir& dir, const std::string& binary,
+                     std::vector<std::string> args) {
   args.insert(args.begin(), {"-cpu", "Nehalem", binary});
-  test::Process p(qemu, std::move(args), dir / "out", dir / "err");
-  const int rc = p.wait(120s);
-  return {rc, p.out(), p.err()};
+  return test::run_to_end(qemu, std::move(args), dir / "out", dir / "err", 120s);
 }
 
 }  // namespace

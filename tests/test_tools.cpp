@@ -24,16 +24,11 @@ namespace {
 std::string tool(const std::string& verb) { return (test::bin_dir() / ("usolver-" + verb)).string(); }
 std::string demo_capture() { return (test::source_dir() / "replay/data/cmu_01_01.c3d").string(); }
 
-struct Run {
-  int rc;
-  std::string out, err;
-};
+using test::Run;
 
 Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::string> args,
         std::chrono::milliseconds timeout = 60s) {
-  test::Process p(tool(verb), std::move(args), dir / (verb + ".out"), dir / (verb + ".err"));
-  const int rc = p.wait(timeout);
-  return {rc, p.out(), p.err()};
+  return test::run_to_end(tool(verb), std::move(args), dir / (verb + ".out"), dir / (verb + ".err"), timeout);
 }
 
 // usolver-live with `live_args`, fed frames 40-279 of the demo capture by usolver-replay at its
