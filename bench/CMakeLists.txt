@@ -1,6 +1,6 @@
 # Measurements, not tests: each prints p50 / p99 / max.
 add_executable(usolver-bench-pipeline pipeline_overhead.cpp)
-target_link_libraries(usolver-bench-pipeline PRIVATE usolver::engine usolver::replay)
+target_link_libraries(usolver-bench-pipeline PRIVATE usolver::plugin usolver::replay)
 add_executable(usolver-bench-pacing pacing_jitter.cpp)
 target_link_libraries(usolver-bench-pacing PRIVATE usolver::replay)
 add_executable(usolver-bench-windows window_rate.cpp)

@@ -1,37 +1,28 @@
-// Per-frame cost of the pipeline around the solve, on the real demo capture: decode + verify a
-// MarkerFrame, map 42 labels to 41 slots, push into the ring, encode the pose, publish it over
-// ZeroMQ (inproc, one subscriber draining). Usage: usolver-bench-pipeline [C3D] [frames]
+// Per-frame cost of the path usolver-live runs, on the real demo capture, one frame at a time:
+// decode + verify a MarkerFrame, hand it through libusolver.so's C ABI (PluginEngine: C form,
+// copy, label mapping, queue), the solve thread (ring, solve), take the pose back through the
+// C ABI, encode it and publish it over ZeroMQ (inproc, one subscriber draining). Run twice in one
+// process: with the classical cluster solver (its solve is ~1 us, so the figure is the overhead)
+// and with the default streaming model (what a stage sees, solve included).
+// Usage: usolver-bench-pipeline [C3D] [frames]
 #include <atomic>
 #include <cstdio>
 #include <thread>
 #include <zmq.hpp>
 
-#include "usolver/plugin/marker_mapper.hpp"
-#include "usolver/plugin/window_ring.hpp"
+#include "usolver/plugin/plugin_engine.hpp"
 #include "usolver/replay/c3d_reader.hpp"
-#include "usolver/solver/cluster_solver.hpp"
 #include "usolver/transport/clock.hpp"
 #include "usolver/transport/codec.hpp"
 #include "usolver/transport/latency_summary.hpp"
 #include "usolver/transport/publisher.hpp"
 #include "usolver/transport/subscriber.hpp"
 
-int main(int argc, char** argv) {
-  using namespace usolver;
-  const std::string path = argc > 1 ? argv[1] : USOLVER_DEMO_CAPTURE;
-  const long frames = argc > 2 ? std::atol(argv[2]) : 20000;
-  const auto take = read_c3d(path);
-  const auto profile = load_marker_profile(default_profile_path());
-  auto solver = make_cluster_solver(profile);
-  zmq::context_t ctx(1);
-  Publisher pub(ctx, "inproc://bench");
-  Subscriber sub(ctx, "inproc://bench");
-  std::atomic<bool> done{false};
-  std::thread drain([&] {
-    ReceivedMessage m;
-    while (!done) sub.receive(m, std::chrono::milliseconds(10));
-  });
-  // Pre-encode the capture's frames, as they would arrive on the wire.
+namespace {
+using namespace usolver;
+
+// The capture's frames encoded as they would arrive on the wire.
+std::vector<std::vector<std::uint8_t>> encode_take(const C3dTake& take) {
   Encoder enc;
   std::vector<std::vector<std::uint8_t>> wire;
   MarkerFrame f;
@@ -49,31 +40,57 @@ int main(int argc, char** argv) {
     const auto v = enc.encode(f);
     wire.emplace_back(v.data, v.data + v.size);
   }
-  MarkerMapper mapper(profile.markers);
-  WindowRing ring(64, static_cast<int>(profile.markers.size()));
-  std::vector<float> positions(profile.markers.size() * 3);
-  std::vector<std::uint8_t> observed(profile.markers.size());
+  return wire;
+}
+
+// Times `frames` frames (the take looped, frame numbers rising) through `engine`, in us each.
+LatencySummary time_path(PluginEngine& engine, const std::vector<std::vector<std::uint8_t>>& wire, long frames, Publisher& pub) {
+  Encoder enc;
   MarkerFrame decoded;
   PoseFrame pose;
-  solver->solve(ring.window(), 63, pose);  // sizes the pose; the solve itself is not timed
-  pose.joints.resize(profile.skeleton.joint_names.size());
-  pose.confidence.resize(pose.joints.size());
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(frames));
   for (long n = 0; n < frames; ++n) {
     const auto& bytes = wire[static_cast<std::size_t>(n) % wire.size()];
     const auto t0 = monotonic_ns();
-    if (decode({bytes.data(), bytes.size()}, decoded) != DecodeError::none) return 1;
-    mapper.map(decoded, positions.data(), observed.data());
-    ring.push({n, 0, 0, std::nullopt}, positions.data(), observed.data());
-    pose.frame_number = n;
+    if (decode({bytes.data(), bytes.size()}, decoded) != DecodeError::none) throw std::runtime_error("decode failed");
+    decoded.frame_number = n;
+    engine.push(decoded, wall_clock_ns());
+    if (!engine.take_next(pose, std::chrono::milliseconds(1000))) continue;  // a solve failure: counted below
+    pose.publish_time_ns = wall_clock_ns();
     pub.send("pose/bench", enc.encode(pose));
     us.push_back(static_cast<double>(monotonic_ns() - t0) / 1e3);
   }
+  return summarize(std::move(us));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : USOLVER_DEMO_CAPTURE;
+  const long frames = argc > 2 ? std::atol(argv[2]) : 20000;
+  const auto wire = encode_take(read_c3d(path));
+  zmq::context_t ctx(1);
+  Publisher pub(ctx, "inproc://bench");
+  Subscriber sub(ctx, "inproc://bench");
+  std::atomic<bool> done{false};
+  std::thread drain([&] {
+    ReceivedMessage m;
+    while (!done) sub.receive(m, std::chrono::milliseconds(10));
+  });
+  std::printf("per frame through the C ABI as usolver-live runs it (decode, push, solve thread, take, encode, "
+              "publish), %ld frames of %s:\n", frames, path.c_str());
+  for (const char* solver : {"cluster", "usolver"}) {
+    PluginEngineOptions o;
+    o.solver = solver;  // usolver: the default model, the shipped streaming one
+    PluginEngine engine(o);
+    const auto s = time_path(engine, wire, frames, pub);
+    const auto c = engine.counters();
+    std::printf("  %-8s (%s): p50 %.2f us   p99 %.2f us   p99.9 %.2f us   max %.2f us   (%zu poses, %llu solve failures)\n",
+                solver, std::string(solver) == "cluster" ? "a ~1 us solve: the overhead" : "the default streaming model",
+                s.p50, s.p99, s.p999, s.max, s.count, static_cast<unsigned long long>(c.solve_failures));
+  }
   done = true;
   drain.join();
-  const auto s = summarize(us);
-  std::printf("pipeline overhead per frame (decode, map, ring, encode, publish; no solve), %zu frames of %s:\n"
-              "  p50 %.2f us   p99 %.2f us   max %.2f us\n", s.count, path.c_str(), s.p50, s.p99, s.max);
   return 0;
 }

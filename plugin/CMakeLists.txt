@@ -31,7 +31,7 @@ target_include_directories(usolver_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(usolver_plugin PUBLIC usolver::transport PRIVATE usolver::capi)
 
 add_executable(usolver-live src/live_main.cpp)
-target_link_libraries(usolver-live PRIVATE usolver::plugin CLI11::CLI11)
+target_link_libraries(usolver-live PRIVATE usolver::plugin CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `cmake --install build --prefix P`: P/lib/libusolver.so and P/include/usolver.h for hosts.
 include(GNUInstallDirs)

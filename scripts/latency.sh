@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # End-to-end latency: replays the bundled real capture (120 Hz) in a loop at RATE_HZ into
 # usolver-live for SECONDS, and prints usolver-listen's JSON summary (poses, dropped, pipeline and
-# end-to-end latency p50/p99/max), usolver-live's own counters and its resident memory at the
-# start, the end, and its range from the first minute on (sampled every 10 s).
+# end-to-end latency p50/p99/max), usolver-live's own --json summary (counters, receive->publish
+# p50/p99/p99.9/max) and its resident memory at the start, the end, and its range from the first
+# minute on (sampled every 10 s).
 # Usage: scripts/latency.sh [RATE_HZ=240] [SECONDS=60] [usolver-live options...]
-#   scripts/latency.sh 240 600                    # the shipped network, 10 minutes at 240 Hz
+#   scripts/latency.sh 240 600                    # the shipped streaming model, 10 minutes at 240 Hz
 #   scripts/latency.sh 120 60 --solver cluster    # the classical solver at the capture's rate
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +24,7 @@ cleanup() {
 }
 trap cleanup EXIT
 rss_kb() { awk '/VmRSS/ { print $2 }' "/proc/$1/status"; }
-"$bin/usolver-live" --in "$in" --out "$out" "$@" 2> "$run_dir/live.log" &
+"$bin/usolver-live" --in "$in" --out "$out" --json "$@" > "$run_dir/live.json" 2> "$run_dir/live.log" &
 live_pid=$!
 "$bin/usolver-listen" --from "$out" --json --duration "$seconds" > "$run_dir/summary.json" &
 listen_pid=$!
@@ -42,7 +43,9 @@ wait "$replay_pid" "$live_pid" 2>/dev/null || true
 replay_pid="" live_pid=""
 echo "input: replay/data/cmu_01_01.c3d looped at $rate_hz Hz for $seconds s; usolver-live $*"
 cat "$run_dir/summary.json"
-grep -h "frames in" "$run_dir/live.log" | sed 's/.*\] //'
+echo "usolver-live's own summary:"
+cat "$run_dir/live.json"
+grep -h "not keeping up" "$run_dir/live.log" | tail -1 | sed 's/.*\] //'
 echo "usolver-live resident memory: ${rss_start} kB after start-up, ${rss_end} kB at the end"
 if [ -f "$run_dir/rss.txt" ]; then
   awk 'NR >= 6 { if (lo == "" || $1 < lo) lo = $1; if ($1 > hi) hi = $1 }

@@ -2,6 +2,7 @@
  * alone and linked to libusolver.so. argv[1]: a scratch folder, argv[2]: a streaming model.
  * Exits non-zero on the first failed check, naming it. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,7 +97,55 @@ int main(int argc, char** argv) {
   options.solver = "usolver";
   CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
 
-  /* The shipped network, poses in the Unreal profile. */
+  /* Limits a stage would pick: wild sizes are refused up front, not allocated (2,000 threads
+     and 2^31 - 1 queue slots were once accepted). */
+  {
+    const int32_t too_big[3] = {2000, 2147483647, 2147483647};
+    int k;
+    for (k = 0; k < 4; ++k) {
+      api->default_options(&options);
+      options.solver = "cluster";
+      if (k == 0) options.threads = too_big[0];
+      if (k == 1) options.frames_in_flight = too_big[1];
+      if (k == 2) options.poses_queued = too_big[2];
+      if (k == 3) options.max_subjects = 0;
+      CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
+      CHECK(strstr(api->last_error(), "expected") != NULL);
+      CHECK(engine == NULL);
+    }
+  }
+
+  /* A host built against ABI 1 is still served: its options end before max_subjects and its
+     counters have no struct_size (11 totals); nothing past them is written. */
+  {
+    const usolver_api* v1 = usolver_get_api(1);
+    uint64_t v1_counters[12];
+    CHECK(v1 != NULL && v1->abi_version == 1);
+    if (v1) {
+      v1->default_options(&options);
+      options.struct_size = (uint32_t)offsetof(usolver_options, max_subjects);
+      options.solver = "cluster";
+      CHECK(v1->create(NULL, "raw", &options, &engine) == USOLVER_OK);
+      markers = v1->marker_slot_count(engine);
+      if (engine && markers <= MAX_MARKERS) {
+        usolver_marker_frame mf = slot_frame(markers, 1);
+        CHECK(v1->push_frame(engine, &mf) == USOLVER_OK);
+        mf.subject = ""; /* a subject has a name */
+        CHECK(v1->push_frame(engine, &mf) == USOLVER_ERROR_ARGUMENT);
+        CHECK(strstr(v1->last_error(), "subject is empty") != NULL);
+        CHECK(v1->flush(engine) == USOLVER_OK);
+        memset(v1_counters, 0xab, sizeof v1_counters);
+        CHECK(v1->get_counters(engine, (usolver_counters*)(void*)v1_counters) == USOLVER_OK);
+        CHECK(v1_counters[0] == 1);  /* frames_in: the refused frame is counted as rejected instead */
+        CHECK(v1_counters[10] == 1); /* rejected_frames */
+        CHECK(v1_counters[11] == 0xababababababababull);
+      }
+      v1->destroy(engine);
+      engine = NULL;
+    }
+  }
+
+  /* The shipped (streaming) network, poses in the Unreal profile. */
   CHECK(api->create(NULL, "unreal", NULL, &engine) == USOLVER_OK);
   if (!engine) {
     fprintf(stderr, "create failed: %s\n", api->last_error());
@@ -104,6 +153,7 @@ int main(int argc, char** argv) {
   }
   CHECK(api->get_skeleton(engine, &skeleton) == USOLVER_OK);
   CHECK(strcmp(skeleton.profile, "unreal") == 0);
+  CHECK(strstr(skeleton.model, "usolver-cmu41-stream") != NULL); /* NULL = the streaming model */
   CHECK(strcmp(skeleton.length_unit, "cm") == 0);
   CHECK(strcmp(skeleton.handedness, "left") == 0);
   CHECK(skeleton.joint_count > 1 && skeleton.joint_count <= MAX_JOINTS);
@@ -169,6 +219,7 @@ int main(int argc, char** argv) {
   CHECK(api->flush(engine) == USOLVER_OK);
   CHECK(api->take_latest_pose(engine, "Bastian", &pose) == USOLVER_OK);
   CHECK(pose.frame_number == 42);
+  counters.struct_size = sizeof counters;
   CHECK(api->get_counters(engine, &counters) == USOLVER_OK);
   CHECK(counters.frames_in == 42);
   CHECK(counters.rejected_frames == 3);
@@ -198,8 +249,14 @@ int main(int argc, char** argv) {
     CHECK(pose.lookahead_frames == 0);
   }
   CHECK(poses == 40);
+  counters.struct_size = 8; /* not a usolver_counters */
+  CHECK(api->get_counters(engine, &counters) == USOLVER_ERROR_ARGUMENT);
+  counters.struct_size = sizeof counters;
   CHECK(api->get_counters(engine, &counters) == USOLVER_OK);
+  CHECK(counters.struct_size == sizeof counters);
+  CHECK(counters.frames_in == 40 && counters.poses_solved == 40);
   CHECK(counters.skipped == 0);
+  CHECK(counters.source_restarts == 0 && counters.subjects_refused == 0);
   api->destroy(engine);
 
   /* The classical solver behind the same ABI. */

@@ -78,10 +78,14 @@ TEST(Codec, PoseSkeletonStatusRoundTrip) {
   StatusReport s;
   s.solver = "cluster";
   s.skipped = 3;
+  s.source_restarts = 4;
+  s.refused = 5;
   StatusReport sout;
   ASSERT_EQ(decode(enc.encode(s), sout), DecodeError::none);
   EXPECT_EQ(sout.solver, "cluster");
   EXPECT_EQ(sout.skipped, 3u);
+  EXPECT_EQ(sout.source_restarts, 4u);
+  EXPECT_EQ(sout.refused, 5u);
 }
 
 TEST(Codec, EveryTruncationIsRejected) {

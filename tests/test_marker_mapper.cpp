@@ -56,3 +56,20 @@ TEST(MarkerMapper, DuplicatesOccludedAndNanAreNotObserved) {
   EXPECT_EQ(o[2], 0);
   EXPECT_FLOAT_EQ(p[7], 0.f);
 }
+
+// Issue 21, finding 2: 800 frames of 1,024 new unknown labels each once wrote 819,200 log lines.
+// At most max_reported_unknown names are ever handed out to be logged; the rest are counted.
+TEST(MarkerMapper, UnknownLabelNamesToLogAreBounded) {
+  MarkerMapper m({"LFHD"});
+  float p[3];
+  std::uint8_t o[1];
+  std::size_t named = 0;
+  for (int f = 0; f < 20; ++f) {
+    std::vector<std::string> names{"LFHD"};
+    for (int k = 0; k < 100; ++k) names.push_back("junk" + std::to_string(f) + "_" + std::to_string(k));
+    EXPECT_EQ(m.map(frame(names), p, o).unknown, 100);  // every one still counted
+    named += m.take_new_unknown_labels().size();
+  }
+  EXPECT_EQ(named, MarkerMapper::max_reported_unknown);
+  EXPECT_TRUE(m.unknown_log_full());
+}

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <thread>
 #include <zmq.hpp>
 
@@ -190,4 +191,28 @@ TEST(Receiver, BadMessagesAreCountedAndReceivingGoesOn) {
   live.send(pose("Bastian", 1, d.version));
   ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 1; }));
   EXPECT_EQ(r.counters().rejected, 1u);
+}
+
+// Issue 21, finding 4: bit-flipped frame numbers gave dropped = 4.8e18, and flipped timestamps a
+// latency of 1.8e13 ms (an unsigned wrap). Both are counted, not trusted.
+TEST(Receiver, WildFrameNumbersAndTimestampsAreCountedNotTrusted) {
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
+  const auto a = definition("Bastian", 100);
+  live.send(a);
+  constexpr auto hi = std::numeric_limits<std::int64_t>::max();
+  for (const std::int64_t n : {std::int64_t{-100}, hi, std::int64_t{1}, std::int64_t{4}}) live.send(pose("Bastian", n, a.version));
+  auto future = pose("Bastian", 5, a.version);
+  future.receive_time_ns = future.publish_time_ns + 1;  // received after it was published
+  live.send(future);
+  auto far = pose("Bastian", 6, a.version);
+  far.publish_time_ns = std::numeric_limits<std::uint64_t>::max();
+  live.send(far);
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 6; }));
+  EXPECT_EQ(r.counters().dropped, 2u);          // frames 2 and 3 only
+  EXPECT_EQ(r.counters().source_restarts, 2u);  // -100 -> INT64_MAX, INT64_MAX -> 1
+  EXPECT_EQ(r.counters().implausible_times, 2u);
+  ASSERT_EQ(r.pipeline_latency_ms().size(), 4u);
+  for (const double ms : r.pipeline_latency_ms()) EXPECT_DOUBLE_EQ(ms, 2.0);
 }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "counting_stream_solver.hpp"
 #include "mean_solver.hpp"
@@ -162,4 +164,48 @@ TEST(SolveEngine, AStreamingSolverGetsEveryFrameInOrderWithGapsFilledAndRestarts
   const auto c = engine.counters();
   EXPECT_EQ(c.skipped, 0u);
   EXPECT_EQ(c.dropped, 3u);
+}
+
+// Issue 21's first finding: two well-formed frames of one subject (-100, then INT64_MAX) used to
+// overflow the gap and spin the solve thread, so no subject got another pose and flush() never
+// returned. Now the jump is one source restart; the other subject keeps every pose.
+TEST(SolveEngine, WildFrameNumbersOfOneSubjectNeverStallAnother) {
+  constexpr auto hi = std::numeric_limits<std::int64_t>::max(), lo = std::numeric_limits<std::int64_t>::min();
+  for (const bool streaming : {true, false}) {
+    SCOPED_TRACE(streaming ? "streaming solver" : "window solver");
+    std::unique_ptr<PoseSolver> solver;
+    if (streaming) solver = std::make_unique<test::CountingStreamSolver>();
+    else solver = std::make_unique<MeanSolver>();
+    SolveEngine engine(std::move(solver), options());
+    for (const std::int64_t n : {std::int64_t{-100}, hi, std::int64_t{1}, hi, lo}) engine.push(frame(n, 1.f, "evil"), 1);
+    int others = 0;
+    PoseFrame p;
+    for (int n = 1; n <= 300; ++n) {
+      engine.push(frame(n, 2.f, "Other"), 1);
+      engine.flush();  // returns: the solve thread is not stuck
+      while (engine.take_next(p, 0ms)) others += p.subject == "Other";
+    }
+    EXPECT_EQ(others, 300);
+    const auto c = engine.counters();
+    EXPECT_EQ(c.dropped, 0u) << "a jump is not 10^18 dropped frames";
+    EXPECT_EQ(c.source_restarts, 4u);  // -100 -> hi, hi -> 1, 1 -> hi, hi -> lo
+  }
+}
+
+// Issue 21, finding 2: every new subject costs a ring, a stream and a published skeleton, so a
+// source inventing subjects once grew usolver-live to 1.7 GB. Past max_subjects, frames of new
+// subjects are refused and counted; the subjects already solved keep every pose.
+TEST(SolveEngine, SubjectsBeyondTheLimitAreRefusedAndCounted) {
+  EngineOptions o = options();
+  o.max_subjects = 2;
+  SolveEngine engine(std::make_unique<test::CountingStreamSolver>(), o);
+  for (int n = 1; n <= 10; ++n)
+    for (const char* subject : {"A", "B", "C", "D"}) engine.push(frame(n, 1.f, subject), 1);
+  engine.flush();
+  PoseFrame p;
+  std::map<std::string, int> poses;
+  while (engine.take_next(p, 0ms)) ++poses[p.subject];
+  EXPECT_EQ(poses, (std::map<std::string, int>{{"A", 10}, {"B", 10}}));
+  EXPECT_EQ(engine.counters().subjects_refused, 20u);
+  EXPECT_EQ(engine.counters().frames_in, 40u);
 }

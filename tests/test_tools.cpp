@@ -1,7 +1,9 @@
 // End-to-end tests of the real executables over loopback, on real captures.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <zmq.hpp>
 
 #include "png_image.hpp"
 #include "process.hpp"
@@ -9,9 +11,13 @@
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/skeleton_profile.hpp"
+#include "usolver/replay/c3d_marker_frame.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/replay/recording.hpp"
+#include "usolver/transport/clock.hpp"
 #include "usolver/transport/codec.hpp"
+#include "usolver/transport/message_kind.hpp"
+#include "usolver/transport/publisher.hpp"
 
 using namespace usolver;
 using usolver::motion::default_marker_layout_path;
@@ -31,12 +37,17 @@ Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::s
   return test::run_to_end(tool(verb), std::move(args), dir / (verb + ".out"), dir / (verb + ".err"), timeout);
 }
 
-// usolver-live with `live_args`, fed frames 40-279 of the demo capture by usolver-replay at its
-// 120 Hz, listened to by usolver-listen; live is stopped with SIGINT. Returns listen's JSON
-// summary and live's log.
-std::pair<nlohmann::json, std::string> live_on_demo_capture(const test::ScratchDir& dir, std::vector<std::string> live_args) {
+// What usolver-live --json printed, listen's JSON summary and live's log.
+struct LiveRun {
+  nlohmann::json live, listen;
+  std::string log;
+};
+
+// usolver-live --json with `live_args`, fed frames 40-279 of the demo capture by usolver-replay at
+// its 120 Hz, listened to by usolver-listen; live is stopped with SIGINT.
+LiveRun live_on_demo_capture(const test::ScratchDir& dir, std::vector<std::string> live_args) {
   const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  live_args.insert(live_args.begin(), {"--in", in, "--out", out});
+  live_args.insert(live_args.begin(), {"--in", in, "--out", out, "--json"});
   test::Process live(tool("live"), live_args, dir / "live.out", dir / "live.err");
   test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
                        dir / "listen.out", dir / "listen.err");
@@ -46,7 +57,7 @@ std::pair<nlohmann::json, std::string> live_on_demo_capture(const test::ScratchD
   EXPECT_EQ(listen.wait(30s), 0) << listen.err();
   live.signal(SIGINT);
   EXPECT_EQ(live.wait(10s), 0) << live.err();
-  return {nlohmann::json::parse(listen.out()), live.err()};
+  return {nlohmann::json::parse(live.out()), nlohmann::json::parse(listen.out()), live.err()};
 }
 
 }  // namespace
@@ -224,34 +235,99 @@ TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
 }
 
 // usolver-live runs the shipped U-Solver model by default, on a real capture at its real rate.
-TEST(Tools, LiveRunsTheShippedNetworkOnARealCapture) {
+// By default usolver-live runs the shipped streaming model and solves every frame of the real
+// capture (no latest-wins skipping); its own --json summary says so in numbers, and on real Vicon
+// markers the live solve stays near the Vicon solve (model card of usolver-cmu41-stream).
+TEST(Tools, LiveSolvesEveryFrameOfARealCaptureByDefault) {
   test::ScratchDir dir;
-  const auto [summary, log] = live_on_demo_capture(dir, {});
-  EXPECT_NE(log.find("solver: usolver"), std::string::npos) << log;
-  const int frames = summary["frames"].get<int>();
-  EXPECT_GE(frames, 24);  // latest wins skips frames when a solve takes longer than a frame period
-  EXPECT_EQ(frames + summary["dropped"].get<int>(), 240);
-  EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
-}
-
-// The shipped streaming model solves every frame of the real capture (no latest-wins skipping), and
-// on real Vicon markers it stays near the Vicon solve (model card of usolver-cmu41-stream).
-TEST(Tools, LiveStreamsEveryFrameWithTheStreamingModel) {
-  const std::string model = (test::source_dir() / "solver/models/usolver-cmu41-stream.safetensors").string();
-  test::ScratchDir dir;
-  const auto [summary, log] = live_on_demo_capture(dir, {"--model", model});
-  EXPECT_NE(log.find("poses out 240, dropped 0, skipped 0,"), std::string::npos) << log;
-  EXPECT_EQ(summary["frames"].get<int>(), 240) << summary.dump();
-  EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
+  const auto r = live_on_demo_capture(dir, {});
+  EXPECT_NE(r.log.find("solver: usolver"), std::string::npos) << r.log;
+  EXPECT_NE(r.live["model"].get<std::string>().find("usolver-cmu41-stream"), std::string::npos) << r.live.dump();
+  EXPECT_EQ(r.live["frames_in"].get<int>(), 240) << r.live.dump();
+  EXPECT_EQ(r.live["poses_out"].get<int>(), 240) << r.live.dump();
+  for (const char* key : {"skipped", "dropped", "rejected", "duplicates", "source_restarts", "solve_failures"})
+    EXPECT_EQ(r.live[key].get<int>(), 0) << key;
+  for (const char* q : {"p50", "p99", "p999", "max"}) EXPECT_GT(r.live["latency_ms"][q].get<double>(), 0.0) << q;
+  EXPECT_LE(r.live["latency_ms"]["p50"].get<double>(), r.live["latency_ms"]["max"].get<double>());
+  EXPECT_GT(r.live["resident_memory_kb"].get<int>(), 10'000);
+  EXPECT_GE(r.live["peak_resident_memory_kb"].get<int>(), r.live["resident_memory_kb"].get<int>());
+  EXPECT_EQ(r.live.value("failed", true), false);
+  EXPECT_EQ(r.listen["frames"].get<int>(), 240) << r.listen.dump();
+  EXPECT_EQ(r.listen["out_of_order"].get<int>(), 0);
+  EXPECT_EQ(r.log.find("not keeping up"), std::string::npos) << r.log;
 
   const auto real = test::shared_dir() / "data/real/cmu-01_01";
   if (!fs::exists(real)) GTEST_SKIP() << "needs ../shared/data/real/cmu-01_01 (not present) for the accuracy check";
-  const auto r = run(dir, "report", {real / "01_01.c3d", "-o", dir / "report.html", "--model", model, "--asf", real / "01.asf",
-                                     "--amc", real / "01_01.amc", "--truth-start", "40"});
-  ASSERT_EQ(r.rc, 0) << r.err;
-  const auto at = r.err.find("MPJPE ");
-  ASSERT_NE(at, std::string::npos) << r.err;
-  EXPECT_LT(std::stod(r.err.substr(at + 6)), 40.0) << r.err;  // model card: 31.8 mm
+  // usolver-report --live defaults to the same streaming model.
+  const auto report = run(dir, "report", {real / "01_01.c3d", "-o", dir / "report.html", "--live", "--asf", real / "01.asf",
+                                          "--amc", real / "01_01.amc", "--truth-start", "40"});
+  ASSERT_EQ(report.rc, 0) << report.err;
+  EXPECT_NE(report.err.find("usolver-cmu41-stream"), std::string::npos) << report.err;
+  const auto at = report.err.find("MPJPE ");
+  ASSERT_NE(at, std::string::npos) << report.err;
+  EXPECT_LT(std::stod(report.err.substr(at + 6)), 40.0) << report.err;  // model card: 27.5 mm
+}
+
+// A window model whose whole-window solve takes longer than a frame period cannot keep up on these
+// cores: latest wins skips frames, and usolver-live says so while it happens, with the fix.
+TEST(Tools, LiveSaysWhenTheSolverCannotKeepUp) {
+  const std::string model = (test::source_dir() / "solver/models/usolver-cmu41.safetensors").string();
+  test::ScratchDir dir;
+  const auto r = live_on_demo_capture(dir, {"--model", model});
+  const auto skipped = r.live["skipped"].get<int>();
+  EXPECT_EQ(r.live["frames_in"].get<int>(), 240) << r.live.dump();
+  EXPECT_EQ(r.live["poses_out"].get<int>() + skipped + r.live["solve_failures"].get<int>(), 240) << r.live.dump();
+  EXPECT_EQ(r.listen["frames"].get<int>(), r.live["poses_out"].get<int>());
+  if (skipped == 0) GTEST_SKIP() << "this machine solved every window in time; nothing to warn about";
+  EXPECT_NE(r.log.find("not keeping up"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("usolver-cmu41-stream"), std::string::npos) << "the warning names the fix: " << r.log;
+}
+
+// Issue 21's first finding, end to end: a source sends subject 'evil' frame -100, then frame
+// INT64_MAX (well-formed MarkerFrames). That used to spin usolver-live's solve thread: no subject
+// got another pose and SIGTERM did not end it. Now another subject keeps every pose, the jump is
+// one source restart, and SIGTERM ends usolver-live within a second.
+TEST(Tools, WildFrameNumbersStopNoSubjectAndSigtermStillEndsLive) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  zmq::context_t context(1);
+  Publisher source(context, in);  // usolver-live connects to its --in
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--json"}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  for (int i = 0; i < 200 && source.take_new_subscriptions() == 0; ++i) std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(1s);  // listen connected too
+  const auto take = read_c3d(demo_capture());
+  Encoder encoder;
+  MarkerFrame frame;
+  frame.frame_rate_hz = 240.f;
+  fill_marker_frame(take, 100, frame);
+  frame.subject = "evil";
+  for (const std::int64_t n : {std::int64_t{-100}, std::numeric_limits<std::int64_t>::max()}) {
+    frame.frame_number = n;
+    ASSERT_TRUE(source.send(topic(MessageKind::marker_frame, frame.subject), encoder.encode(frame)));
+  }
+  constexpr int frames = 300;
+  for (int i = 0; i < frames; ++i) {
+    fill_marker_frame(take, 40 + i, frame);
+    frame.subject = "actor";
+    frame.capture_time_ns = wall_clock_ns();
+    ASSERT_TRUE(source.send(topic(MessageKind::marker_frame, frame.subject), encoder.encode(frame)));
+    std::this_thread::sleep_for(4ms);
+  }
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  const auto t0 = std::chrono::steady_clock::now();
+  live.signal(SIGTERM);
+  EXPECT_EQ(live.wait(5s), 0) << live.err();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s) << "SIGTERM ends usolver-live within a second";
+  const auto summary = nlohmann::json::parse(live.out());
+  EXPECT_EQ(summary["frames_in"].get<int>(), frames + 2) << summary.dump();
+  EXPECT_EQ(summary["poses_out"].get<int>(), frames + 2) << "every frame of both subjects solved: " << summary.dump();
+  EXPECT_EQ(summary["source_restarts"].get<int>(), 1) << summary.dump();
+  EXPECT_EQ(summary["dropped"].get<int>(), 0) << "a jump is not 10^18 dropped frames: " << summary.dump();
+  const auto heard = nlohmann::json::parse(listen.out());
+  EXPECT_EQ(heard["frames"].get<int>(), frames + 2) << heard.dump();
+  EXPECT_EQ(heard["subjects"], (nlohmann::json{"actor", "evil"}));
 }
 
 // A receiver asks for the Unreal profile and gets it: listen's summary and the engine-style

@@ -29,7 +29,9 @@
 extern "C" {
 #endif
 
-#define USOLVER_ABI_VERSION 1u
+/* 2: usolver_counters carries struct_size, source_restarts and subjects_refused; usolver_options
+   gains max_subjects. A host built against ABI 1 still gets its table from usolver_get_api(1). */
+#define USOLVER_ABI_VERSION 2u
 #define USOLVER_SUBJECT_CAPACITY 64 /* bytes, including the terminating NUL */
 
 typedef enum usolver_result {
@@ -55,11 +57,16 @@ typedef struct usolver_options {
   uint32_t struct_size;          /* sizeof(usolver_options); default_options sets it */
   const char* solver;            /* "usolver" (the network, default) or "cluster" */
   const char* marker_profile;    /* the cluster solver's marker profile JSON; NULL = shipped */
-  int32_t threads;               /* LibTorch threads of the network solver; default 1 */
+  int32_t threads;               /* LibTorch threads of a window network solver, 1..64; default 1 */
   int32_t lookahead_frames;      /* solve frame newest - k; default 0 (causal); a streaming
                                     (causal) model ignores it and solves every frame */
-  int32_t frames_in_flight;      /* frames pushed but not yet solved before pushes are skipped; default 512 */
-  int32_t poses_queued;          /* solved poses kept for take_next_pose; the oldest goes; default 256 */
+  int32_t frames_in_flight;      /* frames pushed but not yet solved before pushes are skipped,
+                                    1..65536; default 512 */
+  int32_t poses_queued;          /* solved poses kept for take_next_pose; the oldest goes; 1..65536;
+                                    default 256 */
+  /* ABI 2 */
+  int32_t max_subjects;          /* subjects solved at once, 1..1024; frames of further subjects are
+                                    refused and counted (subjects_refused); default 16 */
 } usolver_options;
 
 /* SMPTE timecode of a frame; rate_num / rate_den frames per second (e.g. 30000/1001); subframe
@@ -125,8 +132,12 @@ typedef struct usolver_skeleton {
 } usolver_skeleton;
 
 typedef struct usolver_counters {
+  uint32_t struct_size;          /* sizeof(usolver_counters), set by the caller; newer versions only append */
   uint64_t frames_in, poses_solved, poses_unread, duplicates, dropped, skipped, solve_failures,
       unknown_labels, duplicate_labels, non_finite, rejected_frames;
+  uint64_t source_restarts;      /* a subject's frame numbers jumped a window (T frames) or more,
+                                    ahead or back: a new take, a replay loop, a corrupt number */
+  uint64_t subjects_refused;     /* frames of subjects beyond options.max_subjects */
 } usolver_counters;
 
 typedef struct usolver_api {
@@ -135,7 +146,8 @@ typedef struct usolver_api {
 
   const char* (*version)(void);  /* library version, e.g. "0.1.0" */
   void (*default_options)(usolver_options* out);
-  /* model_path NULL = the shipped model; output_profile NULL = "raw"; options NULL = defaults. */
+  /* model_path NULL = the shipped streaming model (causal: solves every frame as it arrives);
+     output_profile NULL = "raw"; options NULL = defaults. */
   usolver_result (*create)(const char* model_path, const char* output_profile,
                            const usolver_options* options, usolver_engine** out);
   void (*destroy)(usolver_engine* engine); /* NULL is allowed */
@@ -165,7 +177,8 @@ typedef struct usolver_api {
 #define USOLVER_EXPORT __attribute__((visibility("default")))
 #endif
 
-/* The library's only exported symbol. NULL when abi_version is not one it implements. */
+/* The library's only exported symbol. NULL when abi_version is not one it implements (1 and 2:
+   an ABI 1 table writes ABI 1's usolver_counters, without struct_size). */
 USOLVER_EXPORT const usolver_api* usolver_get_api(uint32_t abi_version);
 
 #ifdef __cplusplus

@@ -49,6 +49,12 @@ usolver_result guarded(Body body) noexcept {
   }
 }
 
+std::string out_of_range(const char* name, std::int32_t value, std::int32_t lo, std::int32_t hi) {
+  if (value >= lo && value <= hi) return {};
+  return std::string("options.") + name + " is " + std::to_string(value) + ", expected " + std::to_string(lo) + ".." +
+         std::to_string(hi);
+}
+
 usolver_result create(const char* model_path, const char* output_profile, const usolver_options* user,
                       usolver_engine** out) {
   return guarded([&]() -> usolver_result {
@@ -57,12 +63,14 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     usolver_options o;
     c_abi::default_options(&o);
     if (user) {
-      if (user->struct_size < sizeof(usolver_options))
+      // An ABI 1 host's options end before max_subjects: what it did not set keeps its default.
+      if (user->struct_size < c_abi::options_size_v1 || user->struct_size > sizeof(usolver_options))
         return fail(USOLVER_ERROR_ARGUMENT, "create: options.struct_size is " + std::to_string(user->struct_size) +
-                                                ", expected " + std::to_string(sizeof(usolver_options)) +
-                                                " (call default_options first)");
-      o = *user;
+                                                ", expected " + std::to_string(sizeof(usolver_options)) + " (or ABI 1's " +
+                                                std::to_string(c_abi::options_size_v1) + "; call default_options first)");
+      std::memcpy(&o, user, user->struct_size);
     }
+    if (auto problem = c_abi::options_problem(o); !problem.empty()) return fail(USOLVER_ERROR_ARGUMENT, "create: " + problem);
     const auto profile = parse_output_profile(output_profile ? output_profile : "raw");
     if (!profile)
       return fail(USOLVER_ERROR_ARGUMENT, std::string("create: unknown output profile '") + output_profile +
@@ -70,7 +78,7 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     const std::string solver_name = o.solver ? o.solver : "usolver";
     std::unique_ptr<PoseSolver> solver;
     if (solver_name == "usolver") {
-      solver = make_network_solver(model_path ? model_path : default_model_path(), std::max(1, o.threads));
+      solver = make_network_solver(model_path ? model_path : default_streaming_model_path(), o.threads);
     } else if (solver_name == "cluster") {
       solver = make_cluster_solver(load_marker_profile(o.marker_profile ? o.marker_profile : default_profile_path()));
     } else {
@@ -82,8 +90,9 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     EngineOptions eo;
     eo.profile = *profile;
     eo.lookahead_frames = o.lookahead_frames;
-    eo.frames_in_flight = o.frames_in_flight > 0 ? o.frames_in_flight : 512;
-    eo.poses_queued = o.poses_queued > 0 ? o.poses_queued : 256;
+    eo.frames_in_flight = o.frames_in_flight;
+    eo.poses_queued = o.poses_queued;
+    eo.max_subjects = o.max_subjects;
     auto e = std::make_unique<usolver_engine>();
     e->engine = std::make_unique<SolveEngine>(std::move(solver), eo);
     e->skeleton = e->engine->skeleton("");
@@ -99,6 +108,7 @@ void destroy(usolver_engine* engine) { delete engine; }  // joins the solve thre
 // Why a frame cannot be used, or empty.
 std::string frame_problem(const usolver_engine& e, const usolver_marker_frame& f) {
   if (!f.subject) return "subject is NULL";
+  if (!*f.subject) return "subject is empty";
   if (std::strlen(f.subject) >= USOLVER_SUBJECT_CAPACITY)
     return "subject is longer than " + std::to_string(USOLVER_SUBJECT_CAPACITY - 1) + " bytes";
   if (f.marker_count > max_markers_per_frame)
@@ -230,23 +240,76 @@ const char* marker_slot(const usolver_engine* e, std::uint32_t slot) {
   return e->engine->marker_slots()[slot].c_str();
 }
 
+usolver_counters counters_of(const usolver_engine& e) {
+  const auto c = e.engine->counters();
+  usolver_counters out{};
+  out.struct_size = sizeof(usolver_counters);
+  out.frames_in = c.frames_in;
+  out.poses_solved = c.poses_solved;
+  out.poses_unread = c.poses_unread;
+  out.duplicates = c.duplicates;
+  out.dropped = c.dropped;
+  out.skipped = c.skipped;
+  out.solve_failures = c.solve_failures;
+  out.unknown_labels = c.unknown_labels;
+  out.duplicate_labels = c.duplicate_labels;
+  out.non_finite = c.non_finite;
+  out.rejected_frames = e.rejected_frames.load();
+  out.source_restarts = c.source_restarts;
+  out.subjects_refused = c.subjects_refused;
+  return out;
+}
+
 usolver_result get_counters(const usolver_engine* e, usolver_counters* out) {
   if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_counters: engine or output is NULL");
-  const auto c = e->engine->counters();
-  *out = {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped, c.solve_failures,
-          c.unknown_labels, c.duplicate_labels, c.non_finite, e->rejected_frames.load()};
+  if (out->struct_size < sizeof(usolver_counters))  // ABI 2's; a later ABI's larger one is filled as far as known
+    return fail(USOLVER_ERROR_ARGUMENT, "get_counters: struct_size is " + std::to_string(out->struct_size) + ", expected " +
+                                            std::to_string(sizeof(usolver_counters)));
+  const auto size = out->struct_size;
+  *out = counters_of(*e);
+  out->struct_size = size;
+  return USOLVER_OK;
+}
+
+// ABI 1's usolver_counters: the same totals, no struct_size, nothing after rejected_frames.
+struct counters_v1 {
+  std::uint64_t frames_in, poses_solved, poses_unread, duplicates, dropped, skipped, solve_failures, unknown_labels,
+      duplicate_labels, non_finite, rejected_frames;
+};
+
+usolver_result get_counters_v1(const usolver_engine* e, usolver_counters* out_v1) {
+  if (!e || !out_v1) return fail(USOLVER_ERROR_ARGUMENT, "get_counters: engine or output is NULL");
+  const auto c = counters_of(*e);
+  const counters_v1 v1{c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped, c.solve_failures,
+                       c.unknown_labels, c.duplicate_labels, c.non_finite, c.rejected_frames};
+  std::memcpy(static_cast<void*>(out_v1), &v1, sizeof v1);
   return USOLVER_OK;
 }
 
 const char* version() { return USOLVER_VERSION; }
 const char* last_error() { return last_error_message.c_str(); }
 
-const usolver_api api_v1 = {
-    USOLVER_ABI_VERSION, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
+const usolver_api api_v2 = {
+    2, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters, last_error,
 };
+const usolver_api api_v1 = {
+    1, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
+    push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
+    marker_slot, get_counters_v1, last_error,
+};
+static_assert(USOLVER_ABI_VERSION == 2, "a new ABI version needs its table here");
 
 }  // namespace
 
-const usolver_api* usolver::c_abi::working_api() { return &api_v1; }  // usolver_get_api: c_api_entry.cpp
+std::string usolver::c_abi::options_problem(const usolver_options& o) {
+  // Sane maxima: each thread, frame and pose slot and subject costs memory up front.
+  for (auto problem : {out_of_range("threads", o.threads, 1, 64), out_of_range("frames_in_flight", o.frames_in_flight, 1, 65536),
+                       out_of_range("poses_queued", o.poses_queued, 1, 65536), out_of_range("max_subjects", o.max_subjects, 1, 1024)})
+    if (!problem.empty()) return problem;
+  return {};
+}
+
+// usolver_get_api: c_api_entry.cpp
+const usolver_api* usolver::c_abi::working_api(std::uint32_t abi_version) { return abi_version == 1 ? &api_v1 : &api_v2; }

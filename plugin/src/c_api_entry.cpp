@@ -17,6 +17,7 @@ void default_options(usolver_options* out) {
   out->threads = 1;
   out->frames_in_flight = 512;
   out->poses_queued = 256;
+  out->max_subjects = 16;
 }
 
 namespace {
@@ -39,8 +40,13 @@ uint32_t marker_slot_count(const usolver_engine*) { return 0; }
 const char* marker_slot(const usolver_engine*, uint32_t) { return nullptr; }
 usolver_result get_counters(const usolver_engine*, usolver_counters*) { return USOLVER_ERROR_CPU; }
 
-const usolver_api unsupported_cpu_api = {
-    USOLVER_ABI_VERSION, sizeof(usolver_api), version, default_options, create, destroy,
+const usolver_api unsupported_cpu_api_v1 = {
+    1, sizeof(usolver_api), version, default_options, create, destroy,
+    push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
+    marker_slot, get_counters, last_error,
+};
+const usolver_api unsupported_cpu_api_v2 = {
+    2, sizeof(usolver_api), version, default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters, last_error,
 };
@@ -50,9 +56,10 @@ const usolver_api unsupported_cpu_api = {
 
 extern "C" const usolver_api* usolver_get_api(std::uint32_t abi_version) {
   using namespace usolver;
-  if (abi_version != USOLVER_ABI_VERSION) return nullptr;
-  if (missing_cpu_features()[0] == '\0') return c_abi::working_api();
+  if (abi_version != 1 && abi_version != 2) return nullptr;
+  if (missing_cpu_features()[0] == '\0') return c_abi::working_api(abi_version);
   static const int written =  // once, however many threads ask
       describe_missing_cpu_features("libusolver.so", c_abi::cpu_message, sizeof c_abi::cpu_message);
-  return written > 0 ? &c_abi::unsupported_cpu_api : nullptr;
+  if (written <= 0) return nullptr;
+  return abi_version == 1 ? &c_abi::unsupported_cpu_api_v1 : &c_abi::unsupported_cpu_api_v2;
 }

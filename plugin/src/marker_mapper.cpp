@@ -31,7 +31,7 @@ void MarkerMapper::rebuild(const std::vector<std::string>& names) {
     const auto canonical = upper(strip_subject_prefix(names[i]));
     const auto it = slot_of_.find(canonical);
     if (it == slot_of_.end()) {
-      if (reported_unknown_.insert(names[i]).second) new_unknown_.push_back(names[i]);
+      if (!unknown_log_full() && reported_unknown_.insert(names[i]).second) new_unknown_.push_back(names[i]);
       continue;
     }
     if (taken[it->second]) {

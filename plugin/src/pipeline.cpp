@@ -119,6 +119,8 @@ struct Pipeline::Impl {
         s.skipped = c.skipped;
         s.rejected = rejected + c.rejected;
         s.duplicates = c.duplicates;
+        s.source_restarts = c.source_restarts;
+        s.refused = c.subjects_refused;
         s.latency_p50_us = static_cast<float>(summary.p50);
         s.latency_p99_us = static_cast<float>(summary.p99);
         pub.send(topic(MessageKind::status, "live"), encoder.encode(s));
@@ -166,7 +168,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   const auto c = i.engine->counters();
   // Poses solved but never taken by the publish thread count as skipped: every frame is accounted.
   return {c.frames_in, i.published, i.rejected + c.rejected, c.duplicates, c.dropped, c.skipped + c.poses_unread,
-          c.solve_failures, i.publish_failures, c.unknown_labels, c.duplicate_labels, c.non_finite};
+          c.solve_failures, i.publish_failures, c.unknown_labels, c.duplicate_labels, c.non_finite, c.source_restarts, c.subjects_refused};
 }
 
 LatencySummary Pipeline::latency_us() const {

@@ -45,6 +45,7 @@ PluginEngine::PluginEngine(const PluginEngineOptions& o) : impl_(std::make_uniqu
   co.marker_profile = o.marker_profile.empty() ? nullptr : o.marker_profile.c_str();
   co.threads = o.threads;
   co.lookahead_frames = o.lookahead_frames;
+  co.max_subjects = o.max_subjects;
   const auto r = i.c.create(o.model_path.empty() ? nullptr : o.model_path.c_str(), o.output_profile.c_str(), &co, &i.handle);
   if (r == USOLVER_ERROR_INPUT) throw BadInputError(i.c.last_error());
   if (r != USOLVER_OK) throw std::invalid_argument(i.c.last_error());
@@ -127,9 +128,10 @@ SkeletonDefinition PluginEngine::skeleton(const std::string& subject) const {
 
 EngineCounters PluginEngine::counters() const {
   usolver_counters c{};
+  c.struct_size = sizeof c;
   impl_->c.get_counters(impl_->handle, &c);
   return {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped, c.solve_failures,
-          c.unknown_labels, c.duplicate_labels, c.non_finite, c.rejected_frames};
+          c.unknown_labels, c.duplicate_labels, c.non_finite, c.rejected_frames, c.source_restarts, c.subjects_refused};
 }
 
 const EngineInfo& PluginEngine::info() const { return impl_->info; }

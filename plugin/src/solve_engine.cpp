@@ -31,7 +31,8 @@ struct SlotFrame {
 
 struct Counters {
   std::atomic<std::uint64_t> frames_in{0}, poses_solved{0}, poses_unread{0}, duplicates{0}, dropped{0},
-      skipped{0}, solve_failures{0}, unknown_labels{0}, duplicate_labels{0}, non_finite{0};
+      skipped{0}, solve_failures{0}, unknown_labels{0}, duplicate_labels{0}, non_finite{0}, source_restarts{0},
+      subjects_refused{0};
 };
 
 struct SubjectState {
@@ -51,7 +52,7 @@ struct SolveEngine::Impl {
 
   // push() side, one thread.
   std::map<std::string, MarkerMapper> mappers;
-  RateLimitedLog bad_log;
+  RateLimitedLog bad_log, unknown_log, subject_log;
   std::atomic<std::uint64_t> frames_queued{0};  // handed to the solve thread
   std::atomic<std::uint64_t> frames_done{0};    // admitted (or refused) by it
 
@@ -89,21 +90,35 @@ struct SolveEngine::Impl {
       free_frames.enqueue(std::move(f));
     }
     options.poses_queued = std::max(1, options.poses_queued);
+    options.max_subjects = std::max(1, options.max_subjects);
     for (int i = 0; i < options.poses_queued + 1; ++i) pool.push_back(std::make_unique<PoseFrame>());
   }
 
   void push(const MarkerFrame& frame, std::uint64_t receive_time_ns) {
     ++counters.frames_in;
+    auto it = mappers.find(frame.subject);
+    if (it == mappers.end()) {
+      // Every subject costs a ring, a stream and a published skeleton: a bounded number of them.
+      if (mappers.size() >= static_cast<std::size_t>(options.max_subjects)) {
+        ++counters.subjects_refused;
+        subject_log.warn(fmt::format("subject '{}' refused: already solving the limit of {} subjects (max_subjects)",
+                                     frame.subject, options.max_subjects));
+        return;
+      }
+      it = mappers.emplace(frame.subject, MarkerMapper(solver->marker_slots())).first;
+    }
     std::unique_ptr<SlotFrame> slot;
     if (!free_frames.try_dequeue(slot)) {  // the solve thread is far behind: never queue unbounded
       ++counters.skipped;
       return;
     }
-    auto it = mappers.find(frame.subject);
-    if (it == mappers.end()) it = mappers.emplace(frame.subject, MarkerMapper(solver->marker_slots())).first;
     const auto report = it->second.map(frame, slot->positions_mm.data(), slot->observed.data());
     for (const auto& label : it->second.take_new_unknown_labels())
       spdlog::info("subject '{}': ignoring marker label '{}' (not in the solver's marker set)", frame.subject, label);
+    if (report.unknown && it->second.unknown_log_full())
+      unknown_log.warn(fmt::format("subject '{}' frame {}: {} labels not in the solver's marker set (the first {} names "
+                                   "were logged; further ones are counted only)", frame.subject, frame.frame_number,
+                                   report.unknown, MarkerMapper::max_reported_unknown));
     counters.unknown_labels += static_cast<std::uint64_t>(report.unknown);
     counters.duplicate_labels += static_cast<std::uint64_t>(report.duplicates);
     counters.non_finite += static_cast<std::uint64_t>(report.non_finite);
@@ -179,7 +194,7 @@ struct SolveEngine::Impl {
     if (!state.stream) state.stream = solver->open_stream();
     if (a.kind == Admission::restarted) state.stream->reset();
     auto pose = pooled_pose();
-    for (std::int64_t i = 0; a.kind == Admission::appended && i < a.gap; ++i)
+    for (std::int64_t i = 0; a.kind == Admission::appended && i < a.gap; ++i)  // gap < T: bounded
       state.stream->push(empty_positions.data(), empty_observed.data(), *pose);
     pose->solve_start_ns = wall_clock_ns();
     if (!state.stream->push(f.positions_mm.data(), f.observed.data(), *pose)) {
@@ -207,6 +222,7 @@ struct SolveEngine::Impl {
         const auto a = it->second.ring.push(f->stamp, f->positions_mm.data(), f->observed.data());
         if (a.kind == Admission::appended || a.kind == Admission::restarted) {
           counters.dropped += static_cast<std::uint64_t>(a.gap);
+          if (a.kind == Admission::restarted) ++counters.source_restarts;
           if (streaming) solve_streamed(it->first, it->second, *f, a);
           else ++it->second.pending;
         } else {
@@ -303,7 +319,7 @@ SkeletonDefinition SolveEngine::skeleton(const std::string& subject) const {
 EngineCounters SolveEngine::counters() const {
   const auto& c = impl_->counters;
   return {c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped,
-          c.solve_failures, c.unknown_labels, c.duplicate_labels, c.non_finite, 0};
+          c.solve_failures, c.unknown_labels, c.duplicate_labels, c.non_finite, 0, c.source_restarts, c.subjects_refused};
 }
 
 const EngineInfo& SolveEngine::info() const { return impl_->info; }

@@ -33,19 +33,30 @@ void WindowRing::write(const FrameStamp& stamp, const float* positions_mm, const
 Admission WindowRing::push(const FrameStamp& stamp, const float* positions_mm, const std::uint8_t* observed) {
   Admission a;
   if (newest_) {
-    if (stamp.frame_number == *newest_) return {Admission::duplicate, 0};
-    if (stamp.frame_number < *newest_ - frames_) a.kind = Admission::restarted;
-    else if (stamp.frame_number < *newest_) return {Admission::out_of_order, 0};
-    else a.gap = stamp.frame_number - *newest_ - 1;
+    // Frame numbers are untrusted: any two int64 values differ by at most 2^64 - 1, so the
+    // distance is taken in uint64 and never overflows.
+    const std::int64_t n = stamp.frame_number, newest = *newest_;
+    if (n == newest) return {Admission::duplicate, 0};
+    const auto window = static_cast<std::uint64_t>(frames_);
+    if (n < newest) {
+      const std::uint64_t back = static_cast<std::uint64_t>(newest) - static_cast<std::uint64_t>(n);
+      if (back <= window) return {Admission::out_of_order, 0};
+      a.kind = Admission::restarted;  // far behind: a new take, a replay loop
+    } else {
+      const std::uint64_t missing = static_cast<std::uint64_t>(n) - static_cast<std::uint64_t>(newest) - 1;
+      // A jump past the window leaves nothing of it relevant: the stream restarts, so no work and
+      // no count is ever proportional to the jump.
+      if (missing >= window) a.kind = Admission::restarted;
+      else a.gap = static_cast<std::int64_t>(missing);
+    }
   }
-  if (a.kind == Admission::restarted || a.gap >= frames_) {
-    // Longer than the window: nothing of the old window is still relevant.
+  if (a.kind == Admission::restarted) {
     std::fill(positions_.begin(), positions_.end(), 0.f);
     std::fill(observed_.begin(), observed_.end(), 0);
     filled_ = 0;
   } else {
     FrameStamp hole;
-    for (std::int64_t g = 1; g <= a.gap; ++g) {
+    for (std::int64_t g = 1; g <= a.gap; ++g) {  // a.gap < T
       hole.frame_number = *newest_ + g;
       write(hole, nullptr, nullptr);
     }

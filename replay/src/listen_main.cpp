@@ -54,10 +54,15 @@ int main(int argc, char** argv) {
         const auto window = c.poses - printed_poses;
         const auto l = recent(receiver.pipeline_latency_ms(), window);
         const auto* status = receiver.status();
-        std::fprintf(stderr, "%spose rate %6.1f Hz | frames %llu | dropped %llu | pipeline p50 %.3f ms p99 %.3f ms | solver %s%s",
+        // The publisher's own count of frames it could not solve in time (latest wins).
+        std::string behind = status && status->skipped
+            ? " | solver behind: " + std::to_string(status->skipped) + " of " + std::to_string(status->frames_in) + " skipped"
+            : "";
+        if (status && status->refused) behind += " | refused " + std::to_string(status->refused) + " (limits)";
+        std::fprintf(stderr, "%spose rate %6.1f Hz | frames %llu | dropped %llu | pipeline p50 %.3f ms p99 %.3f ms | solver %s%s%s",
                      tty ? "\r" : "", last_print ? static_cast<double>(window) * 1e9 / static_cast<double>(now - last_print) : 0.0,
                      static_cast<unsigned long long>(c.poses), static_cast<unsigned long long>(c.dropped), l.p50, l.p99,
-                     status ? status->solver.c_str() : "?", tty ? "   " : "\n");
+                     status ? status->solver.c_str() : "?", behind.c_str(), tty ? "   " : "\n");
         printed_poses = c.poses;
         last_print = now;
       }
@@ -105,10 +110,13 @@ int main(int argc, char** argv) {
         {"dropped", c.dropped},
         {"out_of_order", c.repeated},
         {"source_restarts", c.source_restarts},
+        {"implausible_times", c.implausible_times},
         {"rejected", c.rejected},
         {"skeleton_updates", c.skeleton_updates},
         {"poses_without_skeleton", c.poses_without_skeleton},
         {"publisher_restarts", c.publisher_restarts},
+        {"publisher_skipped", status ? status->skipped : 0},  // frames the solver could not keep up with
+        {"publisher_refused", status ? status->refused : 0},  // frames past the publisher's limits
         {"subjects", receiver.subjects()},
         {"skeletons", skeletons},
         {"solver", status ? status->solver : ""},

@@ -19,6 +19,9 @@
 #ifndef USOLVER_DEFAULT_MODEL
 #error "USOLVER_DEFAULT_MODEL must name the shipped model"
 #endif
+#ifndef USOLVER_STREAMING_MODEL
+#error "USOLVER_STREAMING_MODEL must name the shipped streaming model"
+#endif
 
 namespace {
 
@@ -27,14 +30,15 @@ using namespace usolver::motion;
 using namespace usolver::network;
 
 struct Options {
-  std::string in, out, model = USOLVER_DEFAULT_MODEL, asf, amc, joint = "rwrist";
+  std::string in, out, model, asf, amc, joint = "rwrist";  // model "": the shipped one of the protocol
   std::int64_t truth_start = 0;  // C3D frame number of the AMC's frame 1; 0 = the capture's first
   std::vector<std::int64_t> frames;
   bool live = false;
   int threads = 2;
 };
 
-int write_report(const Options& o) {
+int write_report(Options o) {
+  if (o.model.empty()) o.model = o.live ? USOLVER_STREAMING_MODEL : USOLVER_DEFAULT_MODEL;
   configure_torch(o.threads);
   UsolverModel model = UsolverModel::load(o.model);
   const ModelInfo& info = model.info();
@@ -115,8 +119,8 @@ int write_report(const Options& o) {
   const std::string html = report::render_html_report(take, view);
   std::ofstream out(o.out);
   if (!out || !(out << html)) throw BadInputError(o.out + ": cannot write");
-  spdlog::info("wrote {} ({} frames, {:.0f} KB){}", o.out, count, html.size() / 1024.0,
-               has_truth ? fmt::format("; MPJPE {:.1f} mm", take.metrics[0].second.first) : "");
+  spdlog::info("wrote {} ({} frames, {:.0f} KB; {}, {} protocol){}", o.out, count, html.size() / 1024.0, o.model,
+               o.live ? "live" : "offline", has_truth ? fmt::format("; MPJPE {:.1f} mm", take.metrics[0].second.first) : "");
   return exit_ok;
 }
 
@@ -127,7 +131,8 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("capture", o.in, "C3D take")->required();
   app.add_option("-o,--output", o.out, "HTML file to write")->required();
-  app.add_option("--model", o.model, "U-Solver model file")->capture_default_str();
+  app.add_option("--model", o.model, "U-Solver model file (default: the shipped window model offline, the "
+                                     "streaming model with --live, as usolver-live runs it)");
   auto* asf = app.add_option("--asf", o.asf, "ground-truth skeleton (ASF) of the same take");
   auto* amc = app.add_option("--amc", o.amc, "ground-truth motion (AMC) of the same take");
   asf->needs(amc);

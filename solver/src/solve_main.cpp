@@ -95,6 +95,8 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
   if (!csv && !bvh) throw BadInputError("-o: expected a file ending in .csv or .bvh, got '" + out + "'");
   const std::unique_ptr<TakeSolver> solver = make_take_solver(solver_name, model_path, batch, threads);
   const ModelInfo& info = solver->info();
+  spdlog::info("solver {} on {}{}", solver_name, model_path.empty() ? default_take_solver_model(solver_name) : model_path,
+               model_path.empty() ? " (its shipped model)" : "");
   const C3dTake c3d = read_c3d(in);
   for (const auto& w : c3d.warnings) spdlog::warn("{}: {}", in, w);
   std::vector<std::string> missing;

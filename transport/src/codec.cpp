@@ -171,7 +171,7 @@ ByteView Encoder::encode(const StatusReport& s) {
   fbb.Finish(wire::CreateStatus(fbb, schema_version, s.time_ns, solver, model, s.rate_in_hz,
                                 s.rate_out_hz, s.frames_in, s.frames_out, s.dropped, s.skipped,
                                 s.rejected, s.duplicates, s.latency_p50_us, s.latency_p99_us,
-                                s.started_ns),
+                                s.started_ns, s.source_restarts, s.refused),
              wire::StatusIdentifier());
   return view(fbb);
 }
@@ -274,6 +274,8 @@ DecodeError decode(ByteView bytes, StatusReport& out) {
   out.latency_p50_us = s->latency_p50_us();
   out.latency_p99_us = s->latency_p99_us();
   out.started_ns = s->started_ns();
+  out.source_restarts = s->source_restarts();
+  out.refused = s->refused();
   return DecodeError::none;
 }
 

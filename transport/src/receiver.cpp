@@ -1,6 +1,7 @@
 #include "usolver/receiver/receiver.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <zmq.hpp>
 
@@ -14,6 +15,7 @@ namespace {
 
 constexpr std::uint64_t skeleton_request_interval_ns = 250'000'000;
 constexpr std::size_t max_latency_samples = 4'000'000;
+constexpr double max_plausible_latency_ns = 60e9;  // beyond a minute a timestamp is wrong, not late
 
 struct SubjectState {
   std::optional<std::int64_t> last_frame;
@@ -70,8 +72,11 @@ struct Receiver::Impl {
     last_subject = pose.subject;
     ++counters.poses;
     if (s.last_frame) {
-      if (pose.frame_number > *s.last_frame) counters.dropped += static_cast<std::uint64_t>(pose.frame_number - *s.last_frame - 1);
-      else if (pose.frame_number == *s.last_frame) ++counters.repeated;
+      // Frame numbers are untrusted: the distance is taken in uint64 (no overflow), and a jump
+      // ahead larger than any real gap is a restart, never 10^18 dropped frames.
+      const std::uint64_t ahead = static_cast<std::uint64_t>(pose.frame_number) - static_cast<std::uint64_t>(*s.last_frame);
+      if (pose.frame_number == *s.last_frame) ++counters.repeated;
+      else if (pose.frame_number > *s.last_frame && ahead - 1 <= options.max_gap_frames) counters.dropped += ahead - 1;
       else ++counters.source_restarts;  // usolver-live never publishes a subject's frames backwards
     }
     s.last_frame = pose.frame_number;
@@ -84,9 +89,16 @@ struct Receiver::Impl {
         ++counters.skeleton_requests;
       }
     }
-    if (pipeline_ms.size() < max_latency_samples) {
-      pipeline_ms.push_back(static_cast<double>(pose.publish_time_ns - pose.receive_time_ns) / 1e6);
-      end_to_end_ms.push_back((static_cast<double>(message.receive_time_ns) - static_cast<double>(pose.capture_time_ns)) / 1e6);
+    // Timestamps are untrusted too: a pose from the future or the far past is counted, not
+    // averaged into latency (an unsigned wrap once reported 1.8e13 ms).
+    const double pipeline = static_cast<double>(pose.publish_time_ns) - static_cast<double>(pose.receive_time_ns);
+    const double end_to_end = static_cast<double>(message.receive_time_ns) - static_cast<double>(pose.capture_time_ns);
+    const bool pipeline_ok = pipeline >= 0 && pipeline <= max_plausible_latency_ns;
+    const bool end_to_end_ok = pose.capture_time_ns != 0 && std::abs(end_to_end) <= max_plausible_latency_ns;  // 0: unknown
+    if (!pipeline_ok || (pose.capture_time_ns != 0 && !end_to_end_ok)) ++counters.implausible_times;
+    if (pipeline_ok && pipeline_ms.size() < max_latency_samples) {
+      pipeline_ms.push_back(pipeline / 1e6);
+      if (end_to_end_ok) end_to_end_ms.push_back(end_to_end / 1e6);
       if (pose.solve_start_ns >= pose.receive_time_ns && pose.publish_time_ns >= pose.solve_start_ns) {
         waiting_ms.push_back(static_cast<double>(pose.solve_start_ns - pose.receive_time_ns) / 1e6);
         solving_ms.push_back(static_cast<double>(pose.publish_time_ns - pose.solve_start_ns) / 1e6);

@@ -17,6 +17,9 @@ struct EngineCounters {
   std::uint64_t duplicate_labels = 0;
   std::uint64_t non_finite = 0;       ///< NaN / infinite coordinates, treated as occluded
   std::uint64_t rejected = 0;         ///< frames refused as malformed (e.g. a subject name too long)
+  std::uint64_t source_restarts = 0;  ///< frame numbers jumped a window or more (ahead or back):
+                                      ///< a new take, a replay loop, a corrupt or hostile number
+  std::uint64_t subjects_refused = 0; ///< frames of subjects beyond the engine's max_subjects
 };
 
 }  // namespace usolver

@@ -32,7 +32,11 @@ class MarkerMapper {
   MappingReport map(const MarkerFrame& frame, float* positions_mm, std::uint8_t* observed);
 
   /// Unknown labels not yet reported; the caller logs them once and they are never returned again.
+  /// At most max_reported_unknown names are ever returned (a source inventing labels every frame
+  /// cannot grow memory or the log); unknown_log_full() says when further ones go unnamed.
   std::vector<std::string> take_new_unknown_labels();
+  bool unknown_log_full() const noexcept { return reported_unknown_.size() >= max_reported_unknown; }
+  static constexpr std::size_t max_reported_unknown = 64;
   std::size_t slot_count() const noexcept { return slots_.size(); }
 
  private:

@@ -14,6 +14,7 @@ struct PluginEngineOptions {
   std::string marker_profile;     ///< the cluster solver's; empty = shipped
   int threads = 1;
   int lookahead_frames = 0;
+  int max_subjects = 16;          ///< subjects solved at once; frames of others are refused and counted
 };
 
 /// An engine driven through libusolver.so's C ABI, exactly as any host would drive it: this is

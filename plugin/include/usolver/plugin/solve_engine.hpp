@@ -13,6 +13,7 @@ struct EngineOptions {
                               ///< ignored (with a warning) by a streaming solver
   int frames_in_flight = 512; ///< bound on frames pushed but not yet admitted by the solve thread
   int poses_queued = 256;     ///< bound on solved poses not yet taken; the oldest goes first
+  int max_subjects = 16;      ///< subjects solved at once; frames of others are refused and counted
 };
 
 /// The solving engine in this process: push() maps labels onto the solver's slots and queues the

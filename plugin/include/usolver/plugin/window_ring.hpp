@@ -19,14 +19,15 @@ struct FrameStamp {
 /// What happened to a frame offered to the ring.
 struct Admission {
   enum Kind { appended, restarted, duplicate, out_of_order } kind = appended;
-  std::int64_t gap = 0;  ///< source frames never received before this one (0 = contiguous)
+  std::int64_t gap = 0;  ///< source frames never received before this one, 0..T-1 (0 = contiguous)
 };
 
 /// The last T frames of one subject in slot order, always readable as one contiguous
 /// oldest-first window without copying: each frame is written twice, at i and i + T.
 /// Missing source frames (a gap shorter than T) enter as fully unobserved frames so the window
-/// keeps real time; a longer gap restarts the window. A frame number more than T frames behind
-/// the newest means the source restarted (a new take, a replay loop): the window restarts too.
+/// keeps real time. A jump of T frames or more ahead, or more than T behind the newest, means the
+/// source restarted (a new take, a replay loop, a hostile or corrupt frame number): the window
+/// restarts. Any int64 frame numbers are accepted; a push costs O(T) at most.
 class WindowRing {
  public:
   WindowRing(int frames, int markers);

@@ -1,6 +1,7 @@
 #pragma once
 // A small client over the wire contract, for engines receiving solved skeletons.
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -18,6 +19,8 @@ struct ReceiverOptions {
   std::string subject;                             ///< only this subject; empty = every subject
   /// Rebuild the socket when nothing arrived for this long after data had been flowing.
   std::chrono::milliseconds reconnect_after{2000};
+  /// A subject's frame numbers jumping further ahead than this are a source restart, not a gap.
+  std::uint64_t max_gap_frames = 4096;
 };
 
 /// What one poll() handled. `none` (nothing arrived) is an expected non-event.

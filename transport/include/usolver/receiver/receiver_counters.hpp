@@ -8,7 +8,10 @@ struct ReceiverCounters {
   std::uint64_t poses = 0;                   ///< poses accepted
   std::uint64_t dropped = 0;                 ///< gaps in a subject's frame numbers
   std::uint64_t repeated = 0;                ///< a subject's frame number seen again
-  std::uint64_t source_restarts = 0;         ///< frame numbers went back (a new take, a replay loop)
+  std::uint64_t source_restarts = 0;         ///< frame numbers went back or jumped ahead past
+                                             ///< ReceiverOptions::max_gap_frames (a new take, a replay loop)
+  std::uint64_t implausible_times = 0;       ///< poses whose timestamps give no latency (a wrap, 0,
+                                             ///< over a minute): counted, left out of the latencies
   std::uint64_t rejected = 0;                ///< buffers that were not a valid usolver message
   std::uint64_t skeleton_updates = 0;        ///< SkeletonDefinitions with a version new to a subject
   std::uint64_t skeleton_requests = 0;       ///< re-fetches asked for, a pose named an unknown version

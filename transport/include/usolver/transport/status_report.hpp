@@ -14,6 +14,8 @@ struct StatusReport {
   std::uint64_t dropped = 0, skipped = 0, rejected = 0, duplicates = 0;
   float latency_p50_us = 0.f, latency_p99_us = 0.f;
   std::uint64_t started_ns = 0;  ///< when the publisher started (ns since Unix epoch): a restart changes it
+  std::uint64_t source_restarts = 0;  ///< a subject's frame numbers jumped a window or more
+  std::uint64_t refused = 0;          ///< frames past a limit (subjects beyond the engine's maximum)
 };
 
 }  // namespace usolver
