@@ -45,7 +45,7 @@ echo "input: replay/data/cmu_01_01.c3d looped at $rate_hz Hz for $seconds s; uso
 cat "$run_dir/summary.json"
 echo "usolver-live's own summary:"
 cat "$run_dir/live.json"
-grep -h "not keeping up" "$run_dir/live.log" | tail -1 | sed 's/.*\] //'
+{ grep -h "not keeping up" "$run_dir/live.log" || true; } | tail -1 | sed "s/.*\] //"
 echo "usolver-live resident memory: ${rss_start} kB after start-up, ${rss_end} kB at the end"
 if [ -f "$run_dir/rss.txt" ]; then
   awk 'NR >= 6 { if (lo == "" || $1 < lo) lo = $1; if ($1 > hi) hi = $1 }
