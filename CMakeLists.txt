@@ -21,13 +21,28 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 include(cmake/instruction_set.cmake)
-# The source tree's root, so tools and tests find the shipped profile and demo capture.
+# The source tree's root, so tools and tests find the shipped profiles, models and demo capture.
 set(USOLVER_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# Binaries find the shipped models, profiles and demo capture in ../share/usolver beside their
+# own folder (core/include/usolver/core/data_dir.hpp), in an install prefix and here alike: the
+# build tree's share/usolver links to the source tree's folders.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/usolver)
+foreach(pair "models;solver/models" "profiles;solver/profiles" "data;replay/data")
+  list(GET pair 0 name)
+  list(GET pair 1 source)
+  if(NOT EXISTS ${CMAKE_BINARY_DIR}/share/usolver/${name})
+    file(CREATE_LINK ${USOLVER_SOURCE_DIR}/${source} ${CMAKE_BINARY_DIR}/share/usolver/${name} SYMBOLIC)
+  endif()
+endforeach()
 
+# Each folder is one layer (docs/architecture.md): core under everything; transport (wire format,
+# sockets, receiver); solver (motion, fit, network, evaluation, report, pose solvers); replay;
+# plugin (engine, C ABI, pipeline); tools (every usolver-<verb> main).
 if(USOLVER_TRAINER_ONLY)
   include(cmake/trainer_only.cmake)
-  add_subdirectory(transport)
+  add_subdirectory(core)
   add_subdirectory(solver)
+  add_subdirectory(tools)
   return()
 endif()
 
@@ -45,10 +60,12 @@ add_library(usolver_concurrentqueue INTERFACE)
 target_include_directories(usolver_concurrentqueue SYSTEM INTERFACE ${CONCURRENTQUEUE_INCLUDE_DIR})
 add_library(usolver::concurrentqueue ALIAS usolver_concurrentqueue)
 
+add_subdirectory(core)
 add_subdirectory(transport)
 add_subdirectory(solver)
-add_subdirectory(plugin)
 add_subdirectory(replay)
+add_subdirectory(plugin)
+add_subdirectory(tools)
 add_subdirectory(examples)
 if(USOLVER_BUILD_TESTS)
   enable_testing()
@@ -57,3 +74,4 @@ endif()
 if(USOLVER_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+include(cmake/install.cmake)

@@ -1,6 +1,6 @@
 # Measurements, not tests: each prints p50 / p99 / max.
 add_executable(usolver-bench-pipeline pipeline_overhead.cpp)
-target_link_libraries(usolver-bench-pipeline PRIVATE usolver::plugin usolver::replay)
+target_link_libraries(usolver-bench-pipeline PRIVATE usolver::plugin usolver::replay usolver::transport)
 add_executable(usolver-bench-pacing pacing_jitter.cpp)
 target_link_libraries(usolver-bench-pacing PRIVATE usolver::replay)
 add_executable(usolver-bench-windows window_rate.cpp)
@@ -11,6 +11,6 @@ add_executable(usolver-bench-solver solver_speed.cpp)
 target_link_libraries(usolver-bench-solver PRIVATE usolver::network usolver::solver usolver::replay usolver::capi
   benchmark::benchmark)
 add_executable(usolver-bench-cpu-gaps cpu_gaps.cpp)
-target_link_libraries(usolver-bench-cpu-gaps PRIVATE usolver::transport)
+target_link_libraries(usolver-bench-cpu-gaps PRIVATE usolver::core)
 add_executable(usolver-bench-paced paced_stream.cpp)
 target_link_libraries(usolver-bench-paced PRIVATE usolver::network usolver::solver usolver::replay)

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "pin_to_cpu.hpp"
-#include "usolver/transport/clock.hpp"
-#include "usolver/transport/latency_summary.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/core/latency_summary.hpp"
 
 int main(int argc, char** argv) {
   using namespace usolver;

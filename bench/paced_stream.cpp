@@ -4,6 +4,7 @@
 // If the control's tail is as long as the solver's, the tail is the machine's, not the solver's.
 // Usage: usolver-bench-paced [seconds=30] [rate_hz=240] [cpu=-1 (no pinning)]
 #include <algorithm>
+#include "usolver/replay/demo_capture.hpp"
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -15,8 +16,8 @@
 #include "usolver/network/take_solver.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/solver/network_solver.hpp"
-#include "usolver/transport/clock.hpp"
-#include "usolver/transport/latency_summary.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/core/latency_summary.hpp"
 
 namespace {
 
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
   const double rate_hz = argc > 2 ? std::atof(argv[2]) : 240.0;
   const int cpu = argc > 3 ? std::atoi(argv[3]) : -1;
   if (!pin_to_cpu(cpu, "usolver-bench-paced")) return 2;
-  const C3dTake take = read_c3d(USOLVER_DEMO_CAPTURE);
+  const C3dTake take = read_c3d(demo_capture_path());
   const auto model = network::StreamingModel::load(default_streaming_model_path());
   std::vector<std::string> missing;
   const auto slotted = network::to_model_slots({take.labels, static_cast<int>(take.frame_count), take.positions_mm, take.valid},
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
   std::vector<float> y(static_cast<std::size_t>(model.info().config.joints) * 9);
   const auto m = static_cast<std::size_t>(slotted.marker_count());
   int t = 0;
-  std::printf("%.0f s at %.0f Hz each, cpu %d (-1: not pinned), %s\n", seconds, rate_hz, cpu, USOLVER_DEMO_CAPTURE);
+  std::printf("%.0f s at %.0f Hz each, cpu %d (-1: not pinned), %s\n", seconds, rate_hz, cpu, demo_capture_path().c_str());
   const Run solve = paced(seconds, rate_hz, [&] {
     network::solve_next_frame(model, stream, &slotted.positions_mm[t * m * 3], &slotted.valid[t * m], y.data());
     t = (t + 1) % slotted.frame_count;

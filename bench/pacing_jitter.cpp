@@ -4,8 +4,8 @@
 #include <cstdlib>
 
 #include "usolver/replay/pacer.hpp"
-#include "usolver/transport/clock.hpp"
-#include "usolver/transport/latency_summary.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/core/latency_summary.hpp"
 
 int main(int argc, char** argv) {
   using namespace usolver;

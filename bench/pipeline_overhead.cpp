@@ -6,15 +6,16 @@
 // and with the default streaming model (what a stage sees, solve included).
 // Usage: usolver-bench-pipeline [C3D] [frames]
 #include <atomic>
+#include "usolver/replay/demo_capture.hpp"
 #include <cstdio>
 #include <thread>
 #include <zmq.hpp>
 
 #include "usolver/plugin/plugin_engine.hpp"
 #include "usolver/replay/c3d_reader.hpp"
-#include "usolver/transport/clock.hpp"
-#include "usolver/transport/codec.hpp"
-#include "usolver/transport/latency_summary.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/wire/codec.hpp"
+#include "usolver/core/latency_summary.hpp"
 #include "usolver/transport/publisher.hpp"
 #include "usolver/transport/subscriber.hpp"
 
@@ -67,7 +68,7 @@ LatencySummary time_path(PluginEngine& engine, const std::vector<std::vector<std
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : USOLVER_DEMO_CAPTURE;
+  const std::string path = argc > 1 ? argv[1] : demo_capture_path();
   const long frames = argc > 2 ? std::atol(argv[2]) : 20000;
   const auto wire = encode_take(read_c3d(path));
   zmq::context_t ctx(1);

@@ -4,6 +4,7 @@
 // rate against a matrix product's), and the plugin C ABI round trip per frame.
 // Windows come from the bundled real capture cmu_01_01.
 #include <benchmark/benchmark.h>
+#include "usolver/replay/demo_capture.hpp"
 
 #include "usolver.h"
 #include "usolver/network/streaming_model.hpp"
@@ -19,7 +20,7 @@ using namespace usolver;
 
 // The demo capture in the shipped model's slot order, loaded once.
 struct Capture {
-  C3dTake c3d = read_c3d(USOLVER_DEMO_CAPTURE);
+  C3dTake c3d = read_c3d(demo_capture_path());
   network::UsolverModel model = network::UsolverModel::load(default_model_path());
   motion::MarkerTrajectories slotted;
   Capture() {
@@ -129,6 +130,7 @@ void CApiPushTake(benchmark::State& state) {
   for (auto v : c.c3d.valid) validity.push_back(v ? USOLVER_MARKER_VALID : USOLVER_MARKER_MISSING);
   std::vector<usolver_joint_pose> joints(64);
   usolver_pose pose{};
+  pose.struct_size = sizeof pose;
   pose.joints = joints.data();
   pose.joint_capacity = 64;
   std::int64_t frame = 0;

@@ -2,7 +2,7 @@
 # Haswell, 2013; AMD since Excavator, 2015) widens Eigen's kernels from 4 to 8 floats: the
 # streaming model's frame takes 0.54x the time of the baseline x86-64 build (docs/network.md).
 # "auto" picks it when the machine that builds can run it, so a build always runs where it was
-# made; a tool moved to an older CPU says so and exits (transport/src/cpu_check_at_start.cpp).
+# made; a tool moved to an older CPU says so and exits (tools/src/cpu_check_at_start.cpp).
 set(USOLVER_ARCH "auto" CACHE STRING
     "-march for every target: auto (x86-64-v3 when this machine runs it, else the compiler's default), or a value such as x86-64, x86-64-v3, native")
 set(USOLVER_MARCH "")

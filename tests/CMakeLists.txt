@@ -5,18 +5,20 @@ include(GoogleTest)
 set(USOLVER_SHARED_DIR "${USOLVER_SOURCE_DIR}/../shared" CACHE PATH "The shared data folder")
 
 add_library(usolver_test_support INTERFACE)
-target_include_directories(usolver_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(usolver_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(usolver_test_support INTERFACE
   USOLVER_SHARED_DIR="${USOLVER_SHARED_DIR}"
   USOLVER_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
 target_link_libraries(usolver_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
-# usolver_test(name [SERIAL] libs...): SERIAL keeps other tests off the cores while it runs
-# (end-to-end runs of the real-time tools, whose frame counts depend on getting the CPU).
-function(usolver_test name)
+# usolver_test(DIR/NAME [SERIAL] libs...): DIR/NAME.cpp, in the folder that mirrors its source's.
+# SERIAL keeps other tests off the cores while it runs (end-to-end runs of the real-time tools,
+# whose frame counts depend on getting the CPU).
+function(usolver_test path)
   cmake_parse_arguments(T "SERIAL" "" "" ${ARGN})
-  add_executable(${name} ${name}.cpp)
+  get_filename_component(name ${path} NAME)
+  add_executable(${name} ${path}.cpp)
   target_link_libraries(${name} PRIVATE usolver_test_support ${T_UNPARSED_ARGUMENTS})
   if(T_SERIAL)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
@@ -25,63 +27,57 @@ function(usolver_test name)
   endif()
 endfunction()
 
-usolver_test(test_codec usolver::transport)
-usolver_test(test_cpu_features usolver::transport)
+# core/
+usolver_test(core/test_cpu_features usolver::core usolver::tool_frame)
 # The C ABI's host for an older CPU, which test_cpu_features runs under qemu-x86_64.
-add_executable(c_api_on_old_cpu c_api_on_old_cpu.c)
-set_source_files_properties(c_api_on_old_cpu.c PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+add_executable(c_api_on_old_cpu core/c_api_on_old_cpu.c)
+set_source_files_properties(core/c_api_on_old_cpu.c PROPERTIES COMPILE_OPTIONS "-march=x86-64")
 target_link_libraries(c_api_on_old_cpu PRIVATE usolver::capi)
 add_dependencies(test_cpu_features c_api_on_old_cpu usolver-replay)
-usolver_test(test_message_kind usolver::transport)
-usolver_test(test_timecode usolver::transport)
-usolver_test(test_latency_summary usolver::transport)
-usolver_test(test_latency_histogram usolver::transport)
-usolver_test(test_publisher_subscriber usolver::transport)
-usolver_test(test_output_profile usolver::transport)
-usolver_test(test_receiver usolver::receiver)
-usolver_test(test_c3d_reader usolver::replay)
-usolver_test(test_recording usolver::replay)
-usolver_test(test_pacer usolver::replay)
-usolver_test(test_c3d_writer usolver::replay)
-usolver_test(test_c3d_marker_frame usolver::replay)
-usolver_test(test_rotation usolver::motion)
-usolver_test(test_skeleton usolver::motion)
-usolver_test(test_asf_amc usolver::motion)
-usolver_test(test_bvh usolver::motion)
-usolver_test(test_skeleton_profile usolver::motion)
-usolver_test(test_marker_layout usolver::motion)
-usolver_test(test_layout_calibration usolver::motion usolver::replay)
-usolver_test(test_data_split usolver::motion)
-usolver_test(test_motion_library usolver::motion)
-usolver_test(test_corruption usolver::motion)
-usolver_test(test_window_generator usolver::motion)
-usolver_test(test_window_stream usolver::motion)
-usolver_test(test_metrics usolver::motion)
-usolver_test(test_savitzky_golay usolver::motion)
-usolver_test(test_kinematic_fit usolver::fit)
-usolver_test(test_safetensors usolver::network)
-usolver_test(test_trainer usolver::network)
-usolver_test(test_usolver_model usolver::network)
-usolver_test(test_streaming_model usolver::network)
-usolver_test(test_take_solvers usolver::network)
-usolver_test(test_html_report usolver::report)
-usolver_test(test_marker_profile usolver::solver)
-usolver_test(test_cluster_solver usolver::solver)
-usolver_test(test_network_solver usolver::solver usolver::network)
-usolver_test(test_marker_mapper usolver::engine)
-usolver_test(test_window_ring usolver::engine)
-usolver_test(test_solve_engine usolver::engine)
-usolver_test(test_pipeline usolver::plugin usolver::engine)
-usolver_test(test_plugin_engine usolver::plugin usolver::replay)
-find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-report's page
-usolver_test(test_tools SERIAL usolver::replay usolver::motion nlohmann_json::nlohmann_json ZLIB::ZLIB)
-# The end-to-end tests run the real executables.
-add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
-  usolver-train usolver-eval usolver-solve usolver-report usolver-example-receiver)
+usolver_test(core/test_data_dir usolver::core)
+usolver_test(core/test_latency_summary usolver::core)
+usolver_test(core/test_latency_histogram usolver::core)
 
+# transport/
+usolver_test(transport/wire/test_codec usolver::wire)
+usolver_test(transport/wire/test_message_kind usolver::wire)
+usolver_test(transport/wire/test_timecode usolver::wire)
+usolver_test(transport/wire/test_output_profile usolver::wire)
+usolver_test(transport/sockets/test_publisher_subscriber usolver::transport)
+usolver_test(transport/receiver/test_receiver usolver::receiver usolver::transport)
+
+# replay/
+usolver_test(replay/test_c3d_reader usolver::replay)
+usolver_test(replay/test_recording usolver::replay)
+usolver_test(replay/test_pacer usolver::replay)
+usolver_test(replay/test_c3d_writer usolver::replay)
+usolver_test(replay/test_c3d_marker_frame usolver::replay)
+
+# solver/
+foreach(t rotation skeleton asf_amc bvh skeleton_profile marker_layout data_split motion_library corruption
+          window_generator window_stream metrics savitzky_golay)
+  usolver_test(solver/motion/test_${t} usolver::motion)
+endforeach()
+usolver_test(solver/motion/test_layout_calibration usolver::motion usolver::replay)
+usolver_test(solver/fit/test_kinematic_fit usolver::fit)
+foreach(t safetensors trainer usolver_model streaming_model take_solvers)
+  usolver_test(solver/network/test_${t} usolver::network)
+endforeach()
+usolver_test(solver/report/test_html_report usolver::report)
+usolver_test(solver/pose_solvers/test_marker_profile usolver::solver)
+usolver_test(solver/pose_solvers/test_cluster_solver usolver::solver)
+usolver_test(solver/pose_solvers/test_network_solver usolver::solver usolver::network)
+add_dependencies(test_network_solver usolver_window)
+
+# plugin/
+usolver_test(plugin/engine/test_marker_mapper usolver::engine)
+usolver_test(plugin/engine/test_window_ring usolver::engine)
+usolver_test(plugin/engine/test_solve_engine usolver::engine)
+usolver_test(plugin/pipeline/test_pipeline usolver::plugin usolver::engine usolver::transport)
+usolver_test(plugin/pipeline/test_plugin_engine usolver::plugin usolver::replay)
 # The plugin's C ABI, from C: the header compiles as strict C99 and the library exports only
 # its entry point.
-add_executable(test_c_api test_c_api.c)
+add_executable(test_c_api plugin/capi/test_c_api.c)
 set_target_properties(test_c_api PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(test_c_api PRIVATE -Werror)
 target_link_libraries(test_c_api PRIVATE usolver::capi m)
@@ -89,4 +85,16 @@ add_test(NAME CApi.DrivesTheEngineFromC COMMAND test_c_api ${CMAKE_CURRENT_BINAR
   ${USOLVER_SOURCE_DIR}/solver/models/usolver-cmu41-stream.safetensors)
 set_tests_properties(CApi.DrivesTheEngineFromC PROPERTIES TIMEOUT 120)
 add_test(NAME CApi.ExportsOnlyTheEntryPoint
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exports_only_entry_point.sh $<TARGET_FILE:usolver_capi>)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin/capi/exports_only_entry_point.sh $<TARGET_FILE:usolver_capi>)
+
+# tools/: the real executables end to end.
+find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-report's page
+usolver_test(tools/test_tools SERIAL usolver::replay usolver::motion usolver::transport nlohmann_json::nlohmann_json ZLIB::ZLIB)
+add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
+  usolver-train usolver-eval usolver-solve usolver-report usolver-example-receiver)
+
+# install/: the package as a user gets it (cmake --install to a prefix that is then moved; a C
+# host and a CMake consumer against it; cpack -G DEB).
+add_test(NAME Install.AMovedPrefixServesHostsConsumersAndTools
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${USOLVER_SOURCE_DIR})
+set_tests_properties(Install.AMovedPrefixServesHostsConsumersAndTools PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

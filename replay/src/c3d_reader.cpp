@@ -7,7 +7,7 @@
 #include <map>
 #include <optional>
 
-#include "usolver/transport/errors.hpp"
+#include "usolver/core/errors.hpp"
 
 namespace usolver {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "usolver/transport/errors.hpp"
+#include "usolver/core/errors.hpp"
 
 namespace usolver {
 namespace {

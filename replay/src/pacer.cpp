@@ -2,7 +2,7 @@
 
 #include <ctime>
 
-#include "usolver/transport/clock.hpp"
+#include "usolver/core/clock.hpp"
 
 namespace usolver {
 

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "usolver/transport/errors.hpp"
+#include "usolver/core/errors.hpp"
 
 namespace usolver {
 namespace {

@@ -2,7 +2,7 @@
 #include <cstdint>
 
 #include "usolver/replay/c3d_reader.hpp"
-#include "usolver/transport/marker_frame.hpp"
+#include "usolver/wire/marker_frame.hpp"
 
 namespace usolver {
 

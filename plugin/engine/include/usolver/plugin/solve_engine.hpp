@@ -1,0 +1,49 @@
+#pragma once
+#include <memory>
+
+#include "usolver/plugin/engine.hpp"
+#include "usolver/solver/pose_solver.hpp"
+#include "usolver/wire/output_profile.hpp"
+
+namespace usolver {
+
+struct EngineOptions {
+  OutputProfile profile = OutputProfile::raw;
+  int lookahead_frames = 0;   ///< solve frame newest - k (k frame periods later); 0 = causal;
+                              ///< ignored (with a warning) by a streaming solver
+  int frames_in_flight = 512; ///< bound on frames pushed but not yet admitted by the solve thread
+  int poses_queued = 256;     ///< bound on solved poses not yet taken; the oldest goes first
+  int max_subjects = 16;      ///< subjects solved at once; frames of others are refused and counted
+};
+
+/// The solving engine in this process: push() maps labels onto the solver's slots and queues the
+/// frame; a solve thread keeps each subject's ring of the last T frames, solves the newest window
+/// (latest wins when it falls behind) or, with a streaming solver, feeds the subject's stream every
+/// frame and solves each, converts to the output profile and queues the pose.
+/// Never throws after construction; bad frames are counted and logged, rate-limited.
+class SolveEngine final : public Engine {
+ public:
+  SolveEngine(std::unique_ptr<PoseSolver> solver, EngineOptions options);
+  ~SolveEngine() override;  ///< stops the solve thread; queued frames are dropped
+  SolveEngine(const SolveEngine&) = delete;
+  SolveEngine& operator=(const SolveEngine&) = delete;
+
+  void push(const MarkerFrame& frame, std::uint64_t receive_time_ns) override;
+  bool take_next(PoseFrame& out, std::chrono::milliseconds timeout) override;
+  /// The newest solved pose of `subject` not yet taken; older queued ones of it are discarded.
+  bool take_latest(const std::string& subject, PoseFrame& out);
+  void flush() override;
+  SkeletonDefinition skeleton(const std::string& subject) const override;
+  EngineCounters counters() const override;
+  const EngineInfo& info() const override;
+  bool failed() const noexcept override;
+  /// The marker labels the solver wants, in slot order.
+  const std::vector<std::string>& marker_slots() const;
+  int window_frames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usolver

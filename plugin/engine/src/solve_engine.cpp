@@ -1,0 +1,334 @@
+#include "usolver/plugin/solve_engine.hpp"
+
+#include <concurrentqueue/blockingconcurrentqueue.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "usolver/plugin/marker_mapper.hpp"
+#include "usolver/plugin/window_ring.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/core/rate_limited_log.hpp"
+
+namespace usolver {
+namespace {
+
+using std::chrono::milliseconds;
+
+// A marker frame already mapped onto the solver's slots.
+struct SlotFrame {
+  std::string subject;
+  FrameStamp stamp;
+  std::vector<float> positions_mm;
+  std::vector<std::uint8_t> observed;
+};
+
+struct Counters {
+#define USOLVER_ATOMIC_COUNTER(name, c_name, meaning) std::atomic<std::uint64_t> name{0};
+  USOLVER_ENGINE_COUNTERS(USOLVER_ATOMIC_COUNTER)
+#undef USOLVER_ATOMIC_COUNTER
+  EngineCounters snapshot() const {
+    EngineCounters out;
+#define USOLVER_LOAD_COUNTER(name, c_name, meaning) out.name = name.load();
+    USOLVER_ENGINE_COUNTERS(USOLVER_LOAD_COUNTER)
+#undef USOLVER_LOAD_COUNTER
+    return out;
+  }
+};
+
+struct SubjectState {
+  WindowRing ring;
+  int pending = 0;                      // frames admitted since the last solve (window solvers)
+  std::unique_ptr<SolverStream> stream;  // streaming solvers: fed every frame
+};
+
+}  // namespace
+
+struct SolveEngine::Impl {
+  std::unique_ptr<PoseSolver> solver;
+  EngineOptions options;
+  ProfileConverter converter;
+  EngineInfo info;
+  Counters counters;
+
+  // push() side, one thread.
+  std::map<std::string, MarkerMapper> mappers;
+  RateLimitedLog bad_log, unknown_log, subject_log;
+  std::atomic<std::uint64_t> frames_queued{0};  // handed to the solve thread
+  std::atomic<std::uint64_t> frames_done{0};    // admitted (or refused) by it
+
+  moodycamel::BlockingConcurrentQueue<std::unique_ptr<SlotFrame>> to_solve, free_frames;
+
+  // Solved poses, oldest first; pool recycles their buffers.
+  std::mutex poses_mutex;
+  std::condition_variable poses_ready;
+  std::deque<std::unique_ptr<PoseFrame>> poses, pool;
+
+  std::atomic<bool> stopping{false}, solve_running{true}, solve_failed{false};
+  std::thread solve_thread;
+  const bool streaming;                     // the solver solves each frame as it arrives
+  std::vector<float> empty_positions;       // a missing source frame, fed to streams
+  std::vector<std::uint8_t> empty_observed;
+
+  Impl(std::unique_ptr<PoseSolver> s, EngineOptions o)
+      : solver(std::move(s)),
+        options(o),
+        converter(o.profile, solver->skeleton()),
+        info{solver->info().name, solver->info().model, solver->info().description},
+        streaming(solver->open_stream() != nullptr) {
+    const auto markers = solver->marker_slots().size();
+    empty_positions.assign(markers * 3, 0.f);
+    empty_observed.assign(markers, 0);
+    if (streaming && options.lookahead_frames > 0) {
+      spdlog::warn("lookahead of {} frames ignored: the {} solver is causal and solves every frame as it arrives",
+                   options.lookahead_frames, info.solver);
+      options.lookahead_frames = 0;
+    }
+    for (int i = 0; i < std::max(1, options.frames_in_flight); ++i) {
+      auto f = std::make_unique<SlotFrame>();
+      f->positions_mm.resize(markers * 3);
+      f->observed.resize(markers);
+      free_frames.enqueue(std::move(f));
+    }
+    options.poses_queued = std::max(1, options.poses_queued);
+    options.max_subjects = std::max(1, options.max_subjects);
+    for (int i = 0; i < options.poses_queued + 1; ++i) pool.push_back(std::make_unique<PoseFrame>());
+  }
+
+  void push(const MarkerFrame& frame, std::uint64_t receive_time_ns) {
+    ++counters.frames_in;
+    auto it = mappers.find(frame.subject);
+    if (it == mappers.end()) {
+      // Every subject costs a ring, a stream and a published skeleton: a bounded number of them.
+      if (mappers.size() >= static_cast<std::size_t>(options.max_subjects)) {
+        ++counters.subjects_refused;
+        subject_log.warn(fmt::format("subject '{}' refused: already solving the limit of {} subjects (max_subjects)",
+                                     frame.subject, options.max_subjects));
+        return;
+      }
+      it = mappers.emplace(frame.subject, MarkerMapper(solver->marker_slots())).first;
+    }
+    std::unique_ptr<SlotFrame> slot;
+    if (!free_frames.try_dequeue(slot)) {  // the solve thread is far behind: never queue unbounded
+      ++counters.skipped;
+      return;
+    }
+    const auto report = it->second.map(frame, slot->positions_mm.data(), slot->observed.data());
+    for (const auto& label : it->second.take_new_unknown_labels())
+      spdlog::info("subject '{}': ignoring marker label '{}' (not in the solver's marker set)", frame.subject, label);
+    if (report.unknown && it->second.unknown_log_full())
+      unknown_log.warn(fmt::format("subject '{}' frame {}: {} labels not in the solver's marker set (the first {} names "
+                                   "were logged; further ones are counted only)", frame.subject, frame.frame_number,
+                                   report.unknown, MarkerMapper::max_reported_unknown));
+    counters.unknown_labels += static_cast<std::uint64_t>(report.unknown);
+    counters.duplicate_labels += static_cast<std::uint64_t>(report.duplicates);
+    counters.non_finite += static_cast<std::uint64_t>(report.non_finite);
+    if (report.duplicates || report.non_finite)
+      bad_log.warn(fmt::format("subject '{}' frame {}: {} duplicate labels, {} NaN/infinite positions "
+                               "(treated as occluded)", frame.subject, frame.frame_number,
+                               report.duplicates, report.non_finite));
+    slot->subject = frame.subject;
+    slot->stamp = {frame.frame_number, frame.capture_time_ns, receive_time_ns, frame.timecode};
+    ++frames_queued;
+    to_solve.enqueue(std::move(slot));
+  }
+
+  std::unique_ptr<PoseFrame> pooled_pose() {
+    std::lock_guard<std::mutex> lock(poses_mutex);
+    if (pool.empty()) return std::make_unique<PoseFrame>();  // only while a taker holds several
+    auto p = std::move(pool.back());
+    pool.pop_back();
+    return p;
+  }
+
+  void recycle(std::unique_ptr<PoseFrame> p) {
+    std::lock_guard<std::mutex> lock(poses_mutex);
+    pool.push_back(std::move(p));
+  }
+
+  void publish(std::unique_ptr<PoseFrame> p) {
+    {
+      std::lock_guard<std::mutex> lock(poses_mutex);
+      if (poses.size() >= static_cast<std::size_t>(options.poses_queued)) {  // nobody is taking them
+        pool.push_back(std::move(poses.front()));
+        poses.pop_front();
+        ++counters.poses_unread;
+      }
+      poses.push_back(std::move(p));
+      ++counters.poses_solved;
+    }
+    poses_ready.notify_one();
+  }
+
+  // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
+  // hands it to the takers.
+  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const FrameStamp& own, const FrameStamp& newest, int k) {
+    converter.convert(*pose);
+    pose->subject = name;
+    pose->frame_number = own.frame_number;
+    pose->timecode = own.timecode;
+    pose->capture_time_ns = own.capture_time_ns ? own.capture_time_ns : newest.capture_time_ns;
+    pose->receive_time_ns = newest.receive_time_ns;
+    pose->publish_time_ns = 0;
+    pose->lookahead_frames = static_cast<std::uint16_t>(k);
+    publish(std::move(pose));
+  }
+
+  void solve_newest(const std::string& name, SubjectState& state, int t, int k) {
+    counters.skipped += static_cast<std::uint64_t>(state.pending - 1);
+    state.pending = 0;
+    if (state.ring.filled() <= k) return;  // lookahead not yet available
+    auto pose = pooled_pose();
+    const int target = t - 1 - k;
+    pose->solve_start_ns = wall_clock_ns();
+    if (!solver->solve(state.ring.window(), target, *pose)) {
+      ++counters.solve_failures;
+      recycle(std::move(pose));
+      return;
+    }
+    finish(std::move(pose), name, state.ring.stamp(target), state.ring.stamp(t - 1), k);
+  }
+
+  // Streaming solvers: every admitted frame, in order; a gap enters as unobserved frames (as in
+  // the window ring) and a restart starts the stream over.
+  void solve_streamed(const std::string& name, SubjectState& state, const SlotFrame& f, const Admission& a) {
+    if (!state.stream) state.stream = solver->open_stream();
+    if (a.kind == Admission::restarted) state.stream->reset();
+    auto pose = pooled_pose();
+    for (std::int64_t i = 0; a.kind == Admission::appended && i < a.gap; ++i)  // gap < T: bounded
+      state.stream->push(empty_positions.data(), empty_observed.data(), *pose);
+    pose->solve_start_ns = wall_clock_ns();
+    if (!state.stream->push(f.positions_mm.data(), f.observed.data(), *pose)) {
+      ++counters.solve_failures;
+      recycle(std::move(pose));
+      return;
+    }
+    finish(std::move(pose), name, f.stamp, f.stamp, 0);
+  }
+
+  void run_solve() {
+    std::map<std::string, SubjectState> subjects;
+    std::vector<std::unique_ptr<SlotFrame>> batch(64);
+    const int t = solver->window_frames();
+    const int m = static_cast<int>(solver->marker_slots().size());
+    const int k = std::clamp(options.lookahead_frames, 0, t - 1);
+    while (!stopping.load(std::memory_order_relaxed)) {
+      const std::size_t n = to_solve.wait_dequeue_bulk_timed(batch.begin(), batch.size(), milliseconds(20));
+      // Window solvers, latest wins: admit everything into the rings, then solve each subject's
+      // newest window once. Streaming solvers solve each frame as it is admitted.
+      for (std::size_t i = 0; i < n; ++i) {
+        auto& f = batch[i];
+        auto it = subjects.find(f->subject);
+        if (it == subjects.end()) it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr}).first;
+        const auto a = it->second.ring.push(f->stamp, f->positions_mm.data(), f->observed.data());
+        if (a.kind == Admission::appended || a.kind == Admission::restarted) {
+          counters.dropped += static_cast<std::uint64_t>(a.gap);
+          if (a.kind == Admission::restarted) ++counters.source_restarts;
+          if (streaming) solve_streamed(it->first, it->second, *f, a);
+          else ++it->second.pending;
+        } else {
+          ++counters.duplicates;
+        }
+        free_frames.enqueue(std::move(f));
+      }
+      for (auto& [name, state] : subjects)
+        if (state.pending > 0) solve_newest(name, state, t, k);
+      frames_done += n;
+    }
+  }
+};
+
+SolveEngine::SolveEngine(std::unique_ptr<PoseSolver> solver, EngineOptions options)
+    : impl_(std::make_unique<Impl>(std::move(solver), options)) {
+  auto& i = *impl_;
+  i.solve_thread = std::thread([&i] {
+    try {
+      i.run_solve();
+    } catch (const std::exception& e) {  // allocation failures, a solver's stream that could not open
+      spdlog::error("solve thread stopped: {}; no subject gets another pose", e.what());
+      i.solve_failed = true;
+    }
+    i.solve_running = false;
+  });
+}
+
+SolveEngine::~SolveEngine() {
+  impl_->stopping = true;
+  impl_->solve_thread.join();
+}
+
+void SolveEngine::push(const MarkerFrame& frame, std::uint64_t receive_time_ns) { impl_->push(frame, receive_time_ns); }
+
+bool SolveEngine::take_next(PoseFrame& out, std::chrono::milliseconds timeout) {
+  auto& i = *impl_;
+  std::unique_ptr<PoseFrame> p;
+  {
+    std::unique_lock<std::mutex> lock(i.poses_mutex);
+    if (!i.poses_ready.wait_for(lock, timeout, [&] { return !i.poses.empty(); })) return false;
+    p = std::move(i.poses.front());
+    i.poses.pop_front();
+  }
+  std::swap(out, *p);  // both keep their buffers: no allocation in steady state
+  i.recycle(std::move(p));
+  return true;
+}
+
+bool SolveEngine::take_latest(const std::string& subject, PoseFrame& out) {
+  auto& i = *impl_;
+  std::unique_ptr<PoseFrame> p;
+  {
+    std::lock_guard<std::mutex> lock(i.poses_mutex);
+    for (auto it = i.poses.rbegin(); it != i.poses.rend(); ++it) {
+      if ((*it)->subject != subject) continue;
+      p = std::move(*it);
+      break;
+    }
+    if (!p) return false;
+    // Everything older of this subject is superseded.
+    std::size_t kept = 0;
+    for (std::size_t r = 0; r < i.poses.size(); ++r) {
+      auto& q = i.poses[r];
+      if (!q) continue;
+      if (q->subject == subject) {
+        i.pool.push_back(std::move(q));
+      } else if (kept != r) {
+        i.poses[kept++] = std::move(q);
+      } else {
+        ++kept;
+      }
+    }
+    i.poses.resize(kept);
+  }
+  std::swap(out, *p);
+  i.recycle(std::move(p));
+  return true;
+}
+
+void SolveEngine::flush() {
+  const auto queued = impl_->frames_queued.load();
+  while (impl_->frames_done.load() < queued && impl_->solve_running.load())
+    std::this_thread::sleep_for(milliseconds(1));
+}
+
+SkeletonDefinition SolveEngine::skeleton(const std::string& subject) const {
+  SkeletonDefinition d = impl_->converter.skeleton();
+  d.subject = subject;
+  d.solver = impl_->solver->info().name;
+  d.version = skeleton_version(d);
+  return d;
+}
+
+EngineCounters SolveEngine::counters() const { return impl_->counters.snapshot(); }
+
+const EngineInfo& SolveEngine::info() const { return impl_->info; }
+bool SolveEngine::failed() const noexcept { return impl_->solve_failed.load(); }
+const std::vector<std::string>& SolveEngine::marker_slots() const { return impl_->solver->marker_slots(); }
+int SolveEngine::window_frames() const { return impl_->solver->window_frames(); }
+
+}  // namespace usolver

@@ -1,0 +1,47 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "usolver/plugin/pipeline_counters.hpp"
+#include "usolver/plugin/engine.hpp"
+#include "usolver/core/latency_summary.hpp"
+
+namespace usolver {
+
+struct PipelineOptions {
+  std::string in_endpoint = "tcp://127.0.0.1:5550";   ///< connects a SUB here for MarkerFrames
+  std::string out_endpoint = "tcp://127.0.0.1:5551";  ///< binds an XPUB here for poses
+  std::uint64_t skeleton_period_ns = 1'000'000'000;  ///< SkeletonDefinition resend period
+  std::uint64_t status_period_ns = 1'000'000'000;    ///< Status period
+};
+
+/// The live pipeline around an engine: ingest thread (SUB; verify, decode, push) -> engine (its
+/// solve thread) -> publish thread (XPUB). Each thread owns its socket. Nothing on the hot path
+/// throws; bad buffers are counted and logged, rate-limited.
+class Pipeline {
+ public:
+  Pipeline(std::unique_ptr<Engine> engine, PipelineOptions options);
+  ~Pipeline();  ///< stops and joins if still running
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  /// Binds the output and connects the input, then starts the threads; throws BindError.
+  void start();
+  /// Drains what was received, publishes it, closes the sockets, joins the threads.
+  void stop();
+  /// True once a thread hit an unexpected error and the pipeline stopped itself, or the engine
+  /// can no longer solve (Engine::failed).
+  bool failed() const noexcept;
+
+  PipelineCounters counters() const noexcept;
+  /// Receive -> publish latency over the whole run, microseconds.
+  LatencySummary latency_us() const;
+  const EngineInfo& info() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usolver

@@ -1,0 +1,194 @@
+#include "usolver/plugin/pipeline.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <zmq.hpp>
+
+#include "usolver/core/clock.hpp"
+#include "usolver/wire/codec.hpp"
+#include "usolver/core/latency_histogram.hpp"
+#include "usolver/wire/message_kind.hpp"
+#include "usolver/transport/publisher.hpp"
+#include "usolver/core/rate_limited_log.hpp"
+#include "usolver/transport/subscriber.hpp"
+
+namespace usolver {
+
+using std::chrono::milliseconds;
+
+struct Pipeline::Impl {
+  std::unique_ptr<Engine> engine;
+  PipelineOptions options;
+  zmq::context_t context{1};
+  std::thread ingest, publish;
+  std::atomic<bool> stop_ingest{false}, stop_publish{false}, failed{false};
+  bool running = false;
+  std::atomic<std::uint64_t> rejected{0}, published{0}, publish_failures{0};
+
+  mutable std::mutex latency_mutex;
+  LatencyHistogram latencies_us;  // the whole run, in constant memory
+
+  Impl(std::unique_ptr<Engine> e, PipelineOptions o) : engine(std::move(e)), options(std::move(o)) {}
+
+  template <typename Body>
+  void guarded(const char* name, Body body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      spdlog::error("{} thread stopped: {}", name, e.what());
+      failed = true;
+    }
+  }
+
+  void run_ingest(Subscriber& sub) {
+    RateLimitedLog bad_log;
+    ReceivedMessage msg;
+    MarkerFrame frame;
+    while (!stop_ingest.load(std::memory_order_relaxed)) {
+      if (!sub.receive(msg, milliseconds(20))) continue;
+      const auto error = decode(msg.bytes(), frame);
+      if (error != DecodeError::none) {
+        ++rejected;
+        bad_log.warn(fmt::format("rejected a {}-byte message on topic '{}': {}", msg.payload.size(),
+                                 msg.topic, to_string(error)));
+        continue;
+      }
+      engine->push(frame, msg.receive_time_ns);
+    }
+  }
+
+  void run_publish(Publisher& pub) {
+    Encoder encoder;
+    std::map<std::string, SkeletonDefinition> skeletons;
+    RateLimitedLog send_log;
+    auto send_skeletons = [&] {
+      for (const auto& [subject, def] : skeletons)
+        pub.send(topic(MessageKind::skeleton_definition, subject), encoder.encode(def));
+    };
+    std::vector<double> period_latency;
+    std::uint64_t last_skeleton = monotonic_ns(), last_status = last_skeleton;
+    std::uint64_t last_in = 0, last_out = 0;
+    const auto started_ns = wall_clock_ns();
+    PoseFrame pose;
+    for (;;) {
+      if (engine->take_next(pose, milliseconds(10))) {
+        auto sk = skeletons.find(pose.subject);
+        if (sk == skeletons.end()) {
+          sk = skeletons.emplace(pose.subject, engine->skeleton(pose.subject)).first;
+          pub.send(topic(MessageKind::skeleton_definition, pose.subject), encoder.encode(sk->second));
+        }
+        pose.skeleton_version = sk->second.version;
+        pose.publish_time_ns = wall_clock_ns();
+        if (pub.send(topic(MessageKind::pose_frame, pose.subject), encoder.encode(pose))) {
+          ++published;
+          const double us = static_cast<double>(pose.publish_time_ns - pose.receive_time_ns) / 1e3;
+          period_latency.push_back(us);
+          std::lock_guard<std::mutex> lock(latency_mutex);
+          latencies_us.add(us);
+        } else {
+          ++publish_failures;
+          send_log.warn("a subscriber is not keeping up: ZeroMQ refused a pose");
+        }
+      } else if (stop_publish.load()) {
+        break;
+      }
+      const auto now = monotonic_ns();
+      if (pub.take_new_subscriptions() > 0 || now - last_skeleton >= options.skeleton_period_ns) {
+        send_skeletons();  // late joiners get the hierarchy at once
+        last_skeleton = now;
+      }
+      if (now - last_status >= options.status_period_ns) {
+        const double seconds = static_cast<double>(now - last_status) / 1e9;
+        const auto summary = summarize(std::move(period_latency));
+        period_latency.clear();
+        const auto c = engine->counters();
+        StatusReport s;
+        s.time_ns = wall_clock_ns();
+        s.started_ns = started_ns;
+        s.solver = engine->info().solver;
+        s.model = engine->info().model;
+        s.frames_in = c.frames_in;
+        s.frames_out = published;
+        s.rate_in_hz = static_cast<float>((s.frames_in - last_in) / seconds);
+        s.rate_out_hz = static_cast<float>((s.frames_out - last_out) / seconds);
+        s.dropped = c.dropped;
+        s.skipped = c.skipped;
+        s.rejected = rejected + c.rejected;
+        s.duplicates = c.duplicates;
+        s.source_restarts = c.source_restarts;
+        s.refused = c.subjects_refused;
+        s.latency_p50_us = static_cast<float>(summary.p50);
+        s.latency_p99_us = static_cast<float>(summary.p99);
+        pub.send(topic(MessageKind::status, "live"), encoder.encode(s));
+        last_in = s.frames_in;
+        last_out = s.frames_out;
+        last_status = now;
+      }
+    }
+  }
+};
+
+Pipeline::Pipeline(std::unique_ptr<Engine> engine, PipelineOptions options)
+    : impl_(std::make_unique<Impl>(std::move(engine), std::move(options))) {}
+
+Pipeline::~Pipeline() { stop(); }
+
+void Pipeline::start() {
+  auto& i = *impl_;
+  if (i.running) return;
+  // Sockets are made here so bind errors reach the caller, then each moves into its thread.
+  auto pub = std::make_unique<Publisher>(i.context, i.options.out_endpoint);
+  auto sub = std::make_unique<Subscriber>(i.context, i.options.in_endpoint,
+                                          std::vector<std::string>{topic_prefix(MessageKind::marker_frame)});
+  i.running = true;
+  i.publish = std::thread([&i, p = std::move(pub)] { i.guarded("publish", [&] { i.run_publish(*p); }); });
+  i.ingest = std::thread([&i, s = std::move(sub)] { i.guarded("ingest", [&] { i.run_ingest(*s); }); });
+}
+
+void Pipeline::stop() {
+  auto& i = *impl_;
+  if (!i.running) return;
+  // Upstream first, so each stage drains what the previous one handed it.
+  i.stop_ingest = true;
+  i.ingest.join();
+  i.engine->flush();
+  i.stop_publish = true;
+  i.publish.join();
+  i.running = false;
+}
+
+bool Pipeline::failed() const noexcept { return impl_->failed.load() || impl_->engine->failed(); }
+
+PipelineCounters Pipeline::counters() const noexcept {
+  const auto& i = *impl_;
+  const auto c = i.engine->counters();
+  // Poses solved but never taken by the publish thread count as skipped: every frame is accounted.
+  PipelineCounters p;
+  p.frames_in = c.frames_in;
+  p.frames_out = i.published;
+  p.rejected = i.rejected + c.rejected;
+  p.duplicates = c.duplicates;
+  p.dropped = c.dropped;
+  p.skipped = c.skipped + c.poses_unread;
+  p.solve_failures = c.solve_failures;
+  p.publish_failures = i.publish_failures;
+  p.unknown_labels = c.unknown_labels;
+  p.duplicate_labels = c.duplicate_labels;
+  p.non_finite = c.non_finite;
+  p.source_restarts = c.source_restarts;
+  p.subjects_refused = c.subjects_refused;
+  return p;
+}
+
+LatencySummary Pipeline::latency_us() const {
+  std::lock_guard<std::mutex> lock(impl_->latency_mutex);
+  return impl_->latencies_us.summary();
+}
+
+const EngineInfo& Pipeline::info() const noexcept { return impl_->engine->info(); }
+
+}  // namespace usolver

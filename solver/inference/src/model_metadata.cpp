@@ -1,0 +1,61 @@
+#include "usolver/network/model_metadata.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "usolver/core/errors.hpp"
+
+namespace usolver::network {
+
+void write_model_info(const ModelInfo& info, TensorFile& f) {
+  f.metadata["format"] = kModelFormat;
+  f.metadata["format_version"] = std::to_string(kModelFormatVersion);
+  f.metadata["config"] = info.config.to_json();
+  f.metadata["markers"] = nlohmann::json(info.markers).dump();
+  f.metadata["joints"] = nlohmann::json(info.joints).dump();
+  f.metadata["parents"] = nlohmann::json(info.parents).dump();
+  f.metadata["rest_offsets_mm"] = nlohmann::json(info.rest_offsets_mm).dump();
+  f.metadata["skeleton_profile"] = info.skeleton_profile;
+  f.metadata["layout"] = info.layout;
+  f.metadata["rate_hz"] = std::to_string(info.rate_hz);
+  f.metadata["training"] = info.training;
+  f.metadata["input"] = info.config.causal
+                            ? "each frame centred on the mean of its observed markers (kept through empty frames), metres, "
+                              "observed flag as a 4th channel; the anchor's step from the previous frame in cm"
+                            : "window centred on the mean of its observed markers, metres, observed flag as a 4th channel";
+}
+
+ModelInfo read_model_info(const std::string& path, const TensorFile& f) {
+  auto meta = [&](const char* key) {
+    const auto it = f.metadata.find(key);
+    if (it == f.metadata.end()) throw BadInputError(path + ": not a usolver model: metadata has no '" + key + "'");
+    return it->second;
+  };
+  if (meta("format") != kModelFormat) throw BadInputError(path + ": expected format " + kModelFormat + ", got " + meta("format"));
+  if (meta("format_version") != std::to_string(kModelFormatVersion))
+    throw BadInputError(path + ": expected model format version " + std::to_string(kModelFormatVersion) + ", got " + meta("format_version"));
+  ModelInfo info;
+  try {
+    info.config = NetworkConfig::from_json(meta("config"));
+    info.markers = nlohmann::json::parse(meta("markers")).get<std::vector<std::string>>();
+    info.joints = nlohmann::json::parse(meta("joints")).get<std::vector<std::string>>();
+    info.parents = nlohmann::json::parse(meta("parents")).get<std::vector<int>>();
+    info.rest_offsets_mm = nlohmann::json::parse(meta("rest_offsets_mm")).get<std::vector<float>>();
+    info.rate_hz = std::stod(meta("rate_hz"));
+  } catch (const BadInputError& e) {
+    throw BadInputError(path + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw BadInputError(path + ": unreadable model metadata: " + e.what());
+  }
+  info.skeleton_profile = meta("skeleton_profile");
+  info.layout = meta("layout");
+  info.training = f.metadata.count("training") ? f.metadata.at("training") : "";
+  const auto& c = info.config;
+  if (static_cast<int>(info.markers.size()) != c.markers || static_cast<int>(info.joints.size()) != c.joints ||
+      static_cast<int>(info.parents.size()) != c.joints || static_cast<int>(info.rest_offsets_mm.size()) != 3 * c.joints)
+    throw BadInputError(path + ": expected " + std::to_string(c.markers) + " marker names and " + std::to_string(c.joints) +
+                        " joints (names, parents, rest offsets) as the config says, got " + std::to_string(info.markers.size()) +
+                        " and " + std::to_string(info.joints.size()));
+  return info;
+}
+
+}  // namespace usolver::network

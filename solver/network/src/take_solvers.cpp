@@ -1,0 +1,148 @@
+#include "usolver/network/take_solvers.hpp"
+#include "usolver/core/data_dir.hpp"
+
+#include "usolver/network/model_metadata.hpp"
+#include "usolver/fit/kinematic_fit.hpp"
+#include "usolver/motion/joint_values.hpp"
+#include "usolver/motion/savitzky_golay.hpp"
+#include "usolver/network/safetensors.hpp"
+#include "usolver/core/errors.hpp"
+
+namespace usolver::network {
+
+namespace {
+
+// The Table 5 ablations (docs/baselines.md), each run as "usolver-" + its name, and the
+// NetworkConfig::ablation its file must have: "no-acc" is U-Solver trained without L_acc, a
+// training option rather than a network config.
+struct AblationSolver {
+  std::string name, config_ablation, what;
+};
+
+const std::vector<AblationSolver>& ablation_solvers() {
+  static const std::vector<AblationSolver> ablations{
+      {"no-man", "no-man", "temporal attention without MAN"},
+      {"tcn-man", "tcn-man", "MAN replaced by a 1-D convolution over 7 frames"},
+      {"joint-2d", "joint-2d", "one attention over all T x N tokens in place of DeST's two"},
+      {"no-temporal", "no-temporal", "no temporal attention (spatial attention and MAN)"},
+      {"no-spatial", "no-spatial", "no spatial attention (temporal attention and MAN)"},
+      {"no-acc", "", "trained without the acceleration loss"},
+      {"quaternion", "quaternion", "a quaternion head instead of 6D"},
+  };
+  return ablations;
+}
+
+constexpr char kAblationPrefix[] = "usolver-";
+
+// The ablation a solver name runs ("usolver-no-man" -> no-man's entry), or none.
+const AblationSolver* ablation_of(const std::string& name) {
+  if (name.rfind(kAblationPrefix, 0) != 0) return nullptr;
+  const std::string rest = name.substr(sizeof(kAblationPrefix) - 1);
+  for (const auto& a : ablation_solvers())
+    if (a.name == rest) return &a;
+  return nullptr;
+}
+
+// A network from a model file; `smooth` adds the Savitzky-Golay post-filter (causal in the live
+// protocol, where no later frame exists yet); `ablation`, when given, is the one the file must be.
+class NetworkTakeSolver final : public TakeSolver {
+ public:
+  NetworkTakeSolver(const std::string& path, const std::string& architecture, bool smooth, int batch, int threads,
+                    const AblationSolver* ablation = nullptr)
+      : model_(UsolverModel::load(path)), smooth_(smooth), batch_(batch), threads_(threads) {
+    const NetworkConfig& c = model_.info().config;
+    if (c.architecture != architecture)
+      throw BadInputError(path + ": a " + c.architecture + " model, not the " + architecture + " this solver runs");
+    if (ablation && c.ablation != ablation->config_ablation)
+      throw BadInputError(path + ": " + (c.ablation.empty() ? "no ablation" : "the " + c.ablation + " ablation") + ", not the " +
+                          ablation->name + " this solver runs");
+  }
+  const ModelInfo& info() const override { return model_.info(); }
+  std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol protocol, double) override {
+    // A per-frame network gives every frame the same output whichever window holds it.
+    const bool per_frame = model_.info().config.resnet();
+    std::vector<float> y = solve_take(model_, slotted, per_frame ? Protocol::offline : protocol, batch_, threads_);
+    if (smooth_)
+      motion::savitzky_golay({15, 2, protocol == Protocol::live}, slotted.frame_count, model_.info().config.joints * motion::kJointValues, y);
+    return y;
+  }
+  bool causal() const override { return model_.info().config.causal || (model_.info().config.resnet() && !smooth_); }
+  std::int64_t parameter_count() const override { return model_.parameter_count(); }
+
+ private:
+  UsolverModel model_;
+  bool smooth_;
+  int batch_, threads_;
+};
+
+class KinematicTakeSolver final : public TakeSolver {
+ public:
+  explicit KinematicTakeSolver(const std::string& model_path)
+      : info_(read_model_info(model_path, read_safetensors(model_path))) {
+    const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
+    if (layout.names() != info_.markers)
+      throw BadInputError(model_path + ": its marker slots are not the shipped layout's (" + layout.name + "), which ik needs");
+    body_ = fit::template_body(info_.joints, info_.parents, info_.rest_offsets_mm, layout);
+  }
+  const ModelInfo& info() const override { return info_; }
+  std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol, double rate_hz) override {
+    return fit::fit_take(body_, slotted.positions_mm.data(), slotted.valid.data(), slotted.frame_count, rate_hz);
+  }
+  bool causal() const override { return true; }
+  std::int64_t parameter_count() const override { return 0; }
+
+ private:
+  ModelInfo info_;
+  fit::KinematicBody body_;
+};
+
+}  // namespace
+
+const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
+  static const std::vector<std::pair<std::string, std::string>> names = [] {
+    std::vector<std::pair<std::string, std::string>> out{
+        {"usolver", "U-Solver, the network in --model (default: the shipped usolver-cmu41)"},
+        {"usolver-stream", "U-Solver's streaming variant (default model: usolver-cmu41-stream), what usolver-live runs per frame"},
+        {"resnet", "Holden 2018's per-frame ResNet, trained here (default model: resnet-cmu41)"},
+        {"resnet-sg", "the ResNet with a Savitzky-Golay post-filter (15 frames, order 2; causal when live)"},
+        {"ik", "kinematic fit: per-frame robust Levenberg-Marquardt on the skeleton --model declares and the shipped "
+               "layout, bones and marker offsets calibrated on each take's first 2 s"},
+    };
+    for (const auto& a : ablation_solvers())
+      out.emplace_back(kAblationPrefix + a.name, "Table 5 ablation: " + a.what + " (default model: ablations/" + a.name + ")");
+    return out;
+  }();
+  return names;
+}
+
+std::vector<std::string> take_solver_list() {
+  std::vector<std::string> out;
+  for (const auto& [name, what] : take_solver_names()) out.push_back(name);
+  return out;
+}
+
+std::string take_solver_help() {
+  std::string out;
+  for (const auto& [name, what] : take_solver_names()) out += "\n  " + name + ": " + what;
+  return out;
+}
+
+std::string default_take_solver_model(const std::string& name) {
+  if (const auto* ablation = ablation_of(name)) return data_path("models/ablations/" + ablation->name + ".safetensors");
+  const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41" : name == "usolver-stream" ? "usolver-cmu41-stream" : "usolver-cmu41";
+  return data_path("models/" + file + ".safetensors");
+}
+
+std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {
+  const std::string path = model.empty() ? default_take_solver_model(name) : model;
+  if (name == "usolver" || name == "usolver-stream") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+  if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
+  if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
+  if (const auto* ablation = ablation_of(name))
+    return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads, ablation);
+  std::string known;
+  for (const auto& n : take_solver_list()) known += (known.empty() ? "" : ", ") + n;
+  throw BadInputError("no solver named '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace usolver::network

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs the build into a temporary prefix, moves the prefix, then checks what a user of the
+# package relies on: libusolver.so links no LibTorch; a C host (pkg-config) and a CMake consumer
+# (find_package(usolver)) build and run against it with the default model; the installed tools
+# find their models; `cpack -G DEB` makes a package holding it all.
+# Usage: test_install.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1 src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/first" > "$work/install.log"
+mv "$work/first" "$work/moved"
+p=$work/moved
+if ldd "$p/lib/libusolver.so" | grep -i torch; then
+  echo "FAIL: libusolver.so links LibTorch"; exit 1
+fi
+echo "ldd libusolver.so: $(ldd "$p/lib/libusolver.so" | awk '{print $1}' | tr '\n' ' ')"
+cc -std=c99 -Wall -Werror -o "$work/host" "$src/tests/install/host.c" \
+  $(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs usolver) -Wl,-rpath,"$p/lib"
+"$work/host" "$p/"
+"$work/host" "$p/" "$p/share/usolver/models/usolver-cmu41.safetensors"
+mkdir "$work/alone" && cp -P "$p"/lib/libusolver.so* "$work/alone/"
+cc -std=c99 -o "$work/host-alone" "$src/tests/install/host.c" -I"$p/include" -L"$work/alone" -lusolver -Wl,-rpath,"$work/alone"
+"$work/host-alone" "$p/" "$p/share/usolver/models/usolver-cmu41.safetensors" missing
+cmake -S "$src/tests/install/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$p" -DCMAKE_BUILD_RPATH="$p/lib" > "$work/consumer.log"
+cmake --build "$work/consumer" > "$work/consumer-build.log" || { cat "$work/consumer-build.log"; exit 1; }
+"$work/consumer/consumer"
+"$p/bin/usolver-solve" "$p/share/usolver/data/cmu_01_01.c3d" -o "$work/solved.csv" 2> "$work/solve.log" || true
+grep -q "$p/share/usolver/models/usolver-cmu41.safetensors" "$work/solve.log" || { echo "FAIL: usolver-solve did not run the installed model"; cat "$work/solve.log"; exit 1; }
+[ -s "$work/solved.csv" ] || { echo "FAIL: no CSV"; cat "$work/solve.log"; exit 1; }
+echo "usolver-solve from the moved prefix: $(wc -l < "$work/solved.csv") CSV lines"
+(cd "$build" && cpack -G DEB -B "$work/deb" > "$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
+deb=$(ls "$work"/deb/*.deb)
+dpkg-deb -c "$deb" > "$work/deb.txt"
+for f in ./usr/lib/libusolver.so ./usr/include/usolver.h ./usr/bin/usolver-live ./usr/share/usolver/models/usolver-cmu41-stream.safetensors ./usr/lib/cmake/usolver/usolverConfig.cmake ./usr/lib/pkgconfig/usolver.pc; do
+  grep -q " $f" "$work/deb.txt" || { echo "FAIL: $f not in $(basename "$deb")"; exit 1; }
+done
+echo "$(basename "$deb"): $(du -h "$deb" | cut -f1), depends: $(dpkg-deb -f "$deb" Depends | cut -c1-200)"
+echo "install test passed"

@@ -1,0 +1,233 @@
+#include "usolver/plugin/solve_engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "counting_stream_solver.hpp"
+#include "mean_solver.hpp"
+
+using namespace usolver;
+using usolver::test::MeanSolver;
+using namespace std::chrono_literals;
+
+namespace {
+
+MarkerFrame frame(std::int64_t n, float x, const std::string& subject = "Bastian") {
+  MarkerFrame f;
+  f.subject = subject;
+  f.frame_number = n;
+  f.capture_time_ns = 1000 + static_cast<std::uint64_t>(n);
+  f.names = {subject + ":A", subject + ":B"};
+  f.positions_mm = {{x, 0, 0}, {x, 0, 0}};
+  f.validity.assign(2, MarkerValidity::valid);
+  return f;
+}
+
+EngineOptions options(OutputProfile profile = OutputProfile::raw, int lookahead = 0, int poses_queued = 256) {
+  EngineOptions o;
+  o.profile = profile;
+  o.lookahead_frames = lookahead;
+  o.poses_queued = poses_queued;
+  return o;
+}
+
+}  // namespace
+
+TEST(SolveEngine, SolvesEachFrameInOrderAndStampsIt) {
+  SolveEngine engine(std::make_unique<MeanSolver>(), options());
+  PoseFrame p;
+  for (int n = 1; n <= 5; ++n) {
+    engine.push(frame(n, 10.f * static_cast<float>(n)), 5000 + static_cast<std::uint64_t>(n));
+    ASSERT_TRUE(engine.take_next(p, 2000ms)) << "frame " << n;
+    EXPECT_EQ(p.subject, "Bastian");
+    EXPECT_EQ(p.frame_number, n);
+    EXPECT_EQ(p.capture_time_ns, 1000u + static_cast<std::uint64_t>(n));
+    EXPECT_EQ(p.receive_time_ns, 5000u + static_cast<std::uint64_t>(n));
+    EXPECT_FLOAT_EQ(p.joints[0].global_translation.x, 10.f * static_cast<float>(n));
+  }
+  EXPECT_FALSE(engine.take_next(p, 0ms));  // nothing new is a value, not an error
+  const auto c = engine.counters();
+  EXPECT_EQ(c.frames_in, 5u);
+  EXPECT_EQ(c.poses_solved, 5u);
+  EXPECT_EQ(c.skipped, 0u);
+}
+
+TEST(SolveEngine, TakeLatestGivesTheNewestAndDiscardsOnlyThatSubjectsOlderPoses) {
+  SolveEngine engine(std::make_unique<MeanSolver>(), options());
+  for (int n = 1; n <= 3; ++n) {
+    engine.push(frame(n, static_cast<float>(n)), 1);
+    engine.flush();
+    engine.push(frame(n, 100.f + static_cast<float>(n), "Other"), 1);
+    engine.flush();
+  }
+  PoseFrame p;
+  ASSERT_TRUE(engine.take_latest("Bastian", p));
+  EXPECT_EQ(p.frame_number, 3);
+  EXPECT_FALSE(engine.take_latest("Bastian", p));
+  for (int n = 1; n <= 3; ++n) {  // the other subject's poses are all still there, in order
+    ASSERT_TRUE(engine.take_next(p, 0ms));
+    EXPECT_EQ(p.subject, "Other");
+    EXPECT_EQ(p.frame_number, n);
+  }
+}
+
+TEST(SolveEngine, PosesNobodyTakesAreBoundedAndCounted) {
+  SolveEngine engine(std::make_unique<MeanSolver>(), options(OutputProfile::raw, 0, 4));
+  for (int n = 1; n <= 10; ++n) {
+    engine.push(frame(n, 1.f), 1);
+    engine.flush();
+  }
+  const auto c = engine.counters();
+  EXPECT_EQ(c.poses_solved, 10u);
+  EXPECT_EQ(c.poses_unread, 6u);
+  PoseFrame p;
+  ASSERT_TRUE(engine.take_next(p, 0ms));
+  EXPECT_EQ(p.frame_number, 7);  // the oldest went first
+}
+
+TEST(SolveEngine, LatestWinsAndEveryFrameIsAccountedFor) {
+  SolveEngine engine(std::make_unique<MeanSolver>(20ms), options());
+  for (int n = 1; n <= 60; ++n) engine.push(frame(n, 1.f), 1);
+  engine.flush();
+  const auto c = engine.counters();
+  EXPECT_GT(c.skipped, 0u);
+  EXPECT_EQ(c.poses_solved + c.skipped, 60u);
+  PoseFrame p, last;
+  while (engine.take_next(p, 0ms)) last = p;
+  EXPECT_EQ(last.frame_number, 60);
+}
+
+TEST(SolveEngine, LookaheadSolvesAnOlderFrameOnceItsFutureArrived) {
+  SolveEngine engine(std::make_unique<MeanSolver>(), options(OutputProfile::raw, 2));
+  PoseFrame p;
+  engine.push(frame(1, 1.f), 1);
+  engine.push(frame(2, 2.f), 2);
+  engine.flush();
+  EXPECT_FALSE(engine.take_next(p, 0ms));
+  engine.push(frame(3, 3.f), 3);
+  ASSERT_TRUE(engine.take_next(p, 2000ms));
+  EXPECT_EQ(p.frame_number, 1);
+  EXPECT_EQ(p.lookahead_frames, 2);
+  EXPECT_EQ(p.receive_time_ns, 3u);  // when the frame that completed the window arrived
+  EXPECT_FLOAT_EQ(p.joints[0].global_translation.x, 1.f);
+}
+
+TEST(SolveEngine, PosesAndSkeletonComeOutInTheOutputProfile) {
+  SolveEngine engine(std::make_unique<MeanSolver>(), options(OutputProfile::unity));
+  engine.push(frame(1, 1500.f), 1);
+  PoseFrame p;
+  ASSERT_TRUE(engine.take_next(p, 2000ms));
+  EXPECT_FLOAT_EQ(p.joints[0].global_translation.z, 1.5f);  // 1500 mm forward = 1.5 m along +Z
+  const auto s = engine.skeleton("Bastian");
+  EXPECT_EQ(s.profile, "unity");
+  EXPECT_EQ(s.length_unit, "m");
+  EXPECT_EQ(s.subject, "Bastian");
+  EXPECT_EQ(s.version, skeleton_version(s));
+}
+
+TEST(SolveEngine, UnknownAndBrokenMarkersAreCountedNotFatal) {
+  SolveEngine engine(std::make_unique<MeanSolver>(), options());
+  auto f = frame(1, 4.f);
+  f.names.push_back("RBAC-1");
+  f.positions_mm.push_back({9, 9, 9});
+  f.validity.push_back(MarkerValidity::valid);
+  f.positions_mm[1].x = std::nanf("");
+  engine.push(f, 1);
+  PoseFrame p;
+  ASSERT_TRUE(engine.take_next(p, 2000ms));
+  EXPECT_FLOAT_EQ(p.joints[0].global_translation.x, 4.f);  // the NaN marker is unobserved
+  const auto c = engine.counters();
+  EXPECT_EQ(c.unknown_labels, 1u);
+  EXPECT_EQ(c.non_finite, 1u);
+}
+
+TEST(SolveEngine, AStreamingSolverGetsEveryFrameInOrderWithGapsFilledAndRestartsReset) {
+  SolveEngine engine(std::make_unique<test::CountingStreamSolver>(), options(OutputProfile::raw, 3));
+  for (int n = 1; n <= 50; ++n) engine.push(frame(n, static_cast<float>(n)), 1);  // no waiting: it queues up
+  engine.push(frame(54, 54.f), 1);  // frames 51-53 never arrived
+  engine.push(frame(1, 1.f), 1);    // far behind: the source restarted
+  engine.flush();
+  PoseFrame p;
+  std::vector<std::pair<std::int64_t, float>> got;  // frame number, frames the stream had been fed
+  while (engine.take_next(p, 0ms)) {
+    got.emplace_back(p.frame_number, p.joints[0].global_translation.x);
+    EXPECT_EQ(p.lookahead_frames, 0) << "a causal stream has no lookahead";
+    EXPECT_FLOAT_EQ(p.joints[0].global_translation.y, static_cast<float>(p.frame_number)) << "the pose is its own frame's";
+  }
+  ASSERT_EQ(got.size(), 52u) << "every frame gets its own pose";
+  for (int n = 1; n <= 50; ++n) EXPECT_EQ(got[n - 1], (std::pair<std::int64_t, float>{n, static_cast<float>(n)}));
+  EXPECT_EQ(got[50], (std::pair<std::int64_t, float>{54, 54.f}));  // three missing frames fed as unobserved
+  EXPECT_EQ(got[51], (std::pair<std::int64_t, float>{1, 1.f}));    // a new stream
+  const auto c = engine.counters();
+  EXPECT_EQ(c.skipped, 0u);
+  EXPECT_EQ(c.dropped, 3u);
+}
+
+// Issue 21's first finding: two well-formed frames of one subject (-100, then INT64_MAX) used to
+// overflow the gap and spin the solve thread, so no subject got another pose and flush() never
+// returned. Now the jump is one source restart; the other subject keeps every pose.
+TEST(SolveEngine, WildFrameNumbersOfOneSubjectNeverStallAnother) {
+  constexpr auto hi = std::numeric_limits<std::int64_t>::max(), lo = std::numeric_limits<std::int64_t>::min();
+  for (const bool streaming : {true, false}) {
+    SCOPED_TRACE(streaming ? "streaming solver" : "window solver");
+    std::unique_ptr<PoseSolver> solver;
+    if (streaming) solver = std::make_unique<test::CountingStreamSolver>();
+    else solver = std::make_unique<MeanSolver>();
+    SolveEngine engine(std::move(solver), options());
+    for (const std::int64_t n : {std::int64_t{-100}, hi, std::int64_t{1}, hi, lo}) engine.push(frame(n, 1.f, "evil"), 1);
+    int others = 0;
+    PoseFrame p;
+    for (int n = 1; n <= 300; ++n) {
+      engine.push(frame(n, 2.f, "Other"), 1);
+      engine.flush();  // returns: the solve thread is not stuck
+      while (engine.take_next(p, 0ms)) others += p.subject == "Other";
+    }
+    EXPECT_EQ(others, 300);
+    const auto c = engine.counters();
+    EXPECT_EQ(c.dropped, 0u) << "a jump is not 10^18 dropped frames";
+    EXPECT_EQ(c.source_restarts, 4u);  // -100 -> hi, hi -> 1, 1 -> hi, hi -> lo
+  }
+}
+
+// Issue 21, finding 2: every new subject costs a ring, a stream and a published skeleton, so a
+// source inventing subjects once grew usolver-live to 1.7 GB. Past max_subjects, frames of new
+// subjects are refused and counted; the subjects already solved keep every pose.
+TEST(SolveEngine, SubjectsBeyondTheLimitAreRefusedAndCounted) {
+  EngineOptions o = options();
+  o.max_subjects = 2;
+  SolveEngine engine(std::make_unique<test::CountingStreamSolver>(), o);
+  for (int n = 1; n <= 10; ++n)
+    for (const char* subject : {"A", "B", "C", "D"}) engine.push(frame(n, 1.f, subject), 1);
+  engine.flush();
+  PoseFrame p;
+  std::map<std::string, int> poses;
+  while (engine.take_next(p, 0ms)) ++poses[p.subject];
+  EXPECT_EQ(poses, (std::map<std::string, int>{{"A", 10}, {"B", 10}}));
+  EXPECT_EQ(engine.counters().subjects_refused, 20u);
+  EXPECT_EQ(engine.counters().frames_in, 40u);
+}
+
+// A solve thread that stopped on an error is no longer invisible: the engine reports failed(), so
+// the pipeline and usolver-live stop with an error instead of serving nothing.
+TEST(SolveEngine, ADeadSolveThreadIsReported) {
+  class OneStreamOnly final : public test::OneJointSolver {
+   public:
+    OneStreamOnly() : OneJointSolver("one-stream") {}
+    bool solve(const MarkerWindow&, int, PoseFrame&) noexcept override { return false; }
+    std::unique_ptr<SolverStream> open_stream() const override {
+      if (opened_++ > 0) throw std::runtime_error("no stream for you");  // the engine's first ask is its probe
+      return std::make_unique<test::CountingStream>();
+    }
+
+   private:
+    mutable int opened_ = 0;
+  };
+  SolveEngine engine(std::make_unique<OneStreamOnly>(), options());
+  EXPECT_FALSE(engine.failed());
+  engine.push(frame(1, 1.f), 1);
+  engine.flush();  // returns: the thread is gone
+  EXPECT_TRUE(engine.failed());
+}

@@ -1,0 +1,121 @@
+#include <gtest/gtest.h>
+
+#include "test_paths.hpp"
+#include "usolver/motion/metrics.hpp"
+#include "usolver/motion/window_generator.hpp"
+#include "usolver/core/errors.hpp"
+
+using namespace usolver;
+using namespace usolver::motion;
+
+namespace {
+
+const MotionLibrary& validation_library() {
+  static const MotionLibrary lib = MotionLibrary::load(
+      (test::shared_dir() / "data").string(), load_skeleton_profile(default_skeleton_profile_path()),
+      load_data_split(default_data_split_path()), {Split::validation}, 2);
+  return lib;
+}
+
+}  // namespace
+
+TEST(WindowGenerator, SameSeedSameWindowsWhateverTheOrder) {
+  USOLVER_REQUIRE_SHARED();
+  const auto layout = load_marker_layout(default_marker_layout_path());
+  const WindowGenerator gen(validation_library(), Split::validation, layout, WindowConfig{});
+  EXPECT_EQ(gen.size(), 832u);  // T = 64 every 8 frames
+  WindowSample a, b, c;
+  gen.generate(5, a);
+  gen.generate(6, c);
+  gen.generate(5, b);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_NE(a.x, c.x);
+  WindowConfig other;
+  other.seed = 2;
+  const WindowGenerator gen2(validation_library(), Split::validation, layout, other);
+  gen2.generate(5, b);
+  EXPECT_NE(a.y, b.y);
+  EXPECT_THROW(WindowGenerator(validation_library(), Split::test, layout, WindowConfig{}), BadInputError);
+}
+
+// Y holds rotations (orthonormal 6D columns) and positions; the clean markers are exactly the
+// layout used, skinned onto Y; X is the clean markers corrupted (zeros where unobserved).
+TEST(WindowGenerator, WindowsAreConsistentWithTheirLayout) {
+  USOLVER_REQUIRE_SHARED();
+  WindowConfig config;
+  config.corruption = CorruptionConfig{};  // paper noise only
+  const WindowGenerator gen(validation_library(), Split::validation, load_marker_layout(default_marker_layout_path()), config);
+  WindowSample s;
+  double observed = 0, total = 0;
+  for (std::uint64_t i = 0; i < 50; ++i) {
+    gen.generate(i, s);
+    ASSERT_EQ(s.frames, 64);
+    ASSERT_EQ(s.markers, 41);
+    ASSERT_EQ(s.joints, 23);
+    ASSERT_EQ(s.y.size(), 64u * 23 * 9);
+    for (int t = 0; t < s.frames; ++t)
+      for (int j = 0; j < s.joints; ++j) {
+        const float* y = s.y.data() + (t * s.joints + j) * 9;
+        const Vec3 c0(y[0], y[1], y[2]), c1(y[3], y[4], y[5]);
+        ASSERT_NEAR(c0.norm(), 1.0, 1e-5);
+        ASSERT_NEAR(c1.norm(), 1.0, 1e-5);
+        ASSERT_NEAR(c0.dot(c1), 0.0, 1e-5);
+      }
+    for (int t = 0; t < s.frames; ++t)
+      for (int m = 0; m < s.markers; ++m) {
+        const int j = gen.layout().joint[m];
+        const float* y = s.y.data() + (t * s.joints + j) * 9;
+        Rot6 r;
+        for (int k = 0; k < 6; ++k) r[k] = y[k];
+        const Vec3 o(s.marker_offsets_mm[m * 3], s.marker_offsets_mm[m * 3 + 1], s.marker_offsets_mm[m * 3 + 2]);
+        const Vec3 expected = Vec3(y[6], y[7], y[8]) + sixd_to_matrix(r) * o;
+        const std::size_t at = static_cast<std::size_t>(t) * s.markers + m;
+        const Vec3 clean(s.clean[at * 3], s.clean[at * 3 + 1], s.clean[at * 3 + 2]);
+        ASSERT_LT((clean - expected).norm(), 0.05);
+        total += 1;
+        if (!s.observed[at]) {
+          ASSERT_EQ(s.x[at * 3], 0.f);
+        } else {
+          observed += 1;
+          ASSERT_LE((Vec3(s.x[at * 3], s.x[at * 3 + 1], s.x[at * 3 + 2]) - clean).cwiseAbs().maxCoeff(), 300.01);
+        }
+      }
+  }
+  EXPECT_GT(observed / total, 0.85);
+  EXPECT_LT(observed / total, 0.99);
+}
+
+// Randomised subjects differ from the reference: placement within the volume, body size and
+// marker offsets, by the amounts configured.
+TEST(WindowGenerator, RandomisationPlacesAndReshapesSubjects) {
+  USOLVER_REQUIRE_SHARED();
+  const auto layout = load_marker_layout(default_marker_layout_path());
+  WindowConfig config;
+  config.corruption = CorruptionConfig{};
+  config.shuffle = false;
+  const WindowGenerator gen(validation_library(), Split::validation, layout, config);
+  config.randomize = false;
+  const WindowGenerator ref(validation_library(), Split::validation, layout, config);
+  WindowSample a, r;
+  double max_thigh_shift = 0;
+  for (std::uint64_t i = 0; i < 200; ++i) {
+    gen.generate(i, a);
+    ref.generate(i, r);
+    const float* root = a.y.data() + 6;
+    EXPECT_LE(std::abs(root[0]), 2000.f);
+    EXPECT_LE(std::abs(root[1]), 2000.f);
+    for (int m = 0; m < 41; ++m) {
+      const Vec3 o(a.marker_offsets_mm[m * 3], a.marker_offsets_mm[m * 3 + 1], a.marker_offsets_mm[m * 3 + 2]);
+      const double d = (o - layout.markers[m].offset_mm).norm();
+      if (layout.markers[m].name == "LTHI") {
+        max_thigh_shift = std::max(max_thigh_shift, d);
+      } else if (layout.markers[m].slide_mm == 0) {
+        EXPECT_LT(d, 2 * std::sqrt(3.0) * layout.markers[m].sigma_mm + 0.14 * o.norm() + 1) << layout.markers[m].name;
+      }
+    }
+    for (int m = 0; m < 41; ++m)
+      EXPECT_FLOAT_EQ(r.marker_offsets_mm[m * 3], static_cast<float>(layout.markers[m].offset_mm.x()));
+  }
+  EXPECT_GT(max_thigh_shift, 50.0);  // thigh markers go at arbitrary heights
+}

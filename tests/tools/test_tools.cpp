@@ -1,0 +1,533 @@
+// End-to-end tests of the real executables over loopback, on real captures.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <zmq.hpp>
+
+#include "png_image.hpp"
+#include "process.hpp"
+#include "test_paths.hpp"
+#include "usolver/motion/bvh.hpp"
+#include "usolver/motion/marker_layout.hpp"
+#include "usolver/motion/skeleton_profile.hpp"
+#include "usolver/replay/c3d_marker_frame.hpp"
+#include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/recording.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/wire/codec.hpp"
+#include "usolver/wire/message_kind.hpp"
+#include "usolver/transport/publisher.hpp"
+
+using namespace usolver;
+using usolver::motion::default_marker_layout_path;
+using usolver::motion::load_marker_layout;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tool(const std::string& verb) { return (test::bin_dir() / ("usolver-" + verb)).string(); }
+std::string demo_capture() { return (test::source_dir() / "replay/data/cmu_01_01.c3d").string(); }
+
+using test::Run;
+
+Run run(const test::ScratchDir& dir, const std::string& verb, std::vector<std::string> args,
+        std::chrono::milliseconds timeout = 60s) {
+  return test::run_to_end(tool(verb), std::move(args), dir / (verb + ".out"), dir / (verb + ".err"), timeout);
+}
+
+// What usolver-live --json printed, listen's JSON summary and live's log.
+struct LiveRun {
+  nlohmann::json live, listen;
+  std::string log;
+};
+
+// usolver-live --json with `live_args`, fed frames 40-279 of the demo capture by usolver-replay at
+// its 120 Hz, listened to by usolver-listen; live is stopped with SIGINT.
+LiveRun live_on_demo_capture(const test::ScratchDir& dir, std::vector<std::string> live_args) {
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  live_args.insert(live_args.begin(), {"--in", in, "--out", out, "--json"});
+  test::Process live(tool("live"), live_args, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279"});
+  EXPECT_EQ(replay.rc, 0) << replay.err;
+  EXPECT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  return {nlohmann::json::parse(live.out()), nlohmann::json::parse(listen.out()), live.err()};
+}
+
+}  // namespace
+
+TEST(Tools, HelpVersionAndBadUsage) {
+  test::ScratchDir dir;
+  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "report", "compare"}) {
+    SCOPED_TRACE(verb);
+    const auto help = run(dir, verb, {"--help"});
+    EXPECT_EQ(help.rc, 0);
+    EXPECT_NE(help.out.find("Usage"), std::string::npos);
+    const auto version = run(dir, verb, {"--version"});
+    EXPECT_EQ(version.rc, 0);
+    EXPECT_NE(version.out.find(USOLVER_VERSION), std::string::npos);
+    EXPECT_EQ(run(dir, verb, {"--no-such-flag"}).rc, 2);
+  }
+}
+
+TEST(Tools, ReplayLiveListenStreamsARealCaptureInOrder) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  // The streaming backbone at 240 Hz, with the cheap classical solver so the solve cannot be what
+  // limits the frame count (the network's rate is the benchmarks' business).
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster"}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(1s);  // both connected before the take starts
+  // 600 frames at twice real time (240 Hz): 2.5 s.
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--rate", "2", "--start", "40", "--end", "639"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  EXPECT_NE(live.err().find("solver: cluster"), std::string::npos);  // says plainly which solver
+  EXPECT_NE(live.err().find("RBAC-1"), std::string::npos);           // unknown label reported
+  const auto summary = nlohmann::json::parse(listen.out());
+  const auto frames = summary["frames"].get<int>();
+  // Latest wins skips frames when the solve thread is starved of CPU; counting them is checked
+  // below, the rate is the benchmarks' business.
+  EXPECT_GE(frames, 300);
+  EXPECT_LE(frames, 600);
+  EXPECT_EQ(summary["out_of_order"].get<int>(), 0);
+  EXPECT_EQ(summary["rejected"].get<int>(), 0);
+  EXPECT_EQ(frames + summary["dropped"].get<int>(), 600);  // every frame arrived or is counted
+  EXPECT_EQ(summary["subjects"][0], "cmu_01_01");
+  for (const char* key : {"pipeline_latency_ms", "end_to_end_latency_ms"})
+    for (const char* q : {"p50", "p99", "p999", "max"}) EXPECT_GE(summary[key][q].get<double>(), 0.0) << key << q;
+  EXPECT_GT(summary["rate_hz"].get<double>(), 130.0);  // --rate 2 ran faster than the capture's 120 Hz
+}
+
+TEST(Tools, RecordThenReplayIsMessageIdentical) {
+  test::ScratchDir dir;
+  const std::string a = "ipc://" + (dir / "a.ipc"), b = "ipc://" + (dir / "b.ipc");
+  // Record a replayed capture...
+  test::Process rec1(tool("record"), {"--from", a, "-o", dir / "first.urec", "--idle", "2"}, dir / "r1.out", dir / "r1.err");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(run(dir, "replay", {demo_capture(), "--to", a, "--rate", "8", "--end", "339"}).rc, 0);
+  ASSERT_EQ(rec1.wait(30s), 0) << rec1.err();
+  // ...then replay the recording and record it again.
+  test::Process rec2(tool("record"), {"--from", b, "-o", dir / "second.urec", "--idle", "2"}, dir / "r2.out", dir / "r2.err");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(run(dir, "replay", {dir / "first.urec", "--to", b, "--rate", "8"}).rc, 0);
+  ASSERT_EQ(rec2.wait(30s), 0) << rec2.err();
+  RecordingReader first(dir / "first.urec"), second(dir / "second.urec");
+  RecordedMessage m1, m2;
+  int n = 0;
+  while (first.next(m1)) {
+    ASSERT_TRUE(second.next(m2)) << "second recording ends after " << n << " messages";
+    EXPECT_EQ(m1.topic, m2.topic);
+    ASSERT_EQ(m1.payload, m2.payload) << "message " << n;
+    ++n;
+  }
+  EXPECT_FALSE(second.next(m2));
+  EXPECT_EQ(n, 300);
+  MarkerFrame f;
+  ASSERT_EQ(decode({m1.payload.data(), m1.payload.size()}, f), DecodeError::none);
+  EXPECT_EQ(f.frame_number, 339);  // original C3D frame numbers
+}
+
+TEST(Tools, BadInputFilesGetExitCode3AndTheirName) {
+  test::ScratchDir dir;
+  std::vector<std::string> files = {dir / "absent.c3d"};
+  std::ofstream(dir / "junk.c3d") << std::string(2000, 'j');
+  files.push_back(dir / "junk.c3d");
+  if (fs::exists(test::shared_dir() / "data")) {
+    files.push_back((test::shared_dir() / "data/c3d/btk/Input/C3DSamples/others/Empty.c3d").string());
+    files.push_back((test::shared_dir() / "data/c3d/ezc3d/Optotrak.c3d").string());
+  }
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    const auto r = run(dir, "replay", {f, "--to", "ipc://" + (dir / "x.ipc"), "--wait", "0"});
+    EXPECT_EQ(r.rc, 3);
+    EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+  }
+  std::ofstream(dir / "bad.json") << "{";
+  EXPECT_EQ(run(dir, "live", {"--solver", "cluster", "--profile", dir / "bad.json"}).rc, 3);
+  EXPECT_EQ(run(dir, "live", {"--model", dir / "bad.json"}).rc, 3);
+  EXPECT_EQ(run(dir, "live", {"--model", dir / "none.pt"}).rc, 3);
+}
+
+TEST(Tools, BindFailureGetsExitCode4) {
+  test::ScratchDir dir;
+  const std::string ep = "ipc://" + (dir / "busy.ipc");
+  test::Process first(tool("live"), {"--in", "ipc://" + (dir / "i.ipc"), "--out", ep}, dir / "1.out", dir / "1.err");
+  std::this_thread::sleep_for(500ms);
+  const auto second = run(dir, "live", {"--in", "ipc://" + (dir / "i.ipc"), "--out", "tcp://999.0.0.1:1"});
+  EXPECT_EQ(second.rc, 4) << second.err;
+  EXPECT_NE(second.err.find("tcp://999.0.0.1:1"), std::string::npos);
+  first.signal(SIGTERM);
+  EXPECT_EQ(first.wait(10s), 0);
+}
+
+// usolver-data synth: a take's synthetic markers as a standard C3D that the reader takes back and
+// the live pipeline streams like any capture.
+TEST(Tools, DataSynthWritesAC3dThatReplaysThroughLive) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto motion = test::shared_dir() / "data/motion/cmu/16";
+  const std::string c3d = dir / "synth.c3d";
+  const auto synth = run(dir, "data", {"synth", "--asf", motion / "16.asf", "--amc", motion / "16_15.amc", "-o", c3d,
+                                       "--noise", "0.1,0.1,0.3", "--seed", "4", "--randomize"});
+  ASSERT_EQ(synth.rc, 0) << synth.err;
+  const C3dTake take = read_c3d(c3d);
+  EXPECT_EQ(take.point_count, 41);
+  EXPECT_EQ(take.labels.front(), "LFHD");
+  EXPECT_EQ(take.frame_count, 471);
+  EXPECT_EQ(take.first_frame, 1);  // C3D frame k = AMC frame k
+  EXPECT_EQ(take.rate_hz, 120);
+  std::size_t occluded = 0;
+  for (auto v : take.valid) occluded += v == 0;
+  EXPECT_GT(occluded, 0u);
+  EXPECT_LT(occluded, take.valid.size() / 4);
+  EXPECT_EQ(run(dir, "data", {"synth", "--asf", motion / "16.asf", "--amc", motion / "16_15.amc", "-o", c3d, "--noise", "0.1,x"}).rc, 2);
+
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster"}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"}, dir / "listen.out",
+                       dir / "listen.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {c3d, "--to", in, "--rate", "2"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  EXPECT_GE(summary["frames"].get<int>(), 235);  // latest wins may skip frames under load
+  EXPECT_EQ(summary["frames"].get<int>() + summary["dropped"].get<int>(), 471);
+  EXPECT_EQ(summary["subjects"][0], "synth");
+}
+
+TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto summary = run(dir, "data", {"summary"});
+  ASSERT_EQ(summary.rc, 0) << summary.err;
+  EXPECT_NE(summary.out.find("| test | 13 14 hdm05-mm |"), std::string::npos) << summary.out;
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  const auto cal = run(dir, "data", {"calibrate", "--c3d", real / "01_01.c3d", "--asf", real / "01.asf", "--amc",
+                                     real / "01_01.amc", "--amc-frame-1-is-c3d-frame", "40", "-o", dir / "layout.json"});
+  ASSERT_EQ(cal.rc, 0) << cal.err;
+  EXPECT_NE(cal.out.find("mean per-marker RMS residual"), std::string::npos);
+  EXPECT_NE(cal.out.find("FK root vs waist-marker centroid (2751 frames)"), std::string::npos);
+  // The shipped layout is exactly what this command writes.
+  EXPECT_EQ(load_marker_layout(dir / "layout.json").markers.size(), 41u);
+  const auto shipped = load_marker_layout(default_marker_layout_path());
+  const auto fresh = load_marker_layout(dir / "layout.json");
+  for (std::size_t i = 0; i < shipped.markers.size(); ++i)
+    EXPECT_LT((shipped.markers[i].offset_mm - fresh.markers[i].offset_mm).norm(), 0.01) << shipped.markers[i].name;
+  const auto motion = test::shared_dir() / "data/motion";
+  const auto cc = run(dir, "data", {"crosscheck", "--asf", motion / "cmu/131/131.asf", "--amc", motion / "cmu/131/131_01.amc",
+                                    "--bvh", motion / "bvh/131_01.bvh"});
+  ASSERT_EQ(cc.rc, 0) << cc.err;
+  EXPECT_NE(cc.out.find("| ltibia | yes |"), std::string::npos) << cc.out;
+  EXPECT_EQ(run(dir, "data", {"calibrate", "--c3d", dir / "layout.json", "--asf", real / "01.asf", "--amc", real / "01_01.amc"}).rc, 3);
+}
+
+// usolver-live runs the shipped U-Solver model by default, on a real capture at its real rate.
+// By default usolver-live runs the shipped streaming model and solves every frame of the real
+// capture (no latest-wins skipping); its own --json summary says so in numbers, and on real Vicon
+// markers the live solve stays near the Vicon solve (model card of usolver-cmu41-stream).
+TEST(Tools, LiveSolvesEveryFrameOfARealCaptureByDefault) {
+  test::ScratchDir dir;
+  const auto r = live_on_demo_capture(dir, {});
+  EXPECT_NE(r.log.find("solver: usolver"), std::string::npos) << r.log;
+  EXPECT_NE(r.live["model"].get<std::string>().find("usolver-cmu41-stream"), std::string::npos) << r.live.dump();
+  EXPECT_EQ(r.live["frames_in"].get<int>(), 240) << r.live.dump();
+  EXPECT_EQ(r.live["poses_out"].get<int>(), 240) << r.live.dump();
+  for (const char* key : {"skipped", "dropped", "rejected", "duplicates", "source_restarts", "solve_failures"})
+    EXPECT_EQ(r.live[key].get<int>(), 0) << key;
+  for (const char* q : {"p50", "p99", "p999", "max"}) EXPECT_GT(r.live["latency_ms"][q].get<double>(), 0.0) << q;
+  EXPECT_LE(r.live["latency_ms"]["p50"].get<double>(), r.live["latency_ms"]["max"].get<double>());
+  EXPECT_GT(r.live["resident_memory_kb"].get<int>(), 10'000);
+  EXPECT_GE(r.live["peak_resident_memory_kb"].get<int>(), r.live["resident_memory_kb"].get<int>());
+  EXPECT_EQ(r.live.value("failed", true), false);
+  EXPECT_EQ(r.listen["frames"].get<int>(), 240) << r.listen.dump();
+  EXPECT_EQ(r.listen["out_of_order"].get<int>(), 0);
+  EXPECT_EQ(r.log.find("not keeping up"), std::string::npos) << r.log;
+
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  if (!fs::exists(real)) GTEST_SKIP() << "needs ../shared/data/real/cmu-01_01 (not present) for the accuracy check";
+  // usolver-report --live defaults to the same streaming model.
+  const auto report = run(dir, "report", {real / "01_01.c3d", "-o", dir / "report.html", "--live", "--asf", real / "01.asf",
+                                          "--amc", real / "01_01.amc", "--truth-start", "40"});
+  ASSERT_EQ(report.rc, 0) << report.err;
+  EXPECT_NE(report.err.find("usolver-cmu41-stream"), std::string::npos) << report.err;
+  const auto at = report.err.find("MPJPE ");
+  ASSERT_NE(at, std::string::npos) << report.err;
+  EXPECT_LT(std::stod(report.err.substr(at + 6)), 40.0) << report.err;  // model card: 27.5 mm
+}
+
+// A window model whose whole-window solve takes longer than a frame period cannot keep up on these
+// cores: latest wins skips frames, and usolver-live says so while it happens, with the fix.
+TEST(Tools, LiveSaysWhenTheSolverCannotKeepUp) {
+  const std::string model = (test::source_dir() / "solver/models/usolver-cmu41.safetensors").string();
+  test::ScratchDir dir;
+  const auto r = live_on_demo_capture(dir, {"--model", model});
+  const auto skipped = r.live["skipped"].get<int>();
+  EXPECT_EQ(r.live["frames_in"].get<int>(), 240) << r.live.dump();
+  EXPECT_EQ(r.live["poses_out"].get<int>() + skipped + r.live["solve_failures"].get<int>(), 240) << r.live.dump();
+  EXPECT_EQ(r.listen["frames"].get<int>(), r.live["poses_out"].get<int>());
+  if (skipped == 0) GTEST_SKIP() << "this machine solved every window in time; nothing to warn about";
+  EXPECT_NE(r.log.find("not keeping up"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("usolver-cmu41-stream"), std::string::npos) << "the warning names the fix: " << r.log;
+}
+
+// Issue 21's first finding, end to end: a source sends subject 'evil' frame -100, then frame
+// INT64_MAX (well-formed MarkerFrames). That used to spin usolver-live's solve thread: no subject
+// got another pose and SIGTERM did not end it. Now another subject keeps every pose, the jump is
+// one source restart, and SIGTERM ends usolver-live within a second.
+TEST(Tools, WildFrameNumbersStopNoSubjectAndSigtermStillEndsLive) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  zmq::context_t context(1);
+  Publisher source(context, in);  // usolver-live connects to its --in
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--json"}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  for (int i = 0; i < 200 && source.take_new_subscriptions() == 0; ++i) std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(1s);  // listen connected too
+  const auto take = read_c3d(demo_capture());
+  Encoder encoder;
+  MarkerFrame frame;
+  frame.frame_rate_hz = 240.f;
+  fill_marker_frame(take, 100, frame);
+  frame.subject = "evil";
+  for (const std::int64_t n : {std::int64_t{-100}, std::numeric_limits<std::int64_t>::max()}) {
+    frame.frame_number = n;
+    ASSERT_TRUE(source.send(topic(MessageKind::marker_frame, frame.subject), encoder.encode(frame)));
+  }
+  constexpr int frames = 300;
+  for (int i = 0; i < frames; ++i) {
+    fill_marker_frame(take, 40 + i, frame);
+    frame.subject = "actor";
+    frame.capture_time_ns = wall_clock_ns();
+    ASSERT_TRUE(source.send(topic(MessageKind::marker_frame, frame.subject), encoder.encode(frame)));
+    std::this_thread::sleep_for(4ms);
+  }
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  const auto t0 = std::chrono::steady_clock::now();
+  live.signal(SIGTERM);
+  EXPECT_EQ(live.wait(5s), 0) << live.err();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s) << "SIGTERM ends usolver-live within a second";
+  const auto summary = nlohmann::json::parse(live.out());
+  EXPECT_EQ(summary["frames_in"].get<int>(), frames + 2) << summary.dump();
+  EXPECT_EQ(summary["poses_out"].get<int>(), frames + 2) << "every frame of both subjects solved: " << summary.dump();
+  EXPECT_EQ(summary["source_restarts"].get<int>(), 1) << summary.dump();
+  EXPECT_EQ(summary["dropped"].get<int>(), 0) << "a jump is not 10^18 dropped frames: " << summary.dump();
+  const auto heard = nlohmann::json::parse(listen.out());
+  EXPECT_EQ(heard["frames"].get<int>(), frames + 2) << heard.dump();
+  EXPECT_EQ(heard["subjects"], (nlohmann::json{"actor", "evil"}));
+}
+
+// A receiver asks for the Unreal profile and gets it: listen's summary and the engine-style
+// example both see cm, Z up, left-handed poses of the real capture, with the pelvis ~1 m up.
+TEST(Tools, LiveServesTheUnrealProfileToTheExampleReceiver) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster", "--output-profile", "unreal"},
+                     dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                       dir / "listen.out", dir / "listen.err");
+  test::Process example((test::bin_dir() / "usolver-example-receiver").string(), {out, "6"}, dir / "example.out",
+                        dir / "example.err");
+  std::this_thread::sleep_for(1s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "519"});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  ASSERT_EQ(example.wait(30s), 0) << example.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  const auto& skeleton = summary["skeletons"]["cmu_01_01"];
+  EXPECT_EQ(skeleton["profile"], "unreal");
+  EXPECT_EQ(skeleton["length_unit"], "cm");
+  EXPECT_EQ(skeleton["handedness"], "left");
+  EXPECT_EQ(summary["poses_without_skeleton"].get<int>(), 0);
+  const auto text = example.out();
+  const auto at = text.rfind("cmu_01_01 frame ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NE(text.find("(unreal, Z up, left-handed)", at), std::string::npos) << text;
+  float x = 0, y = 0, z = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + text.find("root at", at), "root at %f %f %f cm", &x, &y, &z), 3) << text;
+  EXPECT_GT(z, 60.f);  // the root (pelvis) of a standing, walking subject, in cm
+  EXPECT_LT(z, 130.f);
+}
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char c : line) {
+    if (c == ',') out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+// usolver-solve's CSV of the demo capture: the contract (header, one row per frame and joint, C3D
+// frame numbers, ASF names, unit quaternions); returns the solved root's mean distance (mm) from
+// the capture's waist markers, which shows positions in mm in the C3D frame.
+double check_solved_csv(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "frame,joint,x,y,z,qw,qx,qy,qz");
+  const C3dTake take = read_c3d(demo_capture());
+  const auto joints = usolver::motion::load_skeleton_profile(usolver::motion::default_skeleton_profile_path()).joints;
+  int lfwt = -1, rbwt = -1;
+  for (int i = 0; i < take.point_count; ++i) {
+    if (take.labels[i] == "LFWT") lfwt = i;
+    if (take.labels[i] == "RBWT") rbwt = i;
+  }
+  std::size_t rows = 0;
+  double root_to_waist = 0;
+  int waist_frames = 0;
+  while (std::getline(in, line)) {
+    const auto f = split_csv(line);
+    if (f.size() != 9u) return ADD_FAILURE() << line, 1e9;
+    const std::int64_t frame = std::stoll(f[0]);
+    if (frame != take.first_frame + static_cast<std::int64_t>(rows / joints.size()) || f[1] != joints[rows % joints.size()])
+      return ADD_FAILURE() << "row " << rows << ": " << line, 1e9;
+    double norm = 0;
+    for (int k = 5; k < 9; ++k) norm += std::stod(f[k]) * std::stod(f[k]);
+    EXPECT_NEAR(norm, 1.0, 2e-4) << line;
+    const auto t = frame - take.first_frame;
+    if (f[1] == "root" && take.is_valid(t, lfwt) && take.is_valid(t, rbwt)) {
+      const float* a = take.position(t, lfwt);
+      const float* b = take.position(t, rbwt);
+      root_to_waist += std::hypot(std::stod(f[2]) - (a[0] + b[0]) / 2, std::stod(f[3]) - (a[1] + b[1]) / 2, std::stod(f[4]) - (a[2] + b[2]) / 2);
+      ++waist_frames;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<std::size_t>(take.frame_count) * joints.size());
+  EXPECT_GT(waist_frames, 1000);
+  return root_to_waist / std::max(waist_frames, 1);
+}
+
+// usolver-solve on a real capture: the CSV contract and a BVH that reads back.
+TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
+  test::ScratchDir dir;
+  const auto csv = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv"}, 120s);
+  ASSERT_EQ(csv.rc, 0) << csv.err;
+  EXPECT_LT(check_solved_csv(dir / "take.csv"), 500.0);  // the solved pelvis is where the capture's waist is
+  const C3dTake take = read_c3d(demo_capture());
+  const auto joints = usolver::motion::load_skeleton_profile(usolver::motion::default_skeleton_profile_path()).joints;
+
+  const auto bvh = run(dir, "solve", {demo_capture(), "-o", dir / "take.bvh"}, 120s);
+  ASSERT_EQ(bvh.rc, 0) << bvh.err;
+  const auto read = usolver::motion::read_bvh(dir / "take.bvh", usolver::motion::WorldFrame{});
+  EXPECT_EQ(read.skeleton.names, joints);
+  EXPECT_EQ(read.motion.frame_count(), take.frame_count);
+  EXPECT_NEAR(read.motion.rate_hz, 120.0, 0.01);
+  EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "take.txt"}).rc, 3);
+  EXPECT_EQ(run(dir, "solve", {dir / "take.csv", "-o", dir / "x.csv"}).rc, 3);
+}
+
+// Every baseline through usolver-solve --solver: the same CSV contract, the pelvis on the waist.
+TEST(Tools, SolveRunsEveryBaselineToTheSameCsv) {
+  test::ScratchDir dir;
+  for (const char* solver : {"ik", "resnet", "resnet-sg", "usolver-stream"}) {
+    SCOPED_TRACE(solver);
+    const auto r = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv", "--solver", solver}, 120s);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_NE(r.err.find(std::string("with ") + solver), std::string::npos) << r.err;
+    EXPECT_LT(check_solved_csv(dir / "take.csv"), 150.0);
+  }
+  EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "x.csv", "--solver", "nope"}).rc, 2);
+  // A model file of another architecture than the solver's is bad input, named.
+  const auto wrong = run(dir, "solve", {demo_capture(), "-o", dir / "x.csv", "--solver", "usolver", "--model",
+                                        (test::source_dir() / "solver/models/resnet-cmu41.safetensors").string()});
+  EXPECT_EQ(wrong.rc, 3);
+  EXPECT_NE(wrong.err.find("resnet-cmu41.safetensors: a resnet model"), std::string::npos) << wrong.err;
+}
+
+// usolver-eval and usolver-compare on the real data (a short run: one synthetic take): the
+// table, the JSON and the robustness SVG with a line per solver and noise.
+TEST(Tools, EvalAndCompareScoreTheBaselines) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const std::string data = (test::shared_dir() / "data").string();
+  const auto eval = run(dir, "eval", {"--solver", "ik", "--max-takes", "1", "--data", data, "--json", dir / "ik.json"}, 300s);
+  ASSERT_EQ(eval.rc, 0) << eval.err;
+  EXPECT_NE(eval.out.find("| real cmu-01_01 (Vicon markers vs Vicon solve) | real | live |"), std::string::npos) << eval.out;
+  const auto scores = nlohmann::json::parse(std::ifstream(dir / "ik.json"));
+  ASSERT_EQ(scores["results"].size(), 6u);
+  EXPECT_LT(scores["results"][4]["mpjpe_mm"].get<double>(), 40.0);  // the fit on the real take
+
+  const auto compare = run(dir, "compare", {"--solvers", "ik,resnet", "--max-takes", "1", "--curve-takes", "1", "--data", data,
+                                            "--robustness", dir / "curve.svg", "--json", dir / "all.json"}, 600s);
+  ASSERT_EQ(compare.rc, 0) << compare.err;
+  EXPECT_NE(compare.out.find("| resnet | 621775 | 222016 | real cmu-01_01 | live |"), std::string::npos) << compare.out;
+  const auto all = nlohmann::json::parse(std::ifstream(dir / "all.json"));
+  EXPECT_EQ(all["table"].size(), 8u);       // 2 solvers x (synthetic, real) x (offline, live)
+  EXPECT_EQ(all["robustness"].size(), 30u);  // 3 noises x 5 values x 2 solvers
+  std::ifstream svg_in(dir / "curve.svg");
+  const std::string svg((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
+  std::size_t lines = 0;
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++lines;
+  EXPECT_EQ(lines, 6u);
+
+  // Another model file for a solver, and the offline protocol alone (what Table 5 is made with).
+  const std::string resnet = (test::source_dir() / "solver/models/resnet-cmu41.safetensors").string();
+  const auto offline = run(dir, "compare", {"--solvers", "resnet=" + resnet + ",usolver-no-acc", "--offline", "--max-takes", "1",
+                                            "--data", data, "--json", dir / "offline.json"}, 300s);
+  ASSERT_EQ(offline.rc, 0) << offline.err;
+  EXPECT_NE(offline.out.find("| resnet (resnet-cmu41) | 621775 | 222016 | real cmu-01_01 | offline |"), std::string::npos) << offline.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "offline.json"))["table"].size(), 4u);  // 2 solvers x 2 data, offline
+  const auto unknown = run(dir, "compare", {"--solvers", "holden=" + resnet});
+  EXPECT_EQ(unknown.rc, 2);
+  EXPECT_NE(unknown.err.find("no solver named 'holden'"), std::string::npos) << unknown.err;
+}
+
+// usolver-report on the real paired take, looked at by a browser: headless Chromium renders the
+// page to a PNG, which must show the solved (blue) and ground-truth (orange) drawings.
+TEST(Tools, ReportOfARealSolveRendersInChromium) {
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  if (!fs::exists(real)) GTEST_SKIP() << "needs ../shared/data/real/cmu-01_01 (not present)";
+  const fs::path chromium = "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << "needs Debian's chromium package (scripts/setup.sh installs it)";
+  test::ScratchDir dir;
+  const auto html = dir / "report.html";
+  const auto r = run(dir, "report", {real / "01_01.c3d", "-o", html, "--asf", real / "01.asf", "--amc", real / "01_01.amc",
+                                     "--truth-start", "40", "--frames", "500,1500", "--joint", "rwrist"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto at = r.err.find("MPJPE ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  // The shipped model on real Vicon markers against the Vicon solve (model card: 21.6 mm).
+  EXPECT_LT(std::stod(r.err.substr(at + 6)), 35.0) << r.err;
+  const auto png = dir / "report.png";
+  test::Process browser(chromium.string(), {"--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                                            "--user-data-dir=" + (dir / "chromium"), "--screenshot=" + png,
+                                            "--window-size=1300,2400", "file://" + html},
+                        dir / "chromium.out", dir / "chromium.err");
+  ASSERT_EQ(browser.wait(60s), 0) << browser.err();
+  const auto image = test::read_png(png);
+  ASSERT_EQ(image.width, 1300);
+  ASSERT_EQ(image.height, 2400);
+  std::size_t inked = 0, blue = 0, orange = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const auto* p = image.pixel(x, y);
+      inked += p[0] < 230 || p[1] < 230 || p[2] < 230;
+      blue += p[2] > 150 && p[0] < 90 && p[1] < 140;   // the solve, #1f5fbf
+      orange += p[0] > 200 && p[1] > 90 && p[1] < 190 && p[2] < 120;  // the ground truth, #e07b00
+    }
+  const double pixels = static_cast<double>(image.width) * image.height;
+  EXPECT_GT(inked / pixels, 0.02) << "the page rendered blank";
+  EXPECT_GT(blue, 2000u);
+  EXPECT_GT(orange, 500u);
+}

@@ -1,0 +1,29 @@
+# Every usolver-<verb> executable, on one frame (tool_main.hpp: --help / --version, logging,
+# signals, exit codes, the start-up CPU check).
+add_library(usolver_tool_frame STATIC src/cpu_check_at_start.cpp)
+add_library(usolver::tool_frame ALIAS usolver_tool_frame)
+target_include_directories(usolver_tool_frame PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_tool_frame PUBLIC usolver::core CLI11::CLI11 spdlog::spdlog)
+# The CPU check runs before the rest can: built for the baseline instruction set.
+set_source_files_properties(src/cpu_check_at_start.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+
+# usolver_tool(NAME libs...): build/bin/usolver-NAME from src/NAME_main.cpp.
+function(usolver_tool name)
+  add_executable(usolver-${name} src/${name}_main.cpp)
+  target_link_libraries(usolver-${name} PRIVATE usolver::tool_frame ${ARGN})
+  target_compile_definitions(usolver-${name} PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
+endfunction()
+
+usolver_tool(train usolver::network nlohmann_json::nlohmann_json)
+if(USOLVER_TRAINER_ONLY)
+  return()
+endif()
+usolver_tool(data usolver::motion usolver::replay)
+usolver_tool(eval usolver::evaluation nlohmann_json::nlohmann_json)
+usolver_tool(compare usolver::evaluation nlohmann_json::nlohmann_json)
+usolver_tool(solve usolver::network usolver::replay)
+usolver_tool(report usolver::report usolver::network usolver::replay)
+usolver_tool(replay usolver::replay usolver::transport nlohmann_json::nlohmann_json)
+usolver_tool(record usolver::replay usolver::transport nlohmann_json::nlohmann_json)
+usolver_tool(listen usolver::receiver nlohmann_json::nlohmann_json)
+usolver_tool(live usolver::plugin nlohmann_json::nlohmann_json)

@@ -1,0 +1,210 @@
+// usolver-data: the training-data factory's command line (summary, synth, calibrate, crosscheck).
+#include <cstdio>
+#include <filesystem>
+
+#include "usolver/motion/asf_amc.hpp"
+#include "usolver/motion/bvh.hpp"
+#include "usolver/motion/layout_calibration.hpp"
+#include "usolver/motion/take_comparison.hpp"
+#include "usolver/motion/window_generator.hpp"
+#include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/c3d_writer.hpp"
+#include "usolver/tools/tool_main.hpp"
+
+namespace {
+
+using namespace usolver;
+using namespace usolver::motion;
+
+MarkerTrajectories to_trajectories(const C3dTake& c3d) {
+  MarkerTrajectories m;
+  m.labels = c3d.labels;
+  m.frame_count = static_cast<int>(c3d.frame_count);
+  m.positions_mm = c3d.positions_mm;
+  m.valid = c3d.valid;
+  return m;
+}
+
+int calibrate(const std::string& c3d_path, const std::string& asf_path, const std::string& amc_path,
+              int amc_first_c3d_frame, const std::string& layout_in, const std::string& layout_out,
+              const std::string& command) {
+  const AsfSkeleton asf = read_asf(asf_path);
+  const Take solve = read_amc(asf, amc_path);
+  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+  profile.bind(solve.skeleton);
+  const C3dTake c3d = read_c3d(c3d_path);
+  // Motion frame 0 is AMC frame first_frame, which is C3D frame amc_first_c3d_frame + first_frame - 1.
+  const int shift = static_cast<int>(amc_first_c3d_frame + solve.motion.first_frame - 1 - c3d.first_frame);
+  const LayoutCalibration cal = calibrate_layout(load_marker_layout(layout_in), profile, solve, to_trajectories(c3d), shift);
+  std::printf("| marker | joint | offset_mm (x, y, z) | RMS residual mm | frames | best-fitting joint (RMS mm) |\n");
+  std::printf("|---|---|---|---:|---:|---|\n");
+  double sum = 0;
+  for (const auto& f : cal.fits) {
+    sum += f.rms_mm;
+    std::printf("| %s | %s | %.1f, %.1f, %.1f | %.1f | %d | %s%s (%.1f) |\n", f.marker.c_str(), f.joint.c_str(),
+                f.offset_mm.x(), f.offset_mm.y(), f.offset_mm.z(), f.rms_mm, f.frames,
+                f.best_joint == f.joint ? "" : "**", f.best_joint.c_str(), f.best_rms_mm);
+  }
+  std::printf("\nmean per-marker RMS residual: %.1f mm over %zu markers\n", sum / cal.fits.size(), cal.fits.size());
+  std::printf("FK root vs waist-marker centroid (%d frames): mean distance %.1f mm; centroid at (%.1f, %.1f, %.1f) mm "
+              "in the root frame; rigid residual %.1f mm RMS\n",
+              cal.root.frames, cal.root.mean_distance_mm, cal.root.offset_in_root_mm.x(), cal.root.offset_in_root_mm.y(),
+              cal.root.offset_in_root_mm.z(), cal.root.rigid_rms_mm);
+  std::printf("rigid residual by frame shift:");
+  for (const auto& [s, r] : cal.root.rms_by_shift) std::printf(" %+d: %.1f", s, r);
+  std::printf(" mm\n");
+  if (!layout_out.empty()) {
+    MarkerLayout layout = cal.layout;
+    layout.calibration = command;
+    save_marker_layout(layout, layout_out);
+    spdlog::info("wrote {}", layout_out);
+  }
+  return exit_ok;
+}
+
+int crosscheck(const std::string& asf_path, const std::string& amc_path, const std::string& bvh_path, double bvh_mm,
+               int shift) {
+  const AsfSkeleton asf = read_asf(asf_path);
+  const Take amc = read_amc(asf, amc_path);
+  WorldFrame frame = asf_to_c3d(asf.length_unit);
+  frame.mm_per_unit = bvh_mm;
+  const Take bvh = read_bvh(bvh_path, frame);
+  std::printf("%s (%d frames) vs %s (%d frames), BVH unit %.4f mm, BVH frame = AMC frame + %d\n", amc_path.c_str(),
+              amc.motion.frame_count(), bvh_path.c_str(), bvh.motion.frame_count(), bvh_mm, shift);
+  std::printf("| joint | same rest chain | position p50 / max mm | bone vector p50 / p99 / max mm |\n|---|---|---|---|\n");
+  for (const auto& g : compare_takes(amc, bvh, asf_bone_names(bvh.skeleton), shift))
+    std::printf("| %s | %s | %s | %.3f / %.3f / %.3f |\n", g.joint.c_str(), g.same_rest_chain ? "yes" : "no",
+                g.same_rest_chain ? (std::to_string(g.position_p50_mm).substr(0, 5) + " / " +
+                                     std::to_string(g.position_max_mm).substr(0, 5)).c_str() : "-",
+                g.bone_p50_mm, g.bone_p99_mm, g.bone_max_mm);
+  return exit_ok;
+}
+
+int summary(const std::string& data_dir, const std::string& split_path, int frames, int stride) {
+  const DataSplit split = load_data_split(split_path);
+  const auto manifest = read_manifest(data_dir + "/motion/manifest.csv");
+  const auto lib = MotionLibrary::load(data_dir, load_skeleton_profile(default_skeleton_profile_path()), split,
+                                       {Split::train, Split::validation, Split::test}, 2);
+  std::printf("data: %s (%zu takes); split file: %s\n", data_dir.c_str(), manifest.size(), split_path.c_str());
+  std::printf("solved skeleton: %s, %d joints; windows of T = %d frames every %d frames\n\n", lib.profile.name.c_str(),
+              lib.profile.size(), frames, stride);
+  std::printf("| split | subjects | takes | frames | minutes | windows |\n|---|---|---:|---:|---:|---:|\n");
+  for (Split s : {Split::train, Split::validation, Split::test}) {
+    int takes = 0;
+    long n = 0, windows = 0;
+    for (const auto& t : lib.takes) {
+      if (t.split != s) continue;
+      ++takes;
+      n += t.frame_count();
+      if (t.frame_count() >= frames) windows += (t.frame_count() - frames) / stride + 1;
+    }
+    std::string subjects;
+    for (const auto& sub : split.subjects[static_cast<int>(s)]) subjects += (subjects.empty() ? "" : " ") + sub;
+    std::printf("| %s | %s | %d | %ld | %.1f | %ld |\n", to_string(s), subjects.c_str(), takes, n, n / 120.0 / 60.0, windows);
+  }
+  int short_takes = 0;
+  for (const auto& t : lib.takes) short_takes += t.frame_count() < frames;
+  std::printf("\n%d takes are shorter than %d frames and give no window.\n", short_takes, frames);
+  return exit_ok;
+}
+
+CorruptionConfig parse_noise(const std::string& noise) {
+  CorruptionConfig c;
+  c.sigma_occlusion = c.sigma_shift = c.beta_mm = 0;
+  if (noise.empty()) return c;
+  double so, ss, beta;
+  char tail;
+  if (std::sscanf(noise.c_str(), "%lf,%lf,%lf%c", &so, &ss, &beta, &tail) != 3 || so < 0 || ss < 0 || beta < 0 ||
+      so > 0.5 || ss > 0.5)
+    throw std::invalid_argument("expected SIGMA_O,SIGMA_S,BETA_M with sigmas in [0, 0.5] and BETA_M >= 0 (e.g. 0.1,0.1,0.3), got '" + noise + "'");
+  c.sigma_occlusion = so, c.sigma_shift = ss, c.beta_mm = beta * 1000.0;
+  return c;
+}
+
+int synth(const std::string& asf_path, const std::string& amc_path, const std::string& out_path,
+          const std::string& noise, std::uint64_t seed, bool randomize) {
+  const AsfSkeleton asf = read_asf(asf_path);
+  const Take take = read_amc(asf, amc_path);
+  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+  profile.bind(take.skeleton);
+  const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
+  const WindowSample s = synthesize_take(to_profile_take(take, profile), profile, layout, seed, randomize, parse_noise(noise));
+  C3dTake c3d;
+  c3d.labels = layout.names();
+  c3d.rate_hz = take.motion.rate_hz;
+  c3d.first_frame = take.motion.first_frame;
+  c3d.frame_count = s.frames;
+  c3d.point_count = s.markers;
+  c3d.positions_mm = s.x;
+  c3d.valid = s.observed;
+  write_c3d(out_path, c3d);
+  std::size_t occluded = 0;
+  for (auto o : s.observed) occluded += o == 0;
+  spdlog::info("wrote {}: {} frames of {} markers at {} Hz ({} layout, {:.1f} % occluded)", out_path, s.frames, s.markers,
+               c3d.rate_hz, randomize ? "randomised" : "reference", 100.0 * occluded / s.observed.size());
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Skeletal motion, marker layouts and synthetic training windows", "usolver-data"};
+  app.require_subcommand(1);
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(i ? argv[i] : "usolver-data");
+
+  auto* cal = app.add_subcommand("calibrate", "fit a marker layout to a real capture and its skeletal solve");
+  std::string c3d, asf, amc, layout_in = default_marker_layout_path(), layout_out;
+  int amc_first_c3d_frame = 1;
+  cal->add_option("--c3d", c3d, "the real capture")->required()->check(CLI::ExistingFile);
+  cal->add_option("--asf", asf, "the solve's skeleton")->required()->check(CLI::ExistingFile);
+  cal->add_option("--amc", amc, "the solve's motion")->required()->check(CLI::ExistingFile);
+  cal->add_option("--amc-frame-1-is-c3d-frame", amc_first_c3d_frame, "C3D frame number of AMC frame 1");
+  cal->add_option("--layout", layout_in, "template layout (marker -> joint, spreads)")->check(CLI::ExistingFile);
+  cal->add_option("-o,--output", layout_out, "write the calibrated layout here");
+
+  auto* cc = app.add_subcommand("crosscheck", "compare an AMC with its BVH conversion joint by joint");
+  std::string bvh;
+  double bvh_mm = 0;
+  int shift = 0;
+  cc->add_option("--asf", asf, "skeleton")->required()->check(CLI::ExistingFile);
+  cc->add_option("--amc", amc, "motion")->required()->check(CLI::ExistingFile);
+  cc->add_option("--bvh", bvh, "its BVH conversion")->required()->check(CLI::ExistingFile);
+  cc->add_option("--bvh-unit-mm", bvh_mm, "mm per BVH unit (default: the ASF's unit)");
+  cc->add_option("--shift", shift, "BVH frame of AMC frame 1, minus 1 (1 when the BVH starts with a T-pose)");
+
+  auto* sum = app.add_subcommand("summary", "print the motion data and its train / validation / test split");
+  std::string data_dir = USOLVER_SOURCE_DIR "/../shared/data", split_path = default_data_split_path();
+  int frames = 64, stride = 8;
+  sum->add_option("--data", data_dir, "the shared data folder")->check(CLI::ExistingDirectory);
+  sum->add_option("--split", split_path, "split file")->check(CLI::ExistingFile);
+  sum->add_option("--frames", frames, "window length T")->check(CLI::Range(2, 100000));
+  sum->add_option("--stride", stride, "window stride")->check(CLI::Range(1, 100000));
+
+  auto* syn = app.add_subcommand("synth", "write a take's synthetic markers as a C3D (41 CMU labels, mm)");
+  std::string out, noise;
+  std::uint64_t seed = 1;
+  bool randomize = false;
+  syn->add_option("--asf", asf, "skeleton")->required()->check(CLI::ExistingFile);
+  syn->add_option("--amc", amc, "motion")->required()->check(CLI::ExistingFile);
+  syn->add_option("-o,--output", out, "C3D to write")->required();
+  syn->add_option("--noise", noise, "SIGMA_O,SIGMA_S,BETA_M: Holden occlusion / shift noise (paper: 0.1,0.1,0.3)")
+      ->check([](const std::string& v) {
+        try {
+          parse_noise(v);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
+  syn->add_option("--seed", seed, "random seed");
+  syn->add_flag("--randomize", randomize, "a random subject (proportions, layout, placement) instead of the reference");
+
+  return tool_main(app, argc, argv, [&] {
+    if (*sum) return summary(data_dir, split_path, frames, stride);
+    if (*syn) return synth(asf, amc, out, noise, seed, randomize);
+    if (*cal) return calibrate(c3d, asf, amc, amc_first_c3d_frame, layout_in, layout_out, command_line);
+    if (bvh_mm <= 0) bvh_mm = asf_to_c3d(read_asf(asf).length_unit).mm_per_unit;
+    return crosscheck(asf, amc, bvh, bvh_mm, shift);
+  });
+}

@@ -1,0 +1,67 @@
+// usolver-eval: MPJPE / MPJRE / MPMPE / acceleration error of a solver on the held-out synthetic
+// test split (clean and at the paper's noise) and on the real paired take cmu-01_01, offline and live.
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "usolver/evaluation/evaluation.hpp"
+#include "usolver/tools/tool_main.hpp"
+
+namespace {
+
+using namespace usolver;
+using namespace usolver::network;
+
+struct Options {
+  std::string solver = "usolver", model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
+  std::uint64_t seed = 7;
+  int max_takes = 0, batch = 16, threads = 2;
+};
+
+int evaluate(const Options& o) {
+  configure_torch(o.threads);
+  const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
+  const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
+  const Evaluation eval(o.data, o.max_takes, o.seed);
+  std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
+  for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver)})
+    results.insert(results.end(), r.begin(), r.end());
+
+  std::printf("Solver: %s, model %s (%lld parameters, T = %d)\n\n", o.solver.c_str(), model.c_str(),
+              static_cast<long long>(solver->parameter_count()), solver->info().config.frames);
+  std::printf("| data | noise | protocol | frames | MPJPE mm | MPJRE deg | MPMPE mm | accel error mm/frame^2 |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|\n");
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : results) {
+    std::printf("| %s | %s | %s | %.0f | %.1f | %.1f | %.1f | %.2f |\n", r.data.c_str(), r.noise.c_str(), r.protocol.c_str(),
+                r.frames, r.mpjpe_mm, r.mpjre_deg, r.mpmpe_mm, r.accel_error_mm);
+    rows.push_back(r);
+  }
+  if (!eval.real_missing().empty()) {
+    std::string m;
+    for (const auto& s : eval.real_missing()) m += " " + s;
+    std::printf("\nmarkers absent from the real capture (never observed):%s\n", m.c_str());
+  }
+  if (!o.json.empty()) {
+    std::ofstream out(o.json);
+    if (!out) throw BadInputError(o.json + ": cannot write");
+    out << nlohmann::json{{"solver", o.solver}, {"model", model}, {"seed", o.seed}, {"results", rows}}.dump(1) << "\n";
+  }
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Scores a solver: synthetic held-out test (clean, paper noise) and the real paired take, offline and live.", "usolver-eval"};
+  Options o;
+  app.add_option("--solver", o.solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
+  app.add_option("--model", o.model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
+  app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
+  app.add_option("--json", o.json, "also write the results here");
+  app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
+  app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
+  app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));
+  app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 256));
+  return tool_main(app, argc, argv, [&] { return evaluate(o); });
+}

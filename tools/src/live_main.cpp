@@ -1,0 +1,117 @@
+// usolver-live: marker frames in, solved skeletons out, solved by libusolver.so.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "usolver/plugin/pipeline.hpp"
+#include "usolver/plugin/plugin_engine.hpp"
+#include "usolver/core/clock.hpp"
+#include "usolver/tools/tool_main.hpp"
+
+namespace {
+
+// A line of /proc/self/status in kB (VmRSS: resident now, VmHWM: its peak); 0 where unknown.
+std::uint64_t proc_status_kb(const std::string& key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + ":", 0) == 0) return std::stoull(line.substr(key.size() + 1));
+  return 0;
+}
+
+nlohmann::json latency_ms_json(const usolver::LatencySummary& us) {
+  return {{"p50", us.p50 / 1e3}, {"p99", us.p99 / 1e3}, {"p999", us.p999 / 1e3}, {"max", us.max / 1e3}, {"count", us.count}};
+}
+
+// Said once a second while it lasts: a live run never loses frames silently.
+void warn_if_falling_behind(const usolver::PipelineCounters& now, const usolver::PipelineCounters& before,
+                            const std::string& solver) {
+  const auto skipped = now.skipped - before.skipped;
+  if (skipped == 0) return;
+  spdlog::warn("the {} solver is not keeping up: {} of {} frames skipped in the last second ({} of {} in all); "
+               "a streaming model (--model solver/models/usolver-cmu41-stream.safetensors, the default) solves "
+               "every frame, or free cores (fewer threads elsewhere)",
+               solver, skipped, now.frames_in - before.frames_in, now.skipped, now.frames_in);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace usolver;
+  CLI::App app{"Live solver: subscribes to MarkerFrames, publishes SkeletonDefinition, PoseFrame "
+               "and Status messages.", "usolver-live"};
+  PipelineOptions options;
+  PluginEngineOptions engine;
+  double duration_s = 0;
+  bool json = false;
+  app.add_option("--in", options.in_endpoint, "endpoint to connect for MarkerFrames")->capture_default_str();
+  app.add_option("--out", options.out_endpoint, "endpoint to bind for poses")->capture_default_str();
+  app.add_option("--solver", engine.solver, "usolver (the network) or cluster (classical, approximate)")
+      ->check(CLI::IsMember({"usolver", "cluster"}))->capture_default_str();
+  app.add_option("--model", engine.model_path, "U-Solver model file (default: the shipped streaming model, which solves every frame; "
+                 "a window model such as usolver-cmu41 solves the newest window when it can)");
+  app.add_option("--output-profile", engine.output_profile,
+                 "units and axes of the poses: raw (mm, Z up, right-handed), unreal (cm, Z up, "
+                 "left-handed, Live Link order) or unity (m, Y up, left-handed)")
+      ->check(CLI::IsMember({"raw", "unreal", "unity"}))->capture_default_str();
+  app.add_option("--profile", engine.marker_profile, "marker profile JSON of the cluster solver (default: shipped)");
+  app.add_option("--threads", engine.threads, "LibTorch threads of a window network solver (a streaming model solves on the solve thread)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--lookahead", engine.lookahead_frames, "frames of lookahead (0 = causal)")
+      ->check(CLI::Range(0, 63))->capture_default_str();
+  app.add_option("--max-subjects", engine.max_subjects, "subjects solved at once; frames of further subjects are refused and counted")
+      ->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
+  app.add_flag("--json", json, "at the end, print the run's summary (counters, latency, memory) as one JSON object on stdout");
+  return tool_main(app, argc, argv, [&] {
+    auto solver = std::make_unique<PluginEngine>(engine);
+    const auto info = solver->info();
+    const auto skeleton = solver->skeleton("");
+    spdlog::info("solver: {} ({}), {} joints, output profile {} ({}, {} up, {}-handed)", info.description,
+                 info.model, skeleton.joint_names.size(), skeleton.profile, skeleton.length_unit,
+                 skeleton.up_axis, skeleton.handedness);
+    Pipeline pipeline(std::move(solver), options);
+    pipeline.start();
+    spdlog::info("listening on {} -> publishing on {}", options.in_endpoint, options.out_endpoint);
+    const auto start = monotonic_ns();
+    auto last_check = start;
+    auto before = pipeline.counters();
+    while (!stop_requested() && !pipeline.failed()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const auto now = monotonic_ns();
+      if (duration_s > 0 && static_cast<double>(now - start) / 1e9 >= duration_s) break;
+      if (now - last_check >= 1'000'000'000) {
+        const auto c = pipeline.counters();
+        warn_if_falling_behind(c, before, info.solver);
+        before = c;
+        last_check = now;
+      }
+    }
+    pipeline.stop();
+    const auto c = pipeline.counters();
+    const auto l = pipeline.latency_us();
+    spdlog::info("frames in {}, poses out {}, dropped {}, skipped {}, rejected {}, duplicates {}, source restarts {}, "
+                 "subjects refused {}, solve failures {}, unknown labels {}, NaN markers {}; receive->publish p50 {:.0f} us, "
+                 "p99 {:.0f} us, p99.9 {:.0f} us, max {:.0f} us",
+                 c.frames_in, c.frames_out, c.dropped, c.skipped, c.rejected, c.duplicates, c.source_restarts,
+                 c.subjects_refused, c.solve_failures, c.unknown_labels, c.non_finite, l.p50, l.p99, l.p999, l.max);
+    if (json) {
+      const nlohmann::json summary = {
+          {"solver", info.solver}, {"model", info.model},
+          {"frames_in", c.frames_in}, {"poses_out", c.frames_out}, {"skipped", c.skipped}, {"dropped", c.dropped},
+          {"rejected", c.rejected}, {"duplicates", c.duplicates}, {"source_restarts", c.source_restarts}, {"subjects_refused", c.subjects_refused},
+          {"solve_failures", c.solve_failures}, {"publish_failures", c.publish_failures},
+          {"unknown_labels", c.unknown_labels}, {"duplicate_labels", c.duplicate_labels}, {"non_finite", c.non_finite},
+          {"latency_ms", latency_ms_json(l)},  // receive -> publish, in this process
+          {"resident_memory_kb", proc_status_kb("VmRSS")}, {"peak_resident_memory_kb", proc_status_kb("VmHWM")},
+          {"failed", pipeline.failed()}};
+      std::printf("%s\n", summary.dump().c_str());
+      std::fflush(stdout);
+    }
+    return pipeline.failed() ? exit_runtime : exit_ok;
+  });
+}

@@ -1,0 +1,134 @@
+// usolver-solve: solves a whole C3D take with a model and writes CSV (global joint transforms)
+// or BVH (a skeleton and its motion, for Blender and other tools).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "usolver/motion/joint_values.hpp"
+#include "usolver/motion/world_frame.hpp"
+#include "usolver/network/take_solvers.hpp"
+#include "usolver/replay/c3d_reader.hpp"
+#include "usolver/tools/tool_main.hpp"
+
+namespace {
+
+using namespace usolver;
+using namespace usolver::motion;
+using namespace usolver::network;
+
+void write_csv(const std::string& path, const C3dTake& c3d, const ModelInfo& info, const std::vector<float>& y) {
+  std::ofstream out(path);
+  if (!out) throw BadInputError(path + ": cannot write");
+  const int J = info.config.joints;
+  out << "frame,joint,x,y,z,qw,qx,qy,qz\n";
+  char line[256];
+  for (std::int64_t t = 0; t < c3d.frame_count; ++t)
+    for (int j = 0; j < J; ++j) {
+      const float* v = &y[(static_cast<std::size_t>(t) * J + j) * kJointValues];
+      const Quat q = matrix_to_quaternion(joint_rotation(v));
+      std::snprintf(line, sizeof line, "%lld,%s,%.2f,%.2f,%.2f,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(c3d.first_frame + t),
+                    info.joints[j].c_str(), v[6], v[7], v[8], q.w(), q.x(), q.y(), q.z());
+      out << line;
+    }
+}
+
+// BVH in the ASF axes (Y up), centimetres; bone lengths are the solve's median joint distances.
+void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& info, const std::vector<float>& y) {
+  std::ofstream out(path);
+  if (!out) throw BadInputError(path + ": cannot write");
+  const int J = info.config.joints, F = static_cast<int>(c3d.frame_count);
+  const Mat3 A = asf_to_c3d(1.0).A, At = A.transpose();  // world (C3D) -> BVH axes: At
+  auto values = [&](int t, int j) { return &y[(static_cast<std::size_t>(t) * J + j) * kJointValues]; };
+  auto pos = [&](int t, int j) { return joint_position_mm(values(t, j)); };
+  std::vector<Vec3> offsets(J, Vec3::Zero());
+  for (int j = 1; j < J; ++j) {
+    std::vector<double> lengths;
+    for (int t = 0; t < F; ++t) lengths.push_back((pos(t, j) - pos(t, info.parents[j])).norm());
+    std::nth_element(lengths.begin(), lengths.begin() + F / 2, lengths.end());
+    const Vec3 rest(info.rest_offsets_mm[j * 3], info.rest_offsets_mm[j * 3 + 1], info.rest_offsets_mm[j * 3 + 2]);
+    offsets[j] = rest.norm() > 1e-6 ? Vec3(At * rest.normalized() * lengths[F / 2] / 10.0) : Vec3::Zero();
+  }
+  std::vector<std::vector<int>> children(J);
+  for (int j = 1; j < J; ++j) children[info.parents[j]].push_back(j);
+  std::vector<int> order;  // depth-first, the order channels appear in
+  out << "HIERARCHY\n";
+  auto emit = [&](auto&& self, int j, int depth) -> void {
+    const std::string pad(static_cast<std::size_t>(depth) * 2, ' ');
+    out << pad << (j == 0 ? "ROOT " : "JOINT ") << info.joints[j] << "\n" << pad << "{\n";
+    out << pad << "  OFFSET " << offsets[j].x() << " " << offsets[j].y() << " " << offsets[j].z() << "\n";
+    out << pad << "  CHANNELS " << (j == 0 ? "6 Xposition Yposition Zposition " : "3 ") << "Zrotation Xrotation Yrotation\n";
+    order.push_back(j);
+    for (int c : children[j]) self(self, c, depth + 1);
+    if (children[j].empty()) {
+      const Vec3 tip = offsets[j].norm() > 1e-6 ? Vec3(offsets[j] * 0.25) : Vec3(0, 5, 0);
+      out << pad << "  End Site\n" << pad << "  {\n" << pad << "    OFFSET " << tip.x() << " " << tip.y() << " " << tip.z() << "\n" << pad << "  }\n";
+    }
+    out << pad << "}\n";
+  };
+  emit(emit, 0, 0);
+  out << "MOTION\nFrames: " << F << "\nFrame Time: " << 1.0 / c3d.rate_hz << "\n";
+  char num[48];
+  for (int t = 0; t < F; ++t) {
+    std::string line;
+    for (int j : order) {
+      const Mat3 R = joint_rotation(values(t, j));
+      const Mat3 parent = j == 0 ? Mat3::Identity() : joint_rotation(values(t, info.parents[j]));
+      const Mat3 local = At * (parent.transpose() * R) * A;
+      if (j == 0) {
+        const Vec3 p = At * pos(t, 0) / 10.0;
+        for (int k = 0; k < 3; ++k) std::snprintf(num, sizeof num, "%.4f ", p[k]), line += num;
+      }
+      const Vec3 e = local.eulerAngles(2, 0, 1) * 180.0 / M_PI;  // local = Rz Rx Ry
+      for (int k = 0; k < 3; ++k) std::snprintf(num, sizeof num, "%.4f ", e[k]), line += num;
+    }
+    line.back() = '\n';
+    out << line;
+  }
+}
+
+int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
+          int threads, int batch) {
+  configure_torch(threads);
+  const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
+  const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
+  if (!csv && !bvh) throw BadInputError("-o: expected a file ending in .csv or .bvh, got '" + out + "'");
+  const std::unique_ptr<TakeSolver> solver = make_take_solver(solver_name, model_path, batch, threads);
+  const ModelInfo& info = solver->info();
+  spdlog::info("solver {} on {}{}", solver_name, model_path.empty() ? default_take_solver_model(solver_name) : model_path,
+               model_path.empty() ? " (its shipped model)" : "");
+  const C3dTake c3d = read_c3d(in);
+  for (const auto& w : c3d.warnings) spdlog::warn("{}: {}", in, w);
+  std::vector<std::string> missing;
+  const MarkerTrajectories slotted =
+      to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, info.markers, &missing);
+  if (missing.size() == info.markers.size())
+    throw BadInputError(in + ": none of the model's " + std::to_string(missing.size()) + " markers (e.g. " + missing[0] +
+                        ") is in the capture");
+  for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto y = solver->solve(slotted, live ? Protocol::live : Protocol::offline, c3d.rate_hz);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (csv) write_csv(out, c3d, info, y);
+  else write_bvh(out, c3d, info, y);
+  spdlog::info("solved {} frames of {} with {} ({} protocol) in {:.2f} s ({:.0f} frames/s); wrote {}", c3d.frame_count, in,
+               solver_name, live ? "live" : "offline", s, c3d.frame_count / s, out);
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Solves a whole C3D take with U-Solver: CSV of global joint transforms, or BVH.", "usolver-solve"};
+  std::string in, out, solver = "usolver", model;
+  bool live = false;
+  int threads = 2, batch = 32;
+  app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
+  app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
+  app.add_option("--solver", solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
+  app.add_option("--model", model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
+  app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
+  app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
+  app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
+  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch); });
+}

@@ -1,0 +1,13 @@
+# usolver::receiver, libusolver_receiver.so: the client library engines embed to receive solved
+# skeletons (no CLI, no solver, no LibTorch; only ZeroMQ below it). Exports the Receiver class alone.
+add_library(usolver_receiver SHARED src/receiver.cpp)
+add_library(usolver::receiver ALIAS usolver_receiver)
+set_target_properties(usolver_receiver PROPERTIES
+  OUTPUT_NAME usolver_receiver EXPORT_NAME receiver VERSION ${PROJECT_VERSION} SOVERSION 0
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(usolver_receiver PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${USOLVER_SOURCE_DIR}/transport/wire/include>  # the message types it hands out
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(usolver_receiver PRIVATE usolver::wire usolver::transport cppzmq)
+target_link_options(usolver_receiver PRIVATE "LINKER:--no-undefined")

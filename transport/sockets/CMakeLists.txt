@@ -1,0 +1,5 @@
+# usolver::transport: the ZeroMQ publisher and subscriber; each is owned by one thread.
+add_library(usolver_transport src/publisher.cpp src/subscriber.cpp)
+add_library(usolver::transport ALIAS usolver_transport)
+target_include_directories(usolver_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usolver_transport PUBLIC usolver::wire cppzmq PRIVATE usolver::core)

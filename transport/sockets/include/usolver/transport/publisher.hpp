@@ -1,0 +1,35 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "usolver/wire/byte_view.hpp"
+
+namespace zmq {
+class context_t;
+}
+
+namespace usolver {
+
+/// A bound ZeroMQ XPUB socket sending [topic, payload] messages. Move-only; owned by one thread.
+/// XPUB (rather than PUB) lets the owner see subscribers arrive, to resend state to late joiners.
+class Publisher {
+ public:
+  /// Binds `endpoint` (tcp://, ipc://, inproc://); throws BindError naming it on failure.
+  Publisher(zmq::context_t& context, const std::string& endpoint);
+  ~Publisher();
+  Publisher(Publisher&&) noexcept;
+  Publisher& operator=(Publisher&&) noexcept;
+
+  /// Sends without blocking; false if ZeroMQ refused (e.g. every subscriber is full).
+  bool send(std::string_view topic, ByteView payload) noexcept;
+  /// Number of subscribe requests that arrived since the last call; never blocks.
+  int take_new_subscriptions() noexcept;
+  const std::string& endpoint() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usolver

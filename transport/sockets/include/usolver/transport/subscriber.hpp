@@ -1,0 +1,47 @@
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "usolver/wire/byte_view.hpp"
+
+namespace zmq {
+class context_t;
+}
+
+namespace usolver {
+
+/// One received message; its bytes live until the next receive into the same object.
+struct ReceivedMessage {
+  std::string topic;
+  std::vector<std::uint8_t> payload;
+  std::uint64_t receive_time_ns = 0;  ///< wall clock when it was taken off the socket
+  ByteView bytes() const noexcept { return {payload.data(), payload.size()}; }
+};
+
+/// A connected ZeroMQ SUB socket. Move-only; owned by one thread.
+class Subscriber {
+ public:
+  /// Connects to `endpoint` and subscribes to each topic prefix ("" = everything). Connecting
+  /// never fails on an absent peer (ZeroMQ retries); a malformed endpoint throws BindError.
+  Subscriber(zmq::context_t& context, const std::string& endpoint,
+             const std::vector<std::string>& topic_prefixes = {""});
+  ~Subscriber();
+  Subscriber(Subscriber&&) noexcept;
+  Subscriber& operator=(Subscriber&&) noexcept;
+
+  /// Waits up to `timeout` for a message; false on timeout (an expected non-event, not an error).
+  /// A message that is not [topic, payload] is returned with an empty topic.
+  bool receive(ReceivedMessage& out, std::chrono::milliseconds timeout);
+  /// Subscribes to `prefix` again; a usolver publisher (XPUB, verbose) answers a subscription to
+  /// skeleton topics with the current SkeletonDefinitions.
+  void resubscribe(const std::string& prefix);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace usolver
