@@ -1,5 +1,6 @@
 #include "usolver/network/model_metadata.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "usolver/core/errors.hpp"
@@ -55,7 +56,36 @@ ModelInfo read_model_info(const std::string& path, const TensorFile& f) {
     throw BadInputError(path + ": expected " + std::to_string(c.markers) + " marker names and " + std::to_string(c.joints) +
                         " joints (names, parents, rest offsets) as the config says, got " + std::to_string(info.markers.size()) +
                         " and " + std::to_string(info.joints.size()));
+  validate_model_info(path, info);
   return info;
+}
+
+void validate_model_info(const std::string& path, const ModelInfo& info) {
+  auto bad = [&](const std::string& what) { throw BadInputError(path + ": " + what); };
+  // Joint 0 the one root, every other joint's parent before it: no cycle, no self-parent, no
+  // index out of range, and forward kinematics in one pass.
+  for (std::size_t j = 0; j < info.parents.size(); ++j) {
+    const int p = info.parents[j];
+    if (j == 0 && p != -1) bad("expected joint 0 (" + info.joints[0] + ") to be the root (parent -1), got parent " + std::to_string(p));
+    if (j > 0 && (p < 0 || p >= static_cast<int>(j)))
+      bad("expected the parent of joint " + std::to_string(j) + " (" + info.joints[j] + ") in 0.." + std::to_string(j - 1) +
+          " (parents precede their children, one root), got " + std::to_string(p));
+  }
+  auto unique = [&](const std::vector<std::string>& names, const char* what) {
+    for (std::size_t a = 0; a < names.size(); ++a) {
+      if (names[a].empty()) bad(std::string("expected named ") + what + "s, got an empty name at " + std::to_string(a));
+      for (std::size_t b = a + 1; b < names.size(); ++b)
+        if (names[a] == names[b]) bad(std::string("expected unique ") + what + " names, got '" + names[a] + "' twice");
+    }
+  };
+  unique(info.joints, "joint");
+  unique(info.markers, "marker");
+  if (!std::isfinite(info.rate_hz) || info.rate_hz <= 0 || info.rate_hz > 10000)
+    bad("expected rate_hz in (0, 10000] frames per second, got " + std::to_string(info.rate_hz));
+  for (std::size_t k = 0; k < info.rest_offsets_mm.size(); ++k)
+    if (!std::isfinite(info.rest_offsets_mm[k])) bad("expected finite rest_offsets_mm, got " + std::to_string(info.rest_offsets_mm[k]));
+  if (info.skeleton_profile.empty()) bad("expected a skeleton_profile name, got none");
+  if (info.layout.empty()) bad("expected a marker layout name, got none");
 }
 
 }  // namespace usolver::network

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "usolver/core/errors.hpp"
 
@@ -53,9 +54,13 @@ NetworkConfig NetworkConfig::from_json(const std::string& text) {
 }
 
 void NetworkConfig::validate() const {
-  for (auto [name, v] : {std::pair{"frames", frames}, {"markers", markers}, {"joints", joints}, {"d_model", d_model},
-                         {"heads", heads}, {"stages", stages}, {"blocks", blocks}, {"ffn_factor", ffn_factor}})
-    if (v <= 0 || v > 100000) throw BadInputError(std::string("network config: expected a positive ") + name + ", got " + std::to_string(v));
+  // Bounds a real model stays far inside; a file past them is corrupt or crafted, and would make
+  // the loader allocate without limit (frames = 100,000 once asked LibTorch for 80 GB).
+  for (auto [name, v, most] : {std::tuple{"frames", frames, 1024}, {"markers", markers, 1024}, {"joints", joints, 256},
+                               {"d_model", d_model, 4096}, {"heads", heads, 64}, {"stages", stages, 16},
+                               {"blocks", blocks, 16}, {"ffn_factor", ffn_factor, 16}})
+    if (v <= 0 || v > most)
+      throw BadInputError(std::string("network config: expected ") + name + " in 1.." + std::to_string(most) + ", got " + std::to_string(v));
   for (auto [name, v] : {std::pair{"lookback", lookback}, {"man_kernel", man_kernel}})
     if (v <= 0 || v > 1000) throw BadInputError(std::string("network config: expected a positive ") + name + " up to 1000, got " + std::to_string(v));
   const auto known = [](const std::vector<std::string>& names, const std::string& v) {

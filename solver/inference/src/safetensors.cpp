@@ -1,9 +1,12 @@
 #include "usolver/network/safetensors.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "usolver/core/errors.hpp"
 
@@ -36,6 +39,7 @@ TensorFile read_safetensors(const std::string& path) {
   in.read(data.data(), static_cast<std::streamsize>(data_size));
   if (!in) fail("could not read " + std::to_string(data_size) + " bytes of tensor data");
   TensorFile out;
+  std::vector<std::tuple<std::uint64_t, std::uint64_t, std::string>> ranges;  // each tensor's bytes
   for (const auto& [name, v] : j.items()) {
     if (name == "__metadata__") {
       if (!v.is_object()) fail("__metadata__ is not an object");
@@ -48,12 +52,17 @@ TensorFile read_safetensors(const std::string& path) {
     try {
       const auto dtype = v.at("dtype").get<std::string>();
       if (dtype != "F32") fail("tensor " + name + ": expected dtype F32, got " + dtype);
+      for (const char* key : {"shape", "data_offsets"})
+        for (const auto& n : v.at(key))
+          if (!n.is_number_integer()) fail("tensor " + name + ": expected integers in " + key + ", got " + n.dump());
       TensorData t;
       t.shape = v.at("shape").get<std::vector<std::int64_t>>();
       const auto offsets = v.at("data_offsets").get<std::vector<std::uint64_t>>();
       std::uint64_t count = 1;
       for (auto d : t.shape) {
         if (d < 0) fail("tensor " + name + ": negative dimension");
+        if (d > 0 && count > data_size / 4 / static_cast<std::uint64_t>(d))  // more floats than the file holds
+          fail("tensor " + name + ": shape larger than the " + std::to_string(data_size) + " bytes of data");
         count *= static_cast<std::uint64_t>(d);
       }
       if (offsets.size() != 2 || offsets[0] > offsets[1] || offsets[1] > data_size)
@@ -62,11 +71,20 @@ TensorFile read_safetensors(const std::string& path) {
         fail("tensor " + name + ": " + std::to_string(offsets[1] - offsets[0]) + " bytes for " + std::to_string(count) + " floats");
       t.values.resize(count);
       std::memcpy(t.values.data(), data.data() + offsets[0], count * 4);  // little-endian hosts only
+      for (std::size_t k = 0; k < t.values.size(); ++k)
+        if (!std::isfinite(t.values[k]))
+          fail("tensor " + name + ": expected finite weights, got " + std::to_string(t.values[k]) + " at element " + std::to_string(k));
+      ranges.push_back({offsets[0], offsets[1], name});
       out.tensors[name] = std::move(t);
     } catch (const nlohmann::json::exception& e) {
       fail("tensor " + name + ": expected dtype, shape and data_offsets (" + e.what() + ")");
     }
   }
+  // Each tensor its own bytes: two that share data are a corrupt (or crafted) file.
+  std::sort(ranges.begin(), ranges.end());
+  for (std::size_t k = 1; k < ranges.size(); ++k)
+    if (std::get<0>(ranges[k]) < std::get<1>(ranges[k - 1]))
+      fail("tensors " + std::get<2>(ranges[k - 1]) + " and " + std::get<2>(ranges[k]) + " overlap in the data");
   return out;
 }
 
