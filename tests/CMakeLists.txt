@@ -35,6 +35,8 @@ set_source_files_properties(core/c_api_on_old_cpu.c PROPERTIES COMPILE_OPTIONS "
 target_link_libraries(c_api_on_old_cpu PRIVATE usolver::capi)
 add_dependencies(test_cpu_features c_api_on_old_cpu usolver-replay)
 usolver_test(core/test_data_dir usolver::core)
+usolver_test(core/test_printable usolver::core)
+usolver_test(core/test_marker_label usolver::core)
 usolver_test(core/test_latency_summary usolver::core)
 usolver_test(core/test_latency_histogram usolver::core)
 

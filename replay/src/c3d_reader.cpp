@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "usolver/core/errors.hpp"
+#include "usolver/core/printable.hpp"
 
 namespace usolver {
 namespace {
@@ -112,13 +113,13 @@ class ParameterTable {
         p.type = b.i8(q);
         const int ndims = b.u8(q + 1);
         if (p.type != -1 && p.type != 1 && p.type != 2 && p.type != 4)
-          b.fail("parameter " + name + " has data type " + std::to_string(p.type) + " (expected -1, 1, 2 or 4)");
+          b.fail("parameter " + printable(name) + " has data type " + std::to_string(p.type) + " (expected -1, 1, 2 or 4)");
         b.need(q + 2, static_cast<std::size_t>(ndims), "parameter dimensions");
         for (int i = 0; i < ndims; ++i) p.dims.push_back(b.u8(q + 2 + static_cast<std::size_t>(i)));
         p.data = q + 2 + static_cast<std::size_t>(ndims);
         const auto bytes = p.count() * static_cast<std::size_t>(std::abs(p.type));
         if (p.data + bytes > end) {
-          warnings.push_back("parameter " + upper_trimmed(name) + " lies outside the parameter section; ignored");
+          warnings.push_back("parameter " + printable(upper_trimmed(name)) + " lies outside the parameter section; ignored");
         } else {
           params.emplace_back(upper_trimmed(name), p);
         }
@@ -126,7 +127,7 @@ class ParameterTable {
       if (offset <= 0) break;  // the last parameter
       const std::size_t next = offset_at + static_cast<std::size_t>(offset);
       if (next <= pos || next + 2 > end) {
-        warnings.push_back("parameter " + upper_trimmed(name) + " points to a next entry at byte " +
+        warnings.push_back("parameter " + printable(upper_trimmed(name)) + " points to a next entry at byte " +
                            std::to_string(next) + ", outside the parameter section; stopped reading parameters there");
         break;
       }
@@ -268,7 +269,7 @@ C3dTake read_c3d(const std::string& path) {
   if (u.empty() || starts("MM") || starts("MILLI")) to_mm = 1;
   else if (starts("CM") || starts("CENTI")) to_mm = 10;
   else if (u == "M" || starts("METE") || starts("METR")) to_mm = 1000;
-  else b.fail("expected POINT:UNITS mm, cm or m, got '" + take.units + "'");
+  else b.fail("expected POINT:UNITS mm, cm or m, got '" + printable(take.units) + "'");
 
   const auto n = static_cast<std::size_t>(take.frame_count) * static_cast<std::size_t>(take.point_count);
   take.positions_mm.resize(n * 3);

@@ -14,6 +14,7 @@
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/window_ring.hpp"
 #include "usolver/core/clock.hpp"
+#include "usolver/core/printable.hpp"
 #include "usolver/core/rate_limited_log.hpp"
 
 namespace usolver {
@@ -109,7 +110,7 @@ struct SolveEngine::Impl {
       if (mappers.size() >= static_cast<std::size_t>(options.max_subjects)) {
         ++counters.subjects_refused;
         subject_log.warn(fmt::format("subject '{}' refused: already solving the limit of {} subjects (max_subjects)",
-                                     frame.subject, options.max_subjects));
+                                     printable(frame.subject), options.max_subjects));
         return;
       }
       it = mappers.emplace(frame.subject, MarkerMapper(solver->marker_slots())).first;
@@ -121,17 +122,18 @@ struct SolveEngine::Impl {
     }
     const auto report = it->second.map(frame, slot->positions_mm.data(), slot->observed.data());
     for (const auto& label : it->second.take_new_unknown_labels())
-      spdlog::info("subject '{}': ignoring marker label '{}' (not in the solver's marker set)", frame.subject, label);
+      spdlog::info("subject '{}': ignoring marker label '{}' (not in the solver's marker set)", printable(frame.subject),
+                   printable(label));
     if (report.unknown && it->second.unknown_log_full())
       unknown_log.warn(fmt::format("subject '{}' frame {}: {} labels not in the solver's marker set (the first {} names "
-                                   "were logged; further ones are counted only)", frame.subject, frame.frame_number,
+                                   "were logged; further ones are counted only)", printable(frame.subject), frame.frame_number,
                                    report.unknown, MarkerMapper::max_reported_unknown));
     counters.unknown_labels += static_cast<std::uint64_t>(report.unknown);
     counters.duplicate_labels += static_cast<std::uint64_t>(report.duplicates);
     counters.non_finite += static_cast<std::uint64_t>(report.non_finite);
     if (report.duplicates || report.non_finite)
       bad_log.warn(fmt::format("subject '{}' frame {}: {} duplicate labels, {} NaN/infinite positions "
-                               "(treated as occluded)", frame.subject, frame.frame_number,
+                               "(treated as occluded)", printable(frame.subject), frame.frame_number,
                                report.duplicates, report.non_finite));
     slot->subject = frame.subject;
     slot->stamp = {frame.frame_number, frame.capture_time_ns, receive_time_ns, frame.timecode};

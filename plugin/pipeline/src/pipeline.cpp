@@ -9,6 +9,7 @@
 #include <zmq.hpp>
 
 #include "usolver/core/clock.hpp"
+#include "usolver/core/printable.hpp"
 #include "usolver/wire/codec.hpp"
 #include "usolver/core/latency_histogram.hpp"
 #include "usolver/wire/message_kind.hpp"
@@ -19,6 +20,21 @@
 namespace usolver {
 
 using std::chrono::milliseconds;
+
+namespace {
+
+// Why a well-formed MarkerFrame is still not admitted, or "": the message is exactly topic and
+// payload, the subject has a name, and the topic is that subject's (a payload never silently
+// overrides the topic its subscribers filtered on).
+std::string admission_problem(const ReceivedMessage& msg, const MarkerFrame& frame) {
+  if (msg.parts != 2) return "expected 2 message parts (topic, payload), got " + std::to_string(msg.parts);
+  if (frame.subject.empty()) return "the frame's subject is empty";
+  if (msg.topic != topic(MessageKind::marker_frame, frame.subject))
+    return "expected topic '" + topic(MessageKind::marker_frame, frame.subject) + "' for subject '" + frame.subject + "'";
+  return {};
+}
+
+}  // namespace
 
 struct Pipeline::Impl {
   std::unique_ptr<Engine> engine;
@@ -51,10 +67,11 @@ struct Pipeline::Impl {
     while (!stop_ingest.load(std::memory_order_relaxed)) {
       if (!sub.receive(msg, milliseconds(20))) continue;
       const auto error = decode(msg.bytes(), frame);
-      if (error != DecodeError::none) {
+      const auto problem = error != DecodeError::none ? std::string(to_string(error)) : admission_problem(msg, frame);
+      if (!problem.empty()) {
         ++rejected;
         bad_log.warn(fmt::format("rejected a {}-byte message on topic '{}': {}", msg.payload.size(),
-                                 msg.topic, to_string(error)));
+                                 printable(msg.topic), problem));
         continue;
       }
       engine->push(frame, msg.receive_time_ns);

@@ -127,6 +127,25 @@ TEST(Pipeline, BadBuffersAreCountedAndTheStreamGoesOn) {
   EXPECT_EQ(c.dropped, 3u);  // frame 2 (its buffer was truncated), 4 and 5
 }
 
+// Issue 21, finding 5: a payload's subject no longer silently overrides the topic its
+// subscribers filtered on, and the empty subject is refused.
+TEST(Pipeline, AFrameMustBeItsTopicsSubjectAndHaveOne) {
+  Rig rig(std::make_unique<MeanSolver>());
+  rig.send(marker_frame(1, 1));
+  const auto other = rig.enc.encode(marker_frame(2, 2));
+  ASSERT_TRUE(rig.source.send("marker/Anna", other));  // Bastian's frame under Anna's topic
+  auto nameless = marker_frame(3, 3);
+  nameless.subject = "";
+  const auto bytes = rig.enc.encode(nameless);
+  ASSERT_TRUE(rig.source.send("marker/", bytes));
+  rig.send(marker_frame(4, 4));
+  const auto poses = rig.receive_poses(2);
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses[1].frame_number, 4);
+  rig.pipeline->stop();
+  EXPECT_EQ(rig.pipeline->counters().rejected, 2u);
+}
+
 TEST(Pipeline, LatestWinsWhenTheSolverFallsBehind) {
   Rig rig(std::make_unique<MeanSolver>(20ms));
   for (int n = 1; n <= 100; ++n) rig.send(marker_frame(n, float(n)), 0ms);

@@ -216,3 +216,29 @@ TEST(Receiver, WildFrameNumbersAndTimestampsAreCountedNotTrusted) {
   ASSERT_EQ(r.pipeline_latency_ms().size(), 4u);
   for (const double ms : r.pipeline_latency_ms()) EXPECT_DOUBLE_EQ(ms, 2.0);
 }
+
+// Issue 21, finding 4: the latency samples of an engine that runs all day stay bounded.
+TEST(Receiver, LatencySamplesAreBoundedToTheNewest) {
+  test::ScratchDir dir;
+  const std::string endpoint = "ipc://" + (dir / "live.ipc");
+  FakeLive live(endpoint, 111);
+  ReceiverOptions o;
+  o.endpoint = endpoint;
+  o.latency_samples = 10;
+  Receiver r(o);
+  ASSERT_GT(live.wait_for_subscriptions(), 0);
+  std::this_thread::sleep_for(100ms);
+  const auto a = definition("Bastian", 100);
+  live.send(a);
+  for (int n = 1; n <= 95; ++n) {
+    auto p = pose("Bastian", n, a.version);
+    p.publish_time_ns = p.receive_time_ns + static_cast<std::uint64_t>(n) * 1'000'000;  // n ms
+    live.send(p);
+  }
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 95; }));
+  const auto& ms = r.pipeline_latency_ms();
+  EXPECT_GE(ms.size(), 10u);
+  EXPECT_LE(ms.size(), 20u);
+  EXPECT_DOUBLE_EQ(ms.back(), 95.0);  // the newest last, in order
+  EXPECT_DOUBLE_EQ(ms.front(), 95.0 - static_cast<double>(ms.size()) + 1);
+}

@@ -42,3 +42,25 @@ TEST(PublisherSubscriber, BindFailureNamesTheEndpoint) {
   }
   EXPECT_THROW(Publisher(ctx, "nonsense://x"), BindError);
 }
+
+// A message of other than two parts is counted as such, for the reader to refuse (issue 21: a
+// 3-part message used to be solved as if it were ours).
+TEST(PublisherSubscriber, TheNumberOfPartsIsReported) {
+  zmq::context_t ctx(1);
+  zmq::socket_t raw(ctx, zmq::socket_type::pub);
+  raw.bind("inproc://parts-test");
+  Subscriber sub(ctx, "inproc://parts-test", {""});
+  std::this_thread::sleep_for(100ms);
+  const std::string topic = "marker/a", payload = "xyz", extra = "!";
+  raw.send(zmq::buffer(topic), zmq::send_flags::sndmore);
+  raw.send(zmq::buffer(payload), zmq::send_flags::sndmore);
+  raw.send(zmq::buffer(extra), zmq::send_flags::none);
+  raw.send(zmq::buffer(topic), zmq::send_flags::sndmore);
+  raw.send(zmq::buffer(payload), zmq::send_flags::none);
+  ReceivedMessage m;
+  ASSERT_TRUE(sub.receive(m, 1000ms));
+  EXPECT_EQ(m.parts, 3);
+  ASSERT_TRUE(sub.receive(m, 1000ms));
+  EXPECT_EQ(m.parts, 2);
+  EXPECT_EQ(m.topic, topic);
+}

@@ -14,7 +14,6 @@ namespace usolver {
 namespace {
 
 constexpr std::uint64_t skeleton_request_interval_ns = 250'000'000;
-constexpr std::size_t max_latency_samples = 4'000'000;
 constexpr double max_plausible_latency_ns = 60e9;  // beyond a minute a timestamp is wrong, not late
 
 struct SubjectState {
@@ -65,6 +64,14 @@ struct Receiver::Impl {
 
   bool wanted(const std::string& subject) const { return options.subject.empty() || subject == options.subject; }
 
+  // The newest options.latency_samples samples, oldest first: memory stays bounded in an engine
+  // that runs all day (the oldest are dropped a whole window at a time, so a push is O(1) amortised).
+  void keep(std::vector<double>& samples, double ms) const {
+    if (samples.size() >= 2 * options.latency_samples)
+      samples.erase(samples.begin(), samples.end() - static_cast<std::ptrdiff_t>(options.latency_samples) + 1);
+    samples.push_back(ms);
+  }
+
   ReceiverEvent on_pose() {
     if (decode(message.bytes(), pose) != DecodeError::none) return reject();
     if (!wanted(pose.subject)) return ReceiverEvent::none;
@@ -96,12 +103,12 @@ struct Receiver::Impl {
     const bool pipeline_ok = pipeline >= 0 && pipeline <= max_plausible_latency_ns;
     const bool end_to_end_ok = pose.capture_time_ns != 0 && std::abs(end_to_end) <= max_plausible_latency_ns;  // 0: unknown
     if (!pipeline_ok || (pose.capture_time_ns != 0 && !end_to_end_ok)) ++counters.implausible_times;
-    if (pipeline_ok && pipeline_ms.size() < max_latency_samples) {
-      pipeline_ms.push_back(pipeline / 1e6);
-      if (end_to_end_ok) end_to_end_ms.push_back(end_to_end / 1e6);
+    if (pipeline_ok) {
+      keep(pipeline_ms, pipeline / 1e6);
+      if (end_to_end_ok) keep(end_to_end_ms, end_to_end / 1e6);
       if (pose.solve_start_ns >= pose.receive_time_ns && pose.publish_time_ns >= pose.solve_start_ns) {
-        waiting_ms.push_back(static_cast<double>(pose.solve_start_ns - pose.receive_time_ns) / 1e6);
-        solving_ms.push_back(static_cast<double>(pose.publish_time_ns - pose.solve_start_ns) / 1e6);
+        keep(waiting_ms, static_cast<double>(pose.solve_start_ns - pose.receive_time_ns) / 1e6);
+        keep(solving_ms, static_cast<double>(pose.publish_time_ns - pose.solve_start_ns) / 1e6);
       }
     }
     if (s.latest) std::swap(*s.latest, pose);  // keeps both buffers: no allocation in steady state

@@ -38,6 +38,7 @@ bool Subscriber::receive(ReceivedMessage& out, std::chrono::milliseconds timeout
   auto& part = impl_->part;
   if (!s.recv(part, zmq::recv_flags::dontwait)) return false;
   out.receive_time_ns = wall_clock_ns();
+  out.parts = 1;
   if (!part.more()) {  // a single-part message: not ours; hand it on for the reader to reject
     out.topic.clear();
     out.payload.assign(part.data<std::uint8_t>(), part.data<std::uint8_t>() + part.size());
@@ -45,8 +46,12 @@ bool Subscriber::receive(ReceivedMessage& out, std::chrono::milliseconds timeout
   }
   out.topic.assign(part.data<char>(), part.size());
   (void)s.recv(part);  // ZeroMQ delivers multipart messages atomically
+  ++out.parts;
   out.payload.assign(part.data<std::uint8_t>(), part.data<std::uint8_t>() + part.size());
-  while (part.more()) (void)s.recv(part);  // ignore unexpected extra parts
+  while (part.more()) {  // counted, for the reader to reject
+    (void)s.recv(part);
+    ++out.parts;
+  }
   return true;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A small client over the wire contract, for engines receiving solved skeletons.
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -24,6 +25,9 @@ struct ReceiverOptions {
   std::chrono::milliseconds reconnect_after{2000};
   /// A subject's frame numbers jumping further ahead than this are a source restart, not a gap.
   std::uint64_t max_gap_frames = 4096;
+  /// Latency samples kept per kind: at least this many of the newest, at most twice as many
+  /// (262,144: 18 minutes at 240 Hz; 8 MB for the four kinds at most).
+  std::size_t latency_samples = 262'144;
 };
 
 /// What one poll() handled. `none` (nothing arrived) is an expected non-event.
@@ -56,7 +60,8 @@ class USOLVER_RECEIVER_API Receiver {
   const StatusReport* status() const;
 
   const ReceiverCounters& counters() const noexcept;
-  /// Per accepted pose: publish - receive at usolver-live, and arrival here - capture, in ms.
+  /// Per accepted pose, the newest ReceiverOptions::latency_samples or more, oldest first:
+  /// publish - receive at usolver-live, and arrival here - capture, in ms.
   const std::vector<double>& pipeline_latency_ms() const noexcept;
   const std::vector<double>& end_to_end_latency_ms() const noexcept;
   /// The pipeline latency in two parts, where the pose carries its solve start (0: it does not):

@@ -18,6 +18,7 @@ struct ReceivedMessage {
   std::string topic;
   std::vector<std::uint8_t> payload;
   std::uint64_t receive_time_ns = 0;  ///< wall clock when it was taken off the socket
+  int parts = 0;                      ///< ZeroMQ message parts it came in (ours: 2, topic and payload)
   ByteView bytes() const noexcept { return {payload.data(), payload.size()}; }
 };
 
