@@ -13,6 +13,8 @@ option(USOLVER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USOLVER_TRAINER_ONLY "Build only the solver libraries and usolver-train (LibTorch plus header-only dependencies; see docs/network.md)" OFF)
 set(USOLVER_HEADER_DIR "" CACHE PATH "For USOLVER_TRAINER_ONLY: headers made by scripts/trainer_headers.sh")
 option(USOLVER_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(USOLVER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(USOLVER_FUZZ "Build only the libFuzzer targets and what they parse with (clang; scripts/fuzz.sh)" OFF)
 
 # Every executable lands in build/bin as usolver-<verb>.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -20,6 +22,10 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(USOLVER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 include(cmake/instruction_set.cmake)
 # The source tree's root, so tools and tests find the shipped profiles, models and demo capture.
 set(USOLVER_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -38,6 +44,10 @@ endforeach()
 # Each folder is one layer (docs/architecture.md): core under everything; transport (wire format,
 # sockets, receiver); solver (motion, fit, network, evaluation, report, pose solvers); replay;
 # plugin (engine, C ABI, pipeline); tools (every usolver-<verb> main).
+if(USOLVER_FUZZ)
+  include(cmake/fuzz_only.cmake)
+  return()
+endif()
 if(USOLVER_TRAINER_ONLY)
   include(cmake/trainer_only.cmake)
   add_subdirectory(core)

@@ -53,6 +53,9 @@ RecordingReader::RecordingReader(const std::string& path) : path_(path), in_(pat
     throw BadInputError(path + ": recording format version " + std::to_string(version) + ", expected " +
                         std::to_string(format_version));
   offset_ = sizeof head;
+  in_.seekg(0, std::ios::end);
+  size_ = static_cast<std::uint64_t>(in_.tellg());
+  in_.seekg(static_cast<std::streamoff>(offset_));
 }
 
 bool RecordingReader::next(RecordedMessage& out) {
@@ -70,6 +73,9 @@ bool RecordingReader::next(RecordedMessage& out) {
   if (topic_size > max_part || payload_size > max_part)
     throw BadInputError(path_ + ": damaged recording at byte " + std::to_string(offset_) + " (message of " +
                         std::to_string(payload_size) + " bytes)");
+  // A message longer than what is left of the file is a cut-off tail: nothing is allocated for
+  // the sizes it claims.
+  if (offset_ + sizeof head + topic_size + payload_size > size_) return cut();
   out.topic.resize(topic_size);
   out.payload.resize(payload_size);
   if (!in_.read(out.topic.data(), topic_size)) return cut();

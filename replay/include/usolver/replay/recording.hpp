@@ -42,6 +42,7 @@ class RecordingReader {
   std::string path_;
   std::ifstream in_;
   std::uint64_t offset_ = 0;
+  std::uint64_t size_ = 0;  ///< of the file, bytes
   bool truncated_tail_ = false;
 };
 

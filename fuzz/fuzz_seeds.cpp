@@ -1,0 +1,64 @@
+// Writes the seed corpus of every fuzz target into DIR/<target>/ from what the project ships:
+// the demo capture (cut to a few frames, float and as stored), its frames as wire messages and as
+// a recording, a pose, a skeleton and a status message, and the shipped streaming model.
+// Usage: fuzz_seeds DIR
+#include <filesystem>
+#include <fstream>
+
+#include "usolver/replay/c3d_marker_frame.hpp"
+#include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/c3d_writer.hpp"
+#include "usolver/replay/demo_capture.hpp"
+#include "usolver/replay/recording.hpp"
+#include "usolver/core/data_dir.hpp"
+#include "usolver/wire/codec.hpp"
+#include "usolver/wire/message_kind.hpp"
+
+namespace fs = std::filesystem;
+using namespace usolver;
+
+namespace {
+void write(const fs::path& path, ByteView bytes) {
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data), static_cast<std::streamsize>(bytes.size));
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return 2;
+  const fs::path dir = argv[1];
+  for (const char* t : {"c3d", "recording", "wire", "model"}) fs::create_directories(dir / t);
+  C3dTake take = read_c3d(demo_capture_path());
+  C3dTake cut = take;
+  cut.frame_count = 4;
+  cut.positions_mm.resize(static_cast<std::size_t>(cut.frame_count) * cut.point_count * 3);
+  cut.valid.resize(static_cast<std::size_t>(cut.frame_count) * cut.point_count);
+  write_c3d((dir / "c3d/demo-4-frames.c3d").string(), cut);
+  Encoder enc;
+  RecordingWriter rec((dir / "recording/demo-8-frames.usrec").string());
+  MarkerFrame frame;
+  frame.subject = "cmu_01_01";
+  for (int i = 0; i < 8; ++i) {
+    fill_marker_frame(take, 40 + i, frame);
+    const auto v = enc.encode(frame);
+    if (i < 2) write(dir / ("wire/marker-" + std::to_string(i) + ".bin"), v);
+    rec.write({static_cast<std::uint64_t>(i), topic(MessageKind::marker_frame, frame.subject), {v.data, v.data + v.size}});
+  }
+  rec.flush();
+  PoseFrame pose;
+  pose.subject = "cmu_01_01";
+  pose.joints.resize(2);
+  pose.confidence = {1.f, 0.5f};
+  write(dir / "wire/pose.bin", enc.encode(pose));
+  SkeletonDefinition skeleton;
+  skeleton.subject = "cmu_01_01";
+  skeleton.joint_names = {"root", "lowerback"};
+  skeleton.parents = {-1, 0};
+  skeleton.rest_offsets = {{0, 0, 0}, {0, 0, 100}};
+  write(dir / "wire/skeleton.bin", enc.encode(skeleton));
+  StatusReport status;
+  status.solver = "usolver";
+  write(dir / "wire/status.bin", enc.encode(status));
+  fs::copy_file(data_path("models/usolver-cmu41-stream.safetensors"), dir / "model/usolver-cmu41-stream.safetensors",
+                fs::copy_options::overwrite_existing);
+  return 0;
+}
