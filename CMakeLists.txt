@@ -63,12 +63,7 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-
-# moodycamel ships headers only, without a CMake config.
-find_path(CONCURRENTQUEUE_INCLUDE_DIR concurrentqueue/blockingconcurrentqueue.h REQUIRED)
-add_library(usolver_concurrentqueue INTERFACE)
-target_include_directories(usolver_concurrentqueue SYSTEM INTERFACE ${CONCURRENTQUEUE_INCLUDE_DIR})
-add_library(usolver::concurrentqueue ALIAS usolver_concurrentqueue)
+include(cmake/concurrentqueue.cmake)
 
 add_subdirectory(core)
 add_subdirectory(transport)

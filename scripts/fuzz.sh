@@ -35,7 +35,8 @@ for t in "${targets[@]}"; do
   if [ "$runs" -eq 0 ]; then
     "$bin/fuzz_$t" -runs=0 -max_len=$max_len build-fuzz/corpus/"$t" > "build-fuzz/$t.log" 2>&1 || { tail -40 "build-fuzz/$t.log"; exit 1; }
   else
-    (cd build-fuzz && "bin/fuzz_$t" -runs="$runs" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    # A fixed seed (FUZZ_SEED, default 1) makes a run repeatable, CI's included.
+    (cd build-fuzz && "bin/fuzz_$t" -seed="${FUZZ_SEED:-1}" -runs="$runs" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       corpus/"$t" > "$t.log" 2>&1) || { tail -40 "build-fuzz/$t.log"; exit 1; }
   fi
   execs=$(grep -h "stat::number_of_executed_units" "build-fuzz/$t.log" | awk '{print $2}' || true)
