@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -61,8 +62,9 @@ TensorFile read_safetensors(const std::string& path) {
       std::uint64_t count = 1;
       for (auto d : t.shape) {
         if (d < 0) fail("tensor " + name + ": negative dimension");
-        if (d > 0 && count > data_size / 4 / static_cast<std::uint64_t>(d))  // more floats than the file holds
-          fail("tensor " + name + ": shape larger than the " + std::to_string(data_size) + " bytes of data");
+        // A product that overflows could wrap to match the byte count below.
+        if (d > 0 && count > std::numeric_limits<std::uint64_t>::max() / 4 / static_cast<std::uint64_t>(d))
+          fail("tensor " + name + ": a shape of more than 2^62 floats");
         count *= static_cast<std::uint64_t>(d);
       }
       if (offsets.size() != 2 || offsets[0] > offsets[1] || offsets[1] > data_size)
