@@ -1,5 +1,5 @@
 // The wire decoders and the live engine's admission on any bytes: every message kind is decoded;
-// a MarkerFrame that decodes is mapped onto the shipped 41 marker slots and admitted into a
+// a MarkerFrame that decodes is mapped onto the shipped profile's marker slots and admitted into a
 // subject's window ring, its frame number as sent (with the bytes' tail read as further frame
 // numbers, so jumps, wraps and the int64 extremes meet the ring's arithmetic under UBSan).
 #include <cstdint>
@@ -8,28 +8,16 @@
 
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/window_ring.hpp"
+#include "usolver/solver/marker_profile.hpp"
 #include "usolver/wire/codec.hpp"
-
-namespace {
-
-std::vector<std::string> slots() {
-  std::vector<std::string> s;
-  for (const char* n : {"LFHD", "RFHD", "LBHD", "RBHD", "C7", "T10", "CLAV", "STRN", "RBAC", "LSHO", "LUPA", "LELB", "LFRM",
-                        "LWRA", "LWRB", "LFIN", "RSHO", "RUPA", "RELB", "RFRM", "RWRA", "RWRB", "RFIN", "LFWT", "RFWT",
-                        "LBWT", "RBWT", "LTHI", "LKNE", "LSHN", "LANK", "LHEE", "LTOE", "LMT5", "RTHI", "RKNE", "RSHN",
-                        "RANK", "RHEE", "RTOE", "RMT5"})
-    s.emplace_back(n);
-  return s;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace usolver;
-  static MarkerMapper mapper(slots());
-  static WindowRing ring(32, 41);
-  static std::vector<float> positions(41 * 3);
-  static std::vector<std::uint8_t> observed(41);
+  static const std::vector<std::string> slots = load_marker_profile(default_profile_path()).markers;
+  static MarkerMapper mapper(slots);
+  static WindowRing ring(32, static_cast<int>(slots.size()));
+  static std::vector<float> positions(slots.size() * 3);
+  static std::vector<std::uint8_t> observed(slots.size());
   const ByteView bytes{data, size};
   PoseFrame pose;
   SkeletonDefinition skeleton;

@@ -33,8 +33,8 @@ void warn_if_falling_behind(const usolver::PipelineCounters& now, const usolver:
   const auto skipped = now.skipped - before.skipped;
   if (skipped == 0) return;
   spdlog::warn("the {} solver is not keeping up: {} of {} frames skipped in the last second ({} of {} in all); "
-               "a streaming model (--model solver/models/usolver-cmu41-stream.safetensors, the default) solves "
-               "every frame, or free cores (fewer threads elsewhere)",
+               "a streaming model (usolver-cmu41-stream, the default when --model is left out) solves every "
+               "frame, or free cores (fewer threads elsewhere)",
                solver, skipped, now.frames_in - before.frames_in, now.skipped, now.frames_in);
 }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <string>
 
@@ -315,18 +316,16 @@ usolver_result take_latest_pose_v1(usolver_engine* e, const char* subject, usolv
   return take_v1(out, [&](usolver_pose* p) { return take_latest_pose(e, subject, p); });
 }
 
-// ABI 1's usolver_counters: the same totals, no struct_size, nothing after rejected_frames.
-struct counters_v1 {
-  std::uint64_t frames_in, poses_solved, poses_unread, duplicates, dropped, skipped, solve_failures, unknown_labels,
-      duplicate_labels, non_finite, rejected_frames;
-};
+// ABI 1's usolver_counters is ABI 2's run of totals from frames_in to rejected_frames, without
+// struct_size before it or anything after it: copied as that run, not field by field.
+constexpr std::size_t counters_v1_begin = offsetof(usolver_counters, frames_in);
+constexpr std::size_t counters_v1_size = offsetof(usolver_counters, source_restarts) - counters_v1_begin;
+static_assert(counters_v1_size == 11 * sizeof(std::uint64_t), "ABI 1's usolver_counters held 11 totals");
 
 usolver_result get_counters_v1(const usolver_engine* e, usolver_counters* out_v1) {
   if (!e || !out_v1) return fail(USOLVER_ERROR_ARGUMENT, "get_counters: engine or output is NULL");
   const auto c = counters_of(*e);
-  const counters_v1 v1{c.frames_in, c.poses_solved, c.poses_unread, c.duplicates, c.dropped, c.skipped, c.solve_failures,
-                       c.unknown_labels, c.duplicate_labels, c.non_finite, c.rejected_frames};
-  std::memcpy(static_cast<void*>(out_v1), &v1, sizeof v1);
+  std::memcpy(static_cast<void*>(out_v1), reinterpret_cast<const char*>(&c) + counters_v1_begin, counters_v1_size);
   return USOLVER_OK;
 }
 
