@@ -56,12 +56,14 @@ usolver_test(replay/test_c3d_writer usolver::replay)
 usolver_test(replay/test_c3d_marker_frame usolver::replay)
 
 # solver/
-foreach(t rotation skeleton asf_amc bvh skeleton_profile marker_layout data_split motion_library corruption
+foreach(t rotation skeleton asf_amc bvh skeleton_profile marker_layout layout_model data_split motion_library corruption
           window_generator window_stream metrics savitzky_golay)
   usolver_test(solver/motion/test_${t} usolver::motion)
 endforeach()
 usolver_test(solver/motion/test_layout_calibration usolver::motion usolver::replay)
 usolver_test(solver/fit/test_kinematic_fit usolver::fit)
+usolver_test(solver/fit/test_body_calibration usolver::fit)
+usolver_test(solver/fit/test_actor usolver::fit)
 usolver_test(solver/inference/test_safetensors usolver::inference)
 usolver_test(solver/inference/test_model_files usolver::inference nlohmann_json::nlohmann_json)
 foreach(t trainer usolver_model streaming_model take_solvers)
@@ -93,9 +95,9 @@ add_test(NAME CApi.ExportsOnlyTheEntryPoint
 
 # tools/: the real executables end to end.
 find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-report's page
-usolver_test(tools/test_tools SERIAL usolver::replay usolver::motion usolver::transport nlohmann_json::nlohmann_json ZLIB::ZLIB)
+usolver_test(tools/test_tools SERIAL usolver::replay usolver::motion usolver::fit usolver::transport nlohmann_json::nlohmann_json ZLIB::ZLIB)
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
-  usolver-train usolver-eval usolver-solve usolver-report usolver-example-receiver)
+  usolver-train usolver-eval usolver-solve usolver-calibrate usolver-report usolver-example-receiver)
 
 # install/: the package as a user gets it (cmake --install to a prefix that is then moved; a C
 # host and a CMake consumer against it; cpack -G DEB).

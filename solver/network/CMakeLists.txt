@@ -6,7 +6,7 @@ add_library(usolver_network
 add_library(usolver::network ALIAS usolver_network)
 target_include_directories(usolver_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_network
-  PUBLIC usolver::inference usolver::motion usolver::core
-  PRIVATE usolver::fit ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  PUBLIC usolver::inference usolver::fit usolver::motion usolver::core
+  PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 # Torch's headers warn under -Wpedantic; they are not ours to fix.
 target_compile_options(usolver_network PRIVATE -Wno-pedantic -Wno-unused-parameter)

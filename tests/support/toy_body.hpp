@@ -21,7 +21,7 @@ inline usolver::fit::KinematicBody body() {
     for (const Vec3& o : {Vec3(60, 0, 0), Vec3(-40, 50, 20), Vec3(0, -45, 70), Vec3(30, -60, -40)}) {
       b.marker_joint.push_back(j);
       b.marker_mm.push_back(o + Vec3(5.0 * j, 0, 0));
-      b.marker_sigma_mm.push_back(20);
+      b.marker_sigma_mm.push_back(Vec3::Constant(20));
     }
   return b;
 }

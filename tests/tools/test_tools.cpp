@@ -8,6 +8,7 @@
 #include "png_image.hpp"
 #include "process.hpp"
 #include "test_paths.hpp"
+#include "usolver/fit/actor.hpp"
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/skeleton_profile.hpp"
@@ -22,6 +23,7 @@
 using namespace usolver;
 using usolver::motion::default_marker_layout_path;
 using usolver::motion::load_marker_layout;
+using usolver::motion::MarkerLayout;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
@@ -220,12 +222,25 @@ TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
   ASSERT_EQ(cal.rc, 0) << cal.err;
   EXPECT_NE(cal.out.find("mean per-marker RMS residual"), std::string::npos);
   EXPECT_NE(cal.out.find("FK root vs waist-marker centroid (2751 frames)"), std::string::npos);
-  // The shipped layout is exactly what this command writes.
+  // The shipped calibration of this take is exactly what this command writes, and the shipped
+  // layout model exactly what layout-stats fits to the shipped calibrations.
   EXPECT_EQ(load_marker_layout(dir / "layout.json").markers.size(), 41u);
-  const auto shipped = load_marker_layout(default_marker_layout_path());
-  const auto fresh = load_marker_layout(dir / "layout.json");
-  for (std::size_t i = 0; i < shipped.markers.size(); ++i)
-    EXPECT_LT((shipped.markers[i].offset_mm - fresh.markers[i].offset_mm).norm(), 0.01) << shipped.markers[i].name;
+  const auto profiles = test::source_dir() / "solver/profiles";
+  const auto same_offsets = [](const MarkerLayout& a, const MarkerLayout& b, bool sigma) {
+    ASSERT_EQ(a.markers.size(), b.markers.size());
+    for (std::size_t i = 0; i < a.markers.size(); ++i) {
+      EXPECT_LT((a.markers[i].offset_mm - b.markers[i].offset_mm).norm(), 0.01) << a.markers[i].name;
+      if (sigma) EXPECT_LT((a.markers[i].sigma_mm - b.markers[i].sigma_mm).norm(), 0.01) << a.markers[i].name;
+    }
+  };
+  same_offsets(load_marker_layout(profiles / "calibrations/cmu-01_01.json"), load_marker_layout(dir / "layout.json"), false);
+  const auto stats = run(dir, "data", {"layout-stats", "--calibration", profiles / "calibrations/cmu-01_01.json", "--calibration",
+                                       profiles / "calibrations/cmu-05_13.json", "--population", profiles / "cmu41_population.json",
+                                       "-o", dir / "model.json"});
+  ASSERT_EQ(stats.rc, 0) << stats.err;
+  EXPECT_NE(stats.out.find("| LTHI | lfemur | - |"), std::string::npos) << stats.out;
+  EXPECT_NE(stats.out.find("mean distance between the same marker of two drawn actors"), std::string::npos) << stats.out;
+  same_offsets(load_marker_layout(default_marker_layout_path()), load_marker_layout(dir / "model.json"), true);
   const auto motion = test::shared_dir() / "data/motion";
   const auto cc = run(dir, "data", {"crosscheck", "--asf", motion / "cmu/131/131.asf", "--amc", motion / "cmu/131/131_01.amc",
                                     "--bvh", motion / "bvh/131_01.bvh"});
@@ -437,6 +452,38 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
   EXPECT_EQ(run(dir, "solve", {dir / "take.csv", "-o", dir / "x.csv"}).rc, 3);
 }
 
+// usolver-calibrate on a real capture writes an actor that usolver-solve's ik solves with; --calibrate
+// does both in one; a network says it cannot use an actor; a broken actor file is bad input, named.
+TEST(Tools, CalibrateWritesAnActorThatSolveUses) {
+  test::ScratchDir dir;
+  const auto cal = run(dir, "calibrate", {demo_capture(), "-o", dir / "actor.json", "--name", "cmu-01", "--start", "100", "--end", "1600"}, 120s);
+  ASSERT_EQ(cal.rc, 0) << cal.err;
+  EXPECT_NE(cal.out.find("frames 100..1600 on 60 frames picked for pose variety"), std::string::npos) << cal.out;
+  EXPECT_NE(cal.out.find("| LANK | ltibia |"), std::string::npos) << cal.out;
+  const usolver::fit::Actor actor = usolver::fit::load_actor(dir / "actor.json");
+  EXPECT_EQ(actor.name, "cmu-01");
+  EXPECT_EQ(actor.markers.size(), 41u);
+  EXPECT_LT(actor.rms_mm, 15.0);
+
+  const auto with = run(dir, "solve", {demo_capture(), "-o", dir / "a.csv", "--solver", "ik", "--actor", dir / "actor.json"}, 120s);
+  ASSERT_EQ(with.rc, 0) << with.err;
+  EXPECT_NE(with.err.find("solving with the actor"), std::string::npos) << with.err;
+  EXPECT_LT(check_solved_csv(dir / "a.csv"), 150.0);
+  const auto self = run(dir, "solve", {demo_capture(), "-o", dir / "b.csv", "--solver", "ik", "--calibrate"}, 120s);
+  ASSERT_EQ(self.rc, 0) << self.err;
+  EXPECT_NE(self.err.find("calibrated the actor on"), std::string::npos) << self.err;
+  EXPECT_LT(check_solved_csv(dir / "b.csv"), 150.0);
+  const auto net = run(dir, "solve", {demo_capture(), "-o", dir / "c.csv", "--solver", "resnet", "--actor", dir / "actor.json"}, 120s);
+  ASSERT_EQ(net.rc, 0) << net.err;
+  EXPECT_NE(net.err.find("cannot use an actor"), std::string::npos) << net.err;
+
+  std::ofstream(dir / "broken.json") << "{\"format\": \"usolver-actor\", \"version\": 2}";
+  const auto bad = run(dir, "solve", {demo_capture(), "-o", dir / "d.csv", "--solver", "ik", "--actor", dir / "broken.json"});
+  EXPECT_EQ(bad.rc, 3);
+  EXPECT_NE(bad.err.find("broken.json: the header: expected version 1, got 2"), std::string::npos) << bad.err;
+  EXPECT_EQ(run(dir, "calibrate", {demo_capture(), "-o", dir / "x.json", "--start", "5", "--end", "9999999"}).rc, 3);
+}
+
 // Every baseline through usolver-solve --solver: the same CSV contract, the pelvis on the waist.
 TEST(Tools, SolveRunsEveryBaselineToTheSameCsv) {
   test::ScratchDir dir;
@@ -465,15 +512,19 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
   ASSERT_EQ(eval.rc, 0) << eval.err;
   EXPECT_NE(eval.out.find("| real cmu-01_01 (Vicon markers vs Vicon solve) | real | live |"), std::string::npos) << eval.out;
   const auto scores = nlohmann::json::parse(std::ifstream(dir / "ik.json"));
-  ASSERT_EQ(scores["results"].size(), 6u);
-  EXPECT_LT(scores["results"][4]["mpjpe_mm"].get<double>(), 40.0);  // the fit on the real take
+  // clean and paper noise x (offline, live), two real takes x (offline, live), calibrated x 3.
+  ASSERT_EQ(scores["results"].size(), 11u);
+  EXPECT_LT(scores["results"][4]["mpjpe_mm"].get<double>(), 50.0);  // the fit on a real take, cross-actor
+  EXPECT_EQ(scores["results"][10]["protocol"], "calibrated");
+  EXPECT_NE(eval.out.find("| real cmu-05_13 (Vicon markers vs Vicon solve) | real | calibrated |"), std::string::npos) << eval.out;
 
   const auto compare = run(dir, "compare", {"--solvers", "ik,resnet", "--max-takes", "1", "--curve-takes", "1", "--data", data,
                                             "--robustness", dir / "curve.svg", "--json", dir / "all.json"}, 600s);
   ASSERT_EQ(compare.rc, 0) << compare.err;
   EXPECT_NE(compare.out.find("| resnet | 621775 | 222016 | real cmu-01_01 | live |"), std::string::npos) << compare.out;
   const auto all = nlohmann::json::parse(std::ifstream(dir / "all.json"));
-  EXPECT_EQ(all["table"].size(), 8u);       // 2 solvers x (synthetic, real) x (offline, live)
+  // ik: (synthetic, 2 real) x (offline, live) + 3 calibrated; resnet: no calibrated (takes no actor).
+  EXPECT_EQ(all["table"].size(), 15u);
   EXPECT_EQ(all["robustness"].size(), 30u);  // 3 noises x 5 values x 2 solvers
   std::ifstream svg_in(dir / "curve.svg");
   const std::string svg((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
@@ -487,7 +538,7 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
                                             "--data", data, "--json", dir / "offline.json"}, 300s);
   ASSERT_EQ(offline.rc, 0) << offline.err;
   EXPECT_NE(offline.out.find("| resnet (resnet-cmu41) | 621775 | 222016 | real cmu-01_01 | offline |"), std::string::npos) << offline.out;
-  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "offline.json"))["table"].size(), 4u);  // 2 solvers x 2 data, offline
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "offline.json"))["table"].size(), 6u);  // 2 solvers x 3 data, offline
   const auto unknown = run(dir, "compare", {"--solvers", "holden=" + resnet});
   EXPECT_EQ(unknown.rc, 2);
   EXPECT_NE(unknown.err.find("no solver named 'holden'"), std::string::npos) << unknown.err;

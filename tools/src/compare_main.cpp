@@ -100,11 +100,12 @@ int compare(const Options& o) {
     const auto solver = s.make(o.threads);
     auto results = eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", paper, !o.offline_only);
     for (const auto& r : eval.real(*solver, !o.offline_only)) results.push_back(r);
+    for (const auto& r : eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", paper)) results.push_back(r);
     for (const auto& r : results) {
       const bool synthetic = r.noise != "real";
       std::printf("| %s | %lld | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.0f |\n", name.c_str(),
                   static_cast<long long>(solver->parameter_count()), training_windows(*solver).c_str(),
-                  synthetic ? "synthetic test, paper noise" : "real cmu-01_01", r.protocol.c_str(), r.mpjpe_mm, r.mpjre_deg,
+                  synthetic ? "synthetic test, paper noise" : r.data.substr(0, r.data.find(" (")).c_str(), r.protocol.c_str(), r.mpjpe_mm, r.mpjre_deg,
                   r.mpmpe_mm, r.accel_error_mm, r.frames / std::max(r.solve_seconds, 1e-9));
       std::fflush(stdout);
       nlohmann::json row = r;

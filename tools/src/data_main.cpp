@@ -1,10 +1,13 @@
-// usolver-data: the training-data factory's command line (summary, synth, calibrate, crosscheck).
+// usolver-data: the training-data factory's command line (summary, synth, calibrate, layout-stats,
+// crosscheck).
 #include <cstdio>
 #include <filesystem>
 
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/layout_calibration.hpp"
+#include "usolver/motion/layout_model.hpp"
+#include "usolver/motion/subject_randomizer.hpp"
 #include "usolver/motion/take_comparison.hpp"
 #include "usolver/motion/window_generator.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -58,6 +61,72 @@ int calibrate(const std::string& c3d_path, const std::string& asf_path, const st
     layout.calibration = command;
     save_marker_layout(layout, layout_out);
     spdlog::info("wrote {}", layout_out);
+  }
+  return exit_ok;
+}
+
+// Fits the layout model to calibrated layouts and prints what it draws beside them.
+int layout_stats(const std::vector<std::string>& calibration_paths, const std::string& population_path, const std::string& name,
+                 const std::string& out_path, int draws, std::uint64_t seed, const std::string& command) {
+  std::vector<MarkerLayout> cals;
+  for (const auto& p : calibration_paths) cals.push_back(load_marker_layout(p));
+  const PopulationSpread population = load_population_spread(population_path);
+  MarkerLayout model = fit_layout_model(cals, population, name);
+  model.calibration = command;
+  const int M = model.size();
+  // Draw actors with the body held at the reference size: the layout's own variety.
+  RandomizationConfig config;
+  config.body_scale = config.bone_scale = 0;
+  BoundLayout bound;
+  bound.joint.assign(M, 0);
+  bound.offset_mm.resize(M);
+  Rng rng(seed, 0);
+  std::vector<SubjectSample> drawn;
+  for (int i = 0; i < draws; ++i) drawn.push_back(sample_subject(config, model, bound, {Vec3::Zero()}, {-1}, rng));
+  std::printf("Layout model %s: %d markers from %zu calibrations (%s) and the population spreads of %s\n\n", name.c_str(), M,
+              cals.size(), [&] {
+                std::string s;
+                for (const auto& p : calibration_paths) s += (s.empty() ? "" : ", ") + p;
+                return s;
+              }().c_str(), population_path.c_str());
+  std::printf("| marker | joint | group | mean offset mm (x, y, z) | sigma mm (x / y / z) | drawn sigma mm (%d draws) |", draws);
+  for (std::size_t c = 0; c < cals.size(); ++c) std::printf(" calibration %zu: offset mm, residual mm, worst axis in sigmas |", c + 1);
+  std::printf("\n|---|---|---|---|---|---|");
+  for (std::size_t c = 0; c < cals.size(); ++c) std::printf("---|");
+  std::printf("\n");
+  for (int m = 0; m < M; ++m) {
+    const MarkerPlacement& p = model.markers[m];
+    Vec3 sq = Vec3::Zero();
+    for (const auto& d : drawn) sq += (d.marker_offset_mm[m] - p.offset_mm).cwiseAbs2();
+    const Vec3 s = (sq / draws).cwiseSqrt();
+    std::printf("| %s | %s | %s | %.1f, %.1f, %.1f | %.1f / %.1f / %.1f | %.1f / %.1f / %.1f |", p.name.c_str(), p.joint.c_str(),
+                p.group.empty() ? "-" : p.group.c_str(), p.offset_mm.x(), p.offset_mm.y(), p.offset_mm.z(), p.sigma_mm.x(),
+                p.sigma_mm.y(), p.sigma_mm.z(), s.x(), s.y(), s.z());
+    for (const auto& c : cals) {
+      const Vec3 o = c.markers[m].offset_mm;
+      std::printf(" %.1f, %.1f, %.1f; %.1f; %.1f |", o.x(), o.y(), o.z(), c.markers[m].residual_mm,
+                  ((o - p.offset_mm).cwiseAbs().array() / p.sigma_mm.array().max(1e-9)).maxCoeff());
+    }
+    std::printf("\n");
+  }
+  // The same marker of two actors: how far apart, on average over the markers.
+  auto apart = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    double sum = 0;
+    for (int m = 0; m < M; ++m) sum += (a[m] - b[m]).norm();
+    return sum / M;
+  };
+  double drawn_pairs = 0;
+  for (int i = 0; i + 1 < draws; i += 2) drawn_pairs += apart(drawn[i].marker_offset_mm, drawn[i + 1].marker_offset_mm);
+  std::printf("\nmean distance between the same marker of two drawn actors: %.1f mm (over %d pairs)\n", drawn_pairs / (draws / 2), draws / 2);
+  for (std::size_t a = 0; a < cals.size(); ++a)
+    for (std::size_t b = a + 1; b < cals.size(); ++b) {
+      std::vector<Vec3> oa, ob;
+      for (int m = 0; m < M; ++m) oa.push_back(cals[a].markers[m].offset_mm), ob.push_back(cals[b].markers[m].offset_mm);
+      std::printf("between calibrations %zu and %zu: %.1f mm\n", a + 1, b + 1, apart(oa, ob));
+    }
+  if (!out_path.empty()) {
+    save_marker_layout(model, out_path);
+    spdlog::info("wrote {}", out_path);
   }
   return exit_ok;
 }
@@ -163,6 +232,18 @@ int main(int argc, char** argv) {
   cal->add_option("--layout", layout_in, "template layout (marker -> joint, spreads)")->check(CLI::ExistingFile);
   cal->add_option("-o,--output", layout_out, "write the calibrated layout here");
 
+  auto* stats = app.add_subcommand("layout-stats", "fit the layout model to calibrated layouts; print what it draws beside them");
+  std::vector<std::string> calibrations;
+  std::string population = default_population_spread_path(), model_name = "cmu41";
+  int draws = 4000;
+  std::uint64_t stats_seed = 1;
+  stats->add_option("--calibration", calibrations, "a layout from usolver-data calibrate (repeatable)")->required()->check(CLI::ExistingFile);
+  stats->add_option("--population", population, "measured population spreads and groups")->check(CLI::ExistingFile);
+  stats->add_option("--name", model_name, "the model's name");
+  stats->add_option("-o,--output", layout_out, "write the layout model here");
+  stats->add_option("--draws", draws, "actors drawn for the printed spreads")->check(CLI::Range(2, 1000000));
+  stats->add_option("--seed", stats_seed, "seed of the draws");
+
   auto* cc = app.add_subcommand("crosscheck", "compare an AMC with its BVH conversion joint by joint");
   std::string bvh;
   double bvh_mm = 0;
@@ -203,6 +284,7 @@ int main(int argc, char** argv) {
   return tool_main(app, argc, argv, [&] {
     if (*sum) return summary(data_dir, split_path, frames, stride);
     if (*syn) return synth(asf, amc, out, noise, seed, randomize);
+    if (*stats) return layout_stats(calibrations, population, model_name, layout_out, draws, stats_seed, command_line);
     if (*cal) return calibrate(c3d, asf, amc, amc_first_c3d_frame, layout_in, layout_out, command_line);
     if (bvh_mm <= 0) bvh_mm = asf_to_c3d(read_asf(asf).length_unit).mm_per_unit;
     return crosscheck(asf, amc, bvh, bvh_mm, shift);

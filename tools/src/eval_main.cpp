@@ -1,5 +1,6 @@
 // usolver-eval: MPJPE / MPJRE / MPMPE / acceleration error of a solver on the held-out synthetic
-// test split (clean and at the paper's noise) and on the real paired take cmu-01_01, offline and live.
+// test split (clean and at the paper's noise) and on the real paired takes cmu-01_01 and cmu-05_13;
+// offline, live and (for a solver that takes an actor) calibrated on the take itself.
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -24,7 +25,8 @@ int evaluate(const Options& o) {
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
   const Evaluation eval(o.data, o.max_takes, o.seed);
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
-  for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver)})
+  for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver),
+                 eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{})})
     results.insert(results.end(), r.begin(), r.end());
 
   std::printf("Solver: %s, model %s (%lld parameters, T = %d)\n\n", o.solver.c_str(), model.c_str(),
@@ -53,7 +55,7 @@ int evaluate(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Scores a solver: synthetic held-out test (clean, paper noise) and the real paired take, offline and live.", "usolver-eval"};
+  CLI::App app{"Scores a solver: synthetic held-out test (clean, paper noise) and the real paired takes; offline, live and calibrated.", "usolver-eval"};
   Options o;
   app.add_option("--solver", o.solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
   app.add_option("--model", o.model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);

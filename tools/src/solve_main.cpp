@@ -88,7 +88,7 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
 }
 
 int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
-          int threads, int batch) {
+          int threads, int batch, const std::string& actor_path, bool calibrate) {
   configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
@@ -106,6 +106,14 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     throw BadInputError(in + ": none of the model's " + std::to_string(missing.size()) + " markers (e.g. " + missing[0] +
                         ") is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
+  if (!actor_path.empty() || calibrate) {
+    const fit::Actor actor = calibrate ? calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted) : fit::load_actor(actor_path);
+    if (calibrate) spdlog::info("calibrated the actor on {} itself: RMS residual {:.1f} mm", in, actor.rms_mm);
+    if (solver->use_actor(actor))
+      spdlog::info("solving with the actor {}", calibrate ? "calibrated on the take" : actor_path);
+    else
+      spdlog::warn("solver {} cannot use an actor (it infers the actor from the markers); solving without it", solver_name);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const auto y = solver->solve(slotted, live ? Protocol::live : Protocol::offline, c3d.rate_hz);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -130,5 +138,11 @@ int main(int argc, char** argv) {
   app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
   app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
   app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
-  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch); });
+  std::string actor;
+  bool calibrate = false;
+  auto* actor_opt = app.add_option("--actor", actor, "ACTOR.json from usolver-calibrate: solve with that actor (ik; the networks say they cannot)")
+                        ->check(CLI::ExistingFile);
+  app.add_flag("--calibrate", calibrate, "calibrate the actor on the take itself first (usolver-calibrate's calibration), then solve")
+      ->excludes(actor_opt);
+  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate); });
 }

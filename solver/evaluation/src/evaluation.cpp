@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/metrics.hpp"
 #include "usolver/motion/window_generator.hpp"
 #include "usolver/replay/c3d_reader.hpp"
+#include "usolver/core/data_dir.hpp"
 #include "usolver/core/errors.hpp"
 
 namespace usolver::network {
@@ -27,9 +29,11 @@ struct Score {
     accel += acceleration_error_mm(pred.data(), truth.data(), F, J) * F;
   }
   EvalResult result(std::string data, std::string noise, Protocol p) const {
+    return result(std::move(data), std::move(noise), p == Protocol::offline ? "offline" : "live");
+  }
+  EvalResult result(std::string data, std::string noise, std::string protocol) const {
     const double n = std::max(frames, 1.0);
-    return {std::move(data), std::move(noise), p == Protocol::offline ? "offline" : "live", frames, mpjpe / n, mpjre / n,
-            mpmpe / n, accel / n, seconds};
+    return {std::move(data), std::move(noise), std::move(protocol), frames, mpjpe / n, mpjre / n, mpmpe / n, accel / n, seconds};
   }
 };
 
@@ -72,13 +76,26 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
   bound_ = bind_layout(layout_, profile.joints);
   test_ = MotionLibrary::load(data_dir, profile, load_data_split(default_data_split_path()), {Split::test}, 2);
   if (max_takes > 0 && static_cast<int>(test_.takes.size()) > max_takes) test_.takes.resize(static_cast<std::size_t>(max_takes));
-  const std::string dir = data_dir + "/real/cmu-01_01";
-  const C3dTake c3d = read_c3d(dir + "/01_01.c3d");
-  const Take solve = read_amc(read_asf(dir + "/01.asf"), dir + "/01_01.amc");
-  real_ = pair_capture_with_solve({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, c3d.first_frame,
-                                  solve, profile, 40);  // AMC frame 1 = C3D frame 40
-  real_slotted_ = to_model_slots(real_.markers, layout_.names(), &missing_);
-  real_rate_hz_ = c3d.rate_hz;
+  // (take, files, C3D frame of AMC frame 1), as ../shared/data/README.md gives them.
+  struct Source {
+    const char *name, *c3d, *asf, *amc;
+    int solve_start;
+  };
+  for (const Source& s : {Source{"cmu-01_01", "01_01.c3d", "01.asf", "01_01.amc", 40}, Source{"cmu-05_13", "05_13.c3d", "05.asf", "05_13.amc", 20}}) {
+    const std::string dir = data_dir + "/real/" + s.name + "/";
+    const C3dTake c3d = read_c3d(dir + s.c3d);
+    const Take solve = read_amc(read_asf(dir + s.asf), dir + s.amc);
+    RealTake r;
+    r.name = s.name;
+    r.paired = pair_capture_with_solve({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, c3d.first_frame,
+                                       solve, profile, s.solve_start);
+    std::vector<std::string> missing;
+    r.slotted = to_model_slots(r.paired.markers, layout_.names(), &missing);
+    for (const auto& m : missing) missing_.push_back(r.name + ":" + m);
+    r.rate_hz = c3d.rate_hz;
+    r.held_out = load_marker_layout(data_path("profiles/layouts/cmu41-without-" + r.name + ".json"));
+    real_.push_back(std::move(r));
+  }
 }
 
 void Evaluation::check(const TakeSolver& solver) const {
@@ -115,13 +132,55 @@ std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::str
 std::vector<EvalResult> Evaluation::real(TakeSolver& solver, bool live) const {
   check(solver);
   const std::vector<float> offsets = flat_offsets_mm(bound_);
-  Score scores[2];
-  both_protocols(solver, real_slotted_, real_rate_hz_, scores, [&](Score& sc, const std::vector<float>& y) {
-    sc.add(y, real_.truth, real_.frames(), test_.profile.size(), bound_, offsets.data());
-  }, live);
-  const std::string label = "real cmu-01_01 (Vicon markers vs Vicon solve)";
-  std::vector<EvalResult> out{scores[0].result(label, "real", Protocol::offline)};
-  if (live) out.push_back(scores[1].result(label, "real", Protocol::live));
+  std::vector<EvalResult> out;
+  for (const RealTake& r : real_) {
+    solver.use_layout(r.held_out);
+    Score scores[2];
+    both_protocols(solver, r.slotted, r.rate_hz, scores, [&](Score& sc, const std::vector<float>& y) {
+      sc.add(y, r.paired.truth, r.paired.frames(), test_.profile.size(), bound_, offsets.data());
+    }, live);
+    out.push_back(scores[0].result(r.label(), "real", Protocol::offline));
+    if (live) out.push_back(scores[1].result(r.label(), "real", Protocol::live));
+  }
+  solver.use_layout(layout_);
+  return out;
+}
+
+std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
+                                               int takes) const {
+  check(solver);
+  const int J = test_.profile.size();
+  // Calibrates on the take's own markers, then solves it with that actor.
+  auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, double rate_hz, Score& score,
+                   const std::function<void(Score&, const std::vector<float>&)>& add) {
+    const fit::Actor actor = calibrate_take(solver.info(), prior, slotted);
+    if (!solver.use_actor(actor)) return false;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<float> y = solver.solve(slotted, Protocol::offline, rate_hz);
+    score.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    add(score, y);
+    return true;
+  };
+  std::vector<EvalResult> out;
+  Score synthetic;
+  for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
+    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise);
+    const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
+    if (!solve(layout_, slotted, test_.takes[k].rate_hz, synthetic, [&](Score& sc, const std::vector<float>& y) {
+          sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
+        }))
+      return {};
+  }
+  out.push_back(synthetic.result(synthetic_label(takes), noise_name, "calibrated"));
+  const std::vector<float> offsets = flat_offsets_mm(bound_);
+  for (const RealTake& r : real_) {
+    Score score;
+    solve(r.held_out, r.slotted, r.rate_hz, score, [&](Score& sc, const std::vector<float>& y) {
+      sc.add(y, r.paired.truth, r.paired.frames(), J, bound_, offsets.data());
+    });
+    out.push_back(score.result(r.label(), "real", "calibrated"));
+  }
+  solver.use_layout(layout_);  // forget the last actor
   return out;
 }
 

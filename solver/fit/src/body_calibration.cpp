@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace usolver::fit {
 
@@ -17,7 +18,7 @@ struct Problem {
   std::vector<int> frames;  // the picked frames
   double robust_mm, data_weight;
   std::vector<Mat3> bone_prior;      // inverse covariance of b_j - template b_j
-  std::vector<double> marker_weight;  // 1 / sigma^2 of o_m - template o_m
+  std::vector<Vec3> marker_weight;  // per axis, 1 / sigma^2 of o_m - template o_m
 
   int nb() const { return 3 * (templ.joints() - 1); }
   int body_parameters() const { return nb() + 3 * templ.markers(); }
@@ -40,99 +41,133 @@ struct Problem {
       const Vec3 d = body.bone_mm[j] - templ.bone_mm[j];
       sum += d.dot(bone_prior[j] * d);
     }
-    for (int m = 0; m < templ.markers(); ++m) sum += marker_weight[m] * (body.marker_mm[m] - templ.marker_mm[m]).squaredNorm();
+    for (int m = 0; m < templ.markers(); ++m)
+      sum += (marker_weight[m].array() * (body.marker_mm[m] - templ.marker_mm[m]).array().square()).sum();
     return sum;
   }
 };
 
-// One pass: track the picked frames with `body`, then bundle-adjust poses and body from there.
-void refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const CalibrationOptions& options) {
+// The robust problem linearised at (body, poses): per frame the pose block U, the pose-body
+// block W and the pose gradient; the body block V and gradient gb, priors included.
+struct Normal {
+  std::vector<Eigen::MatrixXd> U, W;
+  std::vector<Eigen::VectorXd> gp;
+  Eigen::MatrixXd V;
+  Eigen::VectorXd gb;
+};
+
+void linearize(const Problem& pr, const KinematicBody& body, const std::vector<BodyPose>& poses,
+               const std::vector<std::vector<int>>& chains, Normal& n) {
   const KinematicBody& templ = pr.templ;
   const int J = templ.joints(), M = templ.markers(), F = static_cast<int>(pr.frames.size());
-  const float* xyz_mm = pr.xyz;
-  const std::uint8_t* observed = pr.observed;
-  std::vector<BodyPose> poses;
-  // Start: the body so far tracks the whole stretch (small steps from frame to frame), and the
-  // picked frames keep their poses.
-  {
-    KinematicFitter fitter(body, fit);
-    std::vector<float> y(static_cast<std::size_t>(J) * 9);
-    for (int t = 0, next = 0; next < F; ++t) {
-      fitter.fit(xyz_mm + static_cast<std::size_t>(t) * M * 3, observed + static_cast<std::size_t>(t) * M, y.data());
-      if (t == pr.frames[next]) poses.push_back(fitter.pose()), ++next;
+  const int np = detail::pose_parameters(J), nB = pr.body_parameters();
+  n.U.assign(F, Eigen::MatrixXd::Zero(np, np));
+  n.W.assign(F, Eigen::MatrixXd::Zero(np, nB));
+  n.gp.assign(F, Eigen::VectorXd::Zero(np));
+  n.V.setZero(nB, nB);
+  n.gb.setZero(nB);
+  std::vector<std::pair<int, Mat3>> jp, jb;  // (column, d q / d parameter) of one marker
+  for (int f = 0; f < F; ++f) {
+    Vec3 x;
+    for (int m = 0; m < M; ++m) {
+      if (!pr.seen(f, m, x)) continue;
+      const int Jm = templ.marker_joint[m];
+      const Vec3 q = poses[f].marker(body, m), r = x - q;
+      const double w = pr.data_weight * detail::robust_weight(r.squaredNorm(), pr.robust_mm);
+      jp.clear(), jb.clear();
+      jp.emplace_back(0, Mat3::Identity());
+      for (int a : chains[Jm]) jp.emplace_back(3 + 3 * a, -detail::skew(q - poses[f].p[a]));
+      jb.emplace_back(pr.marker(m), poses[f].R[Jm]);
+      for (int a : chains[Jm])
+        if (a > 0) jb.emplace_back(pr.bone(a), poses[f].R[templ.parents[a]]);
+      for (const auto& [ci, Ci] : jp) {
+        n.gp[f].segment<3>(ci) += w * Ci.transpose() * r;
+        for (const auto& [ck, Ck] : jp) n.U[f].block<3, 3>(ci, ck) += w * Ci.transpose() * Ck;
+        for (const auto& [ck, Ck] : jb) n.W[f].block<3, 3>(ci, ck) += w * Ci.transpose() * Ck;
+      }
+      for (const auto& [ci, Ci] : jb) {
+        n.gb.segment<3>(ci) += w * Ci.transpose() * r;
+        for (const auto& [ck, Ck] : jb) n.V.block<3, 3>(ci, ck) += w * Ci.transpose() * Ck;
+      }
     }
   }
+  for (int j = 1; j < J; ++j) {
+    n.V.block<3, 3>(pr.bone(j), pr.bone(j)) += pr.bone_prior[j];
+    n.gb.segment<3>(pr.bone(j)) -= pr.bone_prior[j] * (body.bone_mm[j] - templ.bone_mm[j]);
+  }
+  for (int m = 0; m < M; ++m) {
+    n.V.block<3, 3>(pr.marker(m), pr.marker(m)).diagonal() += pr.marker_weight[m];
+    n.gb.segment<3>(pr.marker(m)) -= pr.marker_weight[m].cwiseProduct(body.marker_mm[m] - templ.marker_mm[m]);
+  }
+}
 
-  // Gauss-Newton on the robust cost with the poses eliminated frame by frame (Schur complement).
-  const int np = detail::pose_parameters(J), nB = pr.body_parameters();
+// The body block with the poses eliminated (Schur complement), damped by lambda; rhs its gradient.
+Eigen::MatrixXd reduced(const Normal& n, double lambda, Eigen::VectorXd* rhs, std::vector<Eigen::LDLT<Eigen::MatrixXd>>* Ui) {
+  const int F = static_cast<int>(n.U.size());
+  Eigen::MatrixXd S = n.V;
+  S.diagonal() += lambda * n.V.diagonal();
+  if (rhs) *rhs = n.gb;
+  if (Ui) Ui->assign(F, {});
+  for (int f = 0; f < F; ++f) {
+    Eigen::MatrixXd Uf = n.U[f];
+    Uf.diagonal() += lambda * n.U[f].diagonal() + Eigen::VectorXd::Constant(Uf.rows(), 1e-6);
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(Uf);
+    const Eigen::MatrixXd UiW = ldlt.solve(n.W[f]);
+    S.noalias() -= n.W[f].transpose() * UiW;
+    if (rhs) rhs->noalias() -= UiW.transpose() * n.gp[f];
+    if (Ui) (*Ui)[f] = std::move(ldlt);
+  }
+  return S;
+}
+
+// Tracks the whole stretch with `body` (small steps from frame to frame); `keep` gets the pose of
+// each frame in `frames` (sorted), `descriptor` (when given) every usable frame's local rotations.
+std::vector<BodyPose> track(const Problem& pr, const KinematicBody& body, const FitOptions& fit, int until,
+                            std::vector<std::vector<float>>* descriptor = nullptr) {
+  const int J = pr.templ.joints(), M = pr.templ.markers();
+  KinematicFitter fitter(body, fit);
+  std::vector<float> y(static_cast<std::size_t>(J) * 9);
+  std::vector<BodyPose> poses;
+  for (int t = 0, next = 0; t < until; ++t) {
+    const bool ok = fitter.fit(pr.xyz + static_cast<std::size_t>(t) * M * 3, pr.observed + static_cast<std::size_t>(t) * M, y.data());
+    if (next < static_cast<int>(pr.frames.size()) && t == pr.frames[next]) poses.push_back(fitter.pose()), ++next;
+    if (descriptor) {
+      auto& d = (*descriptor)[t];
+      d.clear();
+      if (!ok) continue;
+      for (int j = 1; j < J; ++j)
+        for (int k = 0; k < 9; ++k) d.push_back(static_cast<float>(fitter.pose().local[j](k % 3, k / 3)));
+    }
+  }
+  return poses;
+}
+
+// One pass: track the picked frames with `body`, then bundle-adjust poses and body from there.
+std::vector<BodyPose> refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const CalibrationOptions& options) {
+  const KinematicBody& templ = pr.templ;
+  const int J = templ.joints(), M = templ.markers(), F = static_cast<int>(pr.frames.size());
+  std::vector<BodyPose> poses = track(pr, body, fit, pr.frames.back() + 1);
   const auto chains = detail::ancestor_chains(templ.parents);
-  std::vector<Eigen::MatrixXd> U(F, Eigen::MatrixXd(np, np)), W(F, Eigen::MatrixXd(np, nB));
-  std::vector<Eigen::VectorXd> gp(F, Eigen::VectorXd(np));
-  Eigen::MatrixXd V(nB, nB), S(nB, nB);
-  Eigen::VectorXd gb(nB), rhs(nB);
-  std::vector<std::pair<int, Mat3>> jp, jb;  // (column, d q / d parameter) of one marker
+  Normal n;
+  Eigen::VectorXd rhs;
+  std::vector<Eigen::LDLT<Eigen::MatrixXd>> Ui;
   double lambda = 1e-3;
   for (int it = 0; it < options.iterations; ++it) {
     // The robust scale starts wide and shrinks: a template body can be off by more than it, and
     // markers it cut at the start would never pull the body right.
     pr.robust_mm = std::max(fit.robust_mm, 300.0 * std::pow(0.6, it));
     double current = pr.cost(body, poses);
-    V.setZero();
-    gb.setZero();
-    for (int f = 0; f < F; ++f) {
-      U[f].setZero(), W[f].setZero(), gp[f].setZero();
-      Vec3 x;
-      for (int m = 0; m < M; ++m) {
-        if (!pr.seen(f, m, x)) continue;
-        const int Jm = templ.marker_joint[m];
-        const Vec3 q = poses[f].marker(body, m), r = x - q;
-        const double w = pr.data_weight * detail::robust_weight(r.squaredNorm(), pr.robust_mm);
-        jp.clear(), jb.clear();
-        jp.emplace_back(0, Mat3::Identity());
-        for (int a : chains[Jm]) jp.emplace_back(3 + 3 * a, -detail::skew(q - poses[f].p[a]));
-        jb.emplace_back(pr.marker(m), poses[f].R[Jm]);
-        for (int a : chains[Jm])
-          if (a > 0) jb.emplace_back(pr.bone(a), poses[f].R[templ.parents[a]]);
-        for (const auto& [ci, Ci] : jp) {
-          gp[f].segment<3>(ci) += w * Ci.transpose() * r;
-          for (const auto& [ck, Ck] : jp) U[f].block<3, 3>(ci, ck) += w * Ci.transpose() * Ck;
-          for (const auto& [ck, Ck] : jb) W[f].block<3, 3>(ci, ck) += w * Ci.transpose() * Ck;
-        }
-        for (const auto& [ci, Ci] : jb) {
-          gb.segment<3>(ci) += w * Ci.transpose() * r;
-          for (const auto& [ck, Ck] : jb) V.block<3, 3>(ci, ck) += w * Ci.transpose() * Ck;
-        }
-      }
-    }
-    for (int j = 1; j < J; ++j) {
-      V.block<3, 3>(pr.bone(j), pr.bone(j)) += pr.bone_prior[j];
-      gb.segment<3>(pr.bone(j)) -= pr.bone_prior[j] * (body.bone_mm[j] - templ.bone_mm[j]);
-    }
-    for (int m = 0; m < M; ++m) {
-      V.block<3, 3>(pr.marker(m), pr.marker(m)).diagonal().array() += pr.marker_weight[m];
-      gb.segment<3>(pr.marker(m)) -= pr.marker_weight[m] * (body.marker_mm[m] - templ.marker_mm[m]);
-    }
+    linearize(pr, body, poses, chains, n);
     // Try steps with growing damping until one lowers the cost.
     for (; lambda < 1e6; lambda *= 10) {
-      S = V;
-      S.diagonal() += lambda * V.diagonal();
-      rhs = gb;
-      std::vector<Eigen::LDLT<Eigen::MatrixXd>> Ui(F);
-      for (int f = 0; f < F; ++f) {
-        Eigen::MatrixXd Uf = U[f];
-        Uf.diagonal() += lambda * U[f].diagonal() + Eigen::VectorXd::Constant(np, 1e-6);
-        Ui[f].compute(Uf);
-        const Eigen::MatrixXd UiW = Ui[f].solve(W[f]);
-        S.noalias() -= W[f].transpose() * UiW;
-        rhs.noalias() -= UiW.transpose() * gp[f];
-      }
+      const Eigen::MatrixXd S = reduced(n, lambda, &rhs, &Ui);
       const Eigen::VectorXd db = S.ldlt().solve(rhs);
       KinematicBody next = body;
       for (int j = 1; j < J; ++j) next.bone_mm[j] += db.segment<3>(pr.bone(j));
       for (int m = 0; m < M; ++m) next.marker_mm[m] += db.segment<3>(pr.marker(m));
       std::vector<BodyPose> moved = poses;
       for (int f = 0; f < F; ++f) {
-        const Eigen::VectorXd dp = Ui[f].solve(gp[f] - W[f] * db);
+        const Eigen::VectorXd dp = Ui[f].solve(n.gp[f] - n.W[f] * db);
         moved[f].apply(next, dp.data());
       }
       const double c = pr.cost(next, moved);
@@ -143,41 +178,122 @@ void refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const Calib
       }
     }
   }
+  return poses;
+}
+
+// Greedy farthest-point picks over the template's track: each next frame is the one whose pose
+// differs most from every frame picked so far. Frames that see fewer than three quarters of the
+// best frame's markers are used only when too few others are left.
+std::vector<int> pick_varied_frames(const Problem& pr, const FitOptions& fit, int stretch, int count) {
+  const int M = pr.templ.markers();
+  std::vector<std::vector<float>> d(static_cast<std::size_t>(stretch));
+  track(pr, pr.templ, fit, stretch, &d);
+  std::vector<int> seen(stretch, 0);
+  int best_seen = 0;
+  for (int t = 0; t < stretch; ++t) {
+    for (int m = 0; m < M; ++m) seen[t] += pr.observed[static_cast<std::size_t>(t) * M + m] != 0;
+    if (!d[t].empty()) best_seen = std::max(best_seen, seen[t]);
+  }
+  std::vector<int> candidates;
+  for (int need : {(3 * best_seen + 3) / 4, fit.min_markers}) {
+    candidates.clear();
+    for (int t = 0; t < stretch; ++t)
+      if (!d[t].empty() && seen[t] >= need) candidates.push_back(t);
+    if (static_cast<int>(candidates.size()) >= count) break;
+  }
+  if (candidates.empty()) return {};
+  std::vector<double> nearest(candidates.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> picked;
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (seen[candidates[i]] > seen[candidates[next]]) next = i;
+  while (static_cast<int>(picked.size()) < std::min<int>(count, static_cast<int>(candidates.size()))) {
+    picked.push_back(candidates[next]);
+    const auto& a = d[candidates[next]];
+    std::size_t far = 0;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const auto& b = d[candidates[i]];
+      double sq = 0;
+      for (std::size_t k = 0; k < a.size(); ++k) sq += (a[k] - b[k]) * (a[k] - b[k]);
+      nearest[i] = std::min(nearest[i], sq);
+      if (nearest[i] > nearest[far]) far = i;
+    }
+    if (nearest[far] <= 0) break;  // every candidate is a pose already picked
+    next = far;
+  }
+  std::sort(picked.begin(), picked.end());
+  return picked;
 }
 
 }  // namespace
 
-KinematicBody calibrate_body(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
-                             const FitOptions& fit, const CalibrationOptions& options) {
+BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
+                               const FitOptions& fit, const CalibrationOptions& options) {
   const int J = templ.joints(), M = templ.markers();
   Problem pr{templ, xyz_mm, observed, {}, fit.robust_mm, 1.0 / (options.residual_mm * options.residual_mm), {}, {}};
-  std::vector<int> usable;
-  for (int t = 0; t < frames; ++t) {
-    int seen = 0;
-    for (int m = 0; m < M; ++m) seen += observed[static_cast<std::size_t>(t) * M + m] != 0;
-    if (seen >= fit.min_markers) usable.push_back(t);
-  }
-  const int F = std::min<int>(options.max_frames, static_cast<int>(usable.size()));
-  for (int i = 0; i < F; ++i) pr.frames.push_back(usable[static_cast<std::size_t>(i) * usable.size() / F]);
-  if (F == 0) return templ;
+  BodyCalibration out;
+  out.body = templ;
+  out.residuals.assign(M, {});
+  out.markers.assign(M, {});
+  out.bones.assign(J, {});
+  pr.frames = pick_varied_frames(pr, fit, frames, options.max_frames);
+  out.frames = pr.frames;
+  if (pr.frames.empty()) return out;
   // A bone may change its length freely but its direction hardly: the direction is the rest
   // pose's convention, which markers cannot tell (turning a joint's frame and its children's
   // offsets together moves no marker), so leaving it free would only blur the rotations.
   pr.bone_prior.assign(J, Mat3::Zero());
+  std::vector<Vec3> bone_sigma(J, Vec3::Zero());
   for (int j = 1; j < J; ++j) {
     const double length = templ.bone_mm[j].norm(), along = options.bone_sigma * length + 10.0;
     const Vec3 u = length > 1e-6 ? Vec3(templ.bone_mm[j] / length) : Vec3::Zero();
     pr.bone_prior[j] = u * u.transpose() / (along * along) +
                        (Mat3::Identity() - u * u.transpose()) / (options.bone_across_mm * options.bone_across_mm);
+    bone_sigma[j] = Vec3(along, options.bone_across_mm, options.bone_across_mm);
   }
+  std::vector<Vec3> marker_sigma;
   for (int m = 0; m < M; ++m) {
-    const double s = std::max(m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : 20.0, 5.0);
-    pr.marker_weight.push_back(1 / (s * s));
+    marker_sigma.push_back((m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : Vec3::Constant(20)).cwiseMax(5.0));
+    pr.marker_weight.push_back(marker_sigma.back().array().square().inverse().matrix());
   }
 
-  KinematicBody body = templ;
-  for (int pass = 0; pass < options.passes; ++pass) refine(pr, body, fit, options);
-  return body;
+  std::vector<BodyPose> poses;
+  for (int pass = 0; pass < options.passes; ++pass) poses = refine(pr, out.body, fit, options);
+
+  // Residuals, and the posterior of the body parameters: the inverse of the reduced normal matrix.
+  double sq = 0;
+  int n = 0;
+  Vec3 x;
+  for (int m = 0; m < M; ++m) {
+    double msq = 0;
+    for (std::size_t f = 0; f < pr.frames.size(); ++f)
+      if (pr.seen(static_cast<int>(f), m, x)) msq += (x - poses[f].marker(out.body, m)).squaredNorm(), ++out.residuals[m].frames;
+    out.residuals[m].rms_mm = out.residuals[m].frames ? std::sqrt(msq / out.residuals[m].frames) : 0;
+    sq += msq, n += out.residuals[m].frames;
+  }
+  out.rms_mm = n ? std::sqrt(sq / n) : 0;
+  Normal normal;
+  linearize(pr, out.body, poses, detail::ancestor_chains(templ.parents), normal);
+  const Eigen::MatrixXd S = reduced(normal, 0, nullptr, nullptr);
+  const Eigen::MatrixXd C = S.ldlt().solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
+  for (int m = 0; m < M; ++m) {
+    const int i = pr.marker(m);
+    out.markers[m].prior_sigma_mm = marker_sigma[m];
+    for (int k = 0; k < 3; ++k) out.markers[m].posterior_sigma_mm[k] = std::sqrt(std::max(C(i + k, i + k), 0.0));
+    out.markers[m].poorly_constrained =
+        (out.markers[m].posterior_sigma_mm.array() / marker_sigma[m].array()).mean() > options.poorly_constrained;
+  }
+  for (int j = 1; j < J; ++j) {
+    const Mat3 Cb = C.block<3, 3>(pr.bone(j), pr.bone(j));
+    const double length = templ.bone_mm[j].norm();
+    const Vec3 u = length > 1e-6 ? Vec3(templ.bone_mm[j] / length) : Vec3::UnitX();
+    const double along = std::sqrt(std::max(u.dot(Cb * u), 0.0));
+    const double across = std::sqrt(std::max((Cb.trace() - along * along) / 2, 0.0));
+    out.bones[j] = {bone_sigma[j], Vec3(along, across, across), false};
+    // Only a bone's length is free; its direction is the rest pose's convention, held by the prior.
+    out.bones[j].poorly_constrained = along > options.poorly_constrained * bone_sigma[j].x();
+  }
+  return out;
 }
 
 }  // namespace usolver::fit

@@ -22,7 +22,7 @@ KinematicBody template_body(const std::vector<std::string>& joints, const std::v
   const motion::BoundLayout bound = motion::bind_layout(layout, joints);
   b.marker_joint = bound.joint;
   b.marker_mm = bound.offset_mm;
-  for (const auto& m : layout.markers) b.marker_sigma_mm.push_back(m.sigma_mm + m.slide_mm);
+  for (const auto& m : layout.markers) b.marker_sigma_mm.push_back(m.sigma_mm);
   return b;
 }
 

@@ -170,7 +170,7 @@ std::vector<float> fit_take(const KinematicBody& template_body, const float* xyz
                             double rate_hz, double calibration_s, FitOptions options) {
   const int M = template_body.markers(), J = template_body.joints();
   const int stretch = std::clamp(static_cast<int>(std::lround(calibration_s * rate_hz)), 1, std::max(frames, 1));
-  KinematicFitter fitter(frames > 0 && calibration_s > 0 ? calibrate_body(template_body, xyz_mm, observed, stretch, options) : template_body, options);
+  KinematicFitter fitter(frames > 0 && calibration_s > 0 ? calibrate_body(template_body, xyz_mm, observed, stretch, options).body : template_body, options);
   std::vector<float> y(static_cast<std::size_t>(frames) * J * motion::kJointValues);
   for (int t = 0; t < frames; ++t)
     fitter.fit(xyz_mm + static_cast<std::size_t>(t) * M * 3, observed + static_cast<std::size_t>(t) * M,

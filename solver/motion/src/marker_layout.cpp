@@ -2,6 +2,7 @@
 #include "usolver/core/data_dir.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,24 @@ std::vector<std::string> MarkerLayout::names() const {
   for (const auto& m : markers) out.push_back(m.name);
   return out;
 }
+
+const MarkerGroup* MarkerLayout::group(const std::string& name) const {
+  for (const auto& g : groups)
+    if (g.name == name) return &g;
+  return nullptr;
+}
+
+namespace {
+
+// [x, y, z], or one number for all three axes (the isotropic spread of older files).
+Vec3 read_axes(const nlohmann::json& v, const std::string& what) {
+  if (v.is_number()) return Vec3::Constant(v.get<double>());
+  const auto a = v.get<std::vector<double>>();
+  if (a.size() != 3) throw BadInputError("expected " + what + " [x, y, z], got " + std::to_string(a.size()) + " numbers");
+  return {a[0], a[1], a[2]};
+}
+
+}  // namespace
 
 MarkerLayout load_marker_layout(const std::string& path) {
   std::ifstream in(path);
@@ -31,16 +50,28 @@ MarkerLayout load_marker_layout(const std::string& path) {
       p.name = m.at("name").get<std::string>();
       where = "marker " + p.name;
       p.joint = m.at("joint").get<std::string>();
-      const auto o = m.at("offset_mm").get<std::vector<double>>();
-      if (o.size() != 3) throw BadInputError(path + ": " + where + ": expected offset_mm [x, y, z], got " + std::to_string(o.size()) + " numbers");
-      p.offset_mm = Vec3(o[0], o[1], o[2]);
-      p.sigma_mm = m.value("sigma_mm", 10.0);
-      p.slide_mm = m.value("slide_mm", 0.0);
+      try {
+        p.offset_mm = read_axes(m.at("offset_mm"), "offset_mm");
+        if (m.contains("sigma_mm")) p.sigma_mm = read_axes(m.at("sigma_mm"), "sigma_mm");
+      } catch (const BadInputError& e) {
+        throw BadInputError(path + ": " + where + ": " + e.what());
+      }
+      p.group = m.value("group", "");
       p.residual_mm = m.value("residual_mm", -1.0);
-      if (!p.offset_mm.allFinite() || p.sigma_mm < 0 || p.slide_mm < 0)
-        throw BadInputError(path + ": " + where + ": expected finite offsets and non-negative sigma_mm, slide_mm");
+      if (!p.offset_mm.allFinite() || !p.sigma_mm.allFinite() || (p.sigma_mm.array() < 0).any())
+        throw BadInputError(path + ": " + where + ": expected finite offset_mm and a finite, non-negative sigma_mm");
       layout.markers.push_back(p);
     }
+    where = "groups";
+    for (const auto& g : j.value("groups", nlohmann::json::array())) {
+      MarkerGroup group{g.at("name").get<std::string>(), read_axes(g.at("shared"), "shared"), g.value("mirror_y", false)};
+      if (!(group.shared.array() >= 0).all() || !(group.shared.array() <= 1).all())
+        throw BadInputError(path + ": group " + group.name + ": expected shared in [0, 1] per axis");
+      layout.groups.push_back(group);
+    }
+    for (const auto& p : layout.markers)
+      if (!p.group.empty() && !layout.group(p.group))
+        throw BadInputError(path + ": marker " + p.name + ": group '" + p.group + "' is not in groups[]");
   } catch (const nlohmann::json::exception& e) {
     throw BadInputError(path + ": " + where + ": expected a marker layout (name, skeleton, markers[]): " + e.what());
   }
@@ -52,6 +83,11 @@ void save_marker_layout(const MarkerLayout& layout, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw BadInputError(path + ": cannot write the marker layout");
   auto js = [](const std::string& s) { return nlohmann::json(s).dump(); };
+  auto axes = [](const Vec3& v) {
+    char b[96];
+    std::snprintf(b, sizeof b, "[%.2f, %.2f, %.2f]", v.x(), v.y(), v.z());
+    return std::string(b);
+  };
   out << std::fixed << std::setprecision(2);
   out << "{\n \"name\": " << js(layout.name) << ",\n \"skeleton\": " << js(layout.skeleton)
       << ",\n \"units\": \"mm\",\n \"frame\": \"offset_mm is the marker in its joint's rest-aligned frame "
@@ -59,12 +95,21 @@ void save_marker_layout(const MarkerLayout& layout, const std::string& path) {
       << js(layout.calibration) << ",\n \"markers\": [\n";
   for (std::size_t i = 0; i < layout.markers.size(); ++i) {
     const auto& m = layout.markers[i];
-    out << "  {\"name\": " << js(m.name) << ", \"joint\": " << js(m.joint) << ", \"offset_mm\": [" << m.offset_mm.x()
-        << ", " << m.offset_mm.y() << ", " << m.offset_mm.z() << "], \"sigma_mm\": " << m.sigma_mm
-        << ", \"slide_mm\": " << m.slide_mm << ", \"residual_mm\": " << m.residual_mm << "}"
-        << (i + 1 < layout.markers.size() ? ",\n" : "\n");
+    out << "  {\"name\": " << js(m.name) << ", \"joint\": " << js(m.joint) << ", \"offset_mm\": " << axes(m.offset_mm)
+        << ", \"sigma_mm\": " << axes(m.sigma_mm) << (m.group.empty() ? "" : ", \"group\": " + js(m.group))
+        << ", \"residual_mm\": " << m.residual_mm << "}" << (i + 1 < layout.markers.size() ? ",\n" : "\n");
   }
-  out << " ]\n}\n";
+  out << " ]";
+  if (!layout.groups.empty()) {
+    out << ",\n \"groups\": [\n";
+    for (std::size_t i = 0; i < layout.groups.size(); ++i) {
+      const auto& g = layout.groups[i];
+      out << "  {\"name\": " << js(g.name) << ", \"shared\": " << axes(g.shared) << ", \"mirror_y\": "
+          << (g.mirror_y ? "true" : "false") << "}" << (i + 1 < layout.groups.size() ? ",\n" : "\n");
+    }
+    out << " ]";
+  }
+  out << "\n}\n";
 }
 
 std::string default_marker_layout_path() { return data_path("profiles/cmu41_layout.json"); }

@@ -2,6 +2,7 @@
 #include "usolver/core/data_dir.hpp"
 
 #include "usolver/network/model_metadata.hpp"
+#include "usolver/fit/actor_calibration.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/savitzky_golay.hpp"
@@ -78,25 +79,48 @@ class NetworkTakeSolver final : public TakeSolver {
 class KinematicTakeSolver final : public TakeSolver {
  public:
   explicit KinematicTakeSolver(const std::string& model_path)
-      : info_(read_model_info(model_path, read_safetensors(model_path))) {
-    const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
-    if (layout.names() != info_.markers)
-      throw BadInputError(model_path + ": its marker slots are not the shipped layout's (" + layout.name + "), which ik needs");
-    body_ = fit::template_body(info_.joints, info_.parents, info_.rest_offsets_mm, layout);
+      : info_(read_model_info(model_path, read_safetensors(model_path))), path_(model_path) {
+    use_layout(motion::load_marker_layout(motion::default_marker_layout_path()));
   }
   const ModelInfo& info() const override { return info_; }
   std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol, double rate_hz) override {
-    return fit::fit_take(body_, slotted.positions_mm.data(), slotted.valid.data(), slotted.frame_count, rate_hz);
+    // With an actor there is nothing left to calibrate; without, the take's first 2 s.
+    return fit::fit_take(body_, slotted.positions_mm.data(), slotted.valid.data(), slotted.frame_count, rate_hz, actor_ ? 0.0 : 2.0);
   }
   bool causal() const override { return true; }
   std::int64_t parameter_count() const override { return 0; }
+  bool use_actor(const fit::Actor& actor) override {
+    body_ = fit::body_for(actor, info_.joints, info_.parents, info_.markers, template_, "actor " + actor.name);
+    actor_ = true;
+    return true;
+  }
+  void use_layout(const motion::MarkerLayout& layout) override {
+    if (layout.names() != info_.markers)
+      throw BadInputError(path_ + ": its marker slots are not those of layout " + layout.name + ", which ik needs");
+    template_ = body_ = fit::template_body(info_.joints, info_.parents, info_.rest_offsets_mm, layout);
+    actor_ = false;
+  }
 
  private:
   ModelInfo info_;
-  fit::KinematicBody body_;
+  std::string path_;
+  fit::KinematicBody template_, body_;
+  bool actor_ = false;
 };
 
 }  // namespace
+
+fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
+                          int first, int count, int picks, fit::BodyCalibration* report) {
+  if (layout.names() != info.markers) throw BadInputError("calibration: layout " + layout.name + "'s markers are not the model's slots");
+  const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
+  if (count < 0) count = slotted.frame_count - first;
+  const std::size_t M = info.markers.size(), skip = static_cast<std::size_t>(first);
+  fit::CalibrationOptions options;
+  options.max_frames = picks;
+  return fit::calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,
+                              slotted.valid.data() + skip * M, count, options, report);
+}
 
 const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
   static const std::vector<std::pair<std::string, std::string>> names = [] {

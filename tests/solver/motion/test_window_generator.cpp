@@ -99,6 +99,7 @@ TEST(WindowGenerator, RandomisationPlacesAndReshapesSubjects) {
   const WindowGenerator ref(validation_library(), Split::validation, layout, config);
   WindowSample a, r;
   double max_thigh_shift = 0;
+  std::vector<double> head_dx[2];  // LFHD's and RFHD's x deviation: the head band moves as one
   for (std::uint64_t i = 0; i < 200; ++i) {
     gen.generate(i, a);
     ref.generate(i, r);
@@ -108,14 +109,18 @@ TEST(WindowGenerator, RandomisationPlacesAndReshapesSubjects) {
     for (int m = 0; m < 41; ++m) {
       const Vec3 o(a.marker_offsets_mm[m * 3], a.marker_offsets_mm[m * 3 + 1], a.marker_offsets_mm[m * 3 + 2]);
       const double d = (o - layout.markers[m].offset_mm).norm();
-      if (layout.markers[m].name == "LTHI") {
-        max_thigh_shift = std::max(max_thigh_shift, d);
-      } else if (layout.markers[m].slide_mm == 0) {
-        EXPECT_LT(d, 2 * std::sqrt(3.0) * layout.markers[m].sigma_mm + 0.14 * o.norm() + 1) << layout.markers[m].name;
-      }
+      if (layout.markers[m].name == "LTHI") max_thigh_shift = std::max(max_thigh_shift, std::abs(o.z() - layout.markers[m].offset_mm.z()));
+      // 2.5 sigma per axis at the largest body scale, plus the segment's own scaling.
+      EXPECT_LT(d, 2.5 * 1.1 * layout.markers[m].sigma_mm.norm() + 0.14 * o.norm() + 1) << layout.markers[m].name;
+      if (layout.markers[m].name == "LFHD" || layout.markers[m].name == "RFHD")
+        head_dx[layout.markers[m].name[0] == 'R'].push_back(o.x() - layout.markers[m].offset_mm.x());
     }
     for (int m = 0; m < 41; ++m)
       EXPECT_FLOAT_EQ(r.marker_offsets_mm[m * 3], static_cast<float>(layout.markers[m].offset_mm.x()));
   }
   EXPECT_GT(max_thigh_shift, 50.0);  // thigh markers go at arbitrary heights
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < head_dx[0].size(); ++i)
+    sab += head_dx[0][i] * head_dx[1][i], saa += head_dx[0][i] * head_dx[0][i], sbb += head_dx[1][i] * head_dx[1][i];
+  EXPECT_GT(sab / std::sqrt(saa * sbb), 0.5);  // correlated as the group says
 }

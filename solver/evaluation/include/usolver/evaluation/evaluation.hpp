@@ -1,6 +1,7 @@
 #pragma once
 // usolver-eval's and usolver-compare's scoring: a take solver on the held-out synthetic test split
-// (at a given noise) and on the real paired take cmu-01_01, in both protocols (docs/network.md).
+// (at a given noise) and on the real paired takes cmu-01_01 and cmu-05_13, in the protocols
+// offline, live and calibrated (docs/network.md, docs/baselines.md).
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -33,8 +34,16 @@ class Evaluation {
   /// subject, corrupted by `noise`: the offline result, then (unless !live) the live one.
   std::vector<EvalResult> synthetic(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise,
                                     bool live = true, int takes = 0) const;
-  /// The real capture's markers against the Vicon solve: offline, then (unless !live) live.
+  /// Each real capture's markers against its Vicon solve: offline, then (unless !live) live. A
+  /// solver with a calibration of its own (ik) starts from the layout model fitted without that
+  /// take (cross-actor: profiles/layouts/cmu41-without-<take>.json).
   std::vector<EvalResult> real(TakeSolver& solver, bool live = true) const;
+  /// Protocol `calibrated`: each take solved with the actor usolver-calibrate's calibration finds
+  /// on that take's own markers (never the ground truth), the synthetic takes at `noise` with the
+  /// layout model as prior, each real take with the layout model fitted without it. Empty when
+  /// the solver cannot use an actor.
+  std::vector<EvalResult> calibrated(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise,
+                                     int takes = 0) const;
 
   int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
   /// "synthetic test (N takes, subjects ...)", N = `takes` when positive and fewer than loaded.
@@ -45,13 +54,20 @@ class Evaluation {
  private:
   void check(const TakeSolver& solver) const;
 
+  struct RealTake {
+    std::string name;                  ///< e.g. cmu-01_01
+    motion::PairedTake paired;
+    motion::MarkerTrajectories slotted;
+    double rate_hz = 120;
+    motion::MarkerLayout held_out;     ///< the layout model fitted without this take
+    std::string label() const { return "real " + name + " (Vicon markers vs Vicon solve)"; }
+  };
+
   std::uint64_t seed_;
   motion::MarkerLayout layout_;
   motion::BoundLayout bound_;
   motion::MotionLibrary test_;
-  motion::PairedTake real_;
-  motion::MarkerTrajectories real_slotted_;
-  double real_rate_hz_ = 120;
+  std::vector<RealTake> real_;
   std::vector<std::string> missing_;
 };
 

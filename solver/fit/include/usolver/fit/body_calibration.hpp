@@ -1,5 +1,6 @@
 #pragma once
-// Calibrates a subject's bones and marker placements from a stretch of their own capture.
+// Calibrates an actor's bones and marker placements from a stretch of their own capture, from
+// the markers alone (no solve given): bundle adjustment over frames picked for pose variety.
 #include <cstdint>
 #include <vector>
 
@@ -10,18 +11,45 @@ namespace usolver::fit {
 struct CalibrationOptions {
   int passes = 1;             ///< each: track the frames with the body so far, then bundle-adjust
   int iterations = 15;        ///< Levenberg-Marquardt iterations over poses and body together
-  int max_frames = 40;        ///< frames used, spread evenly over the stretch
+  int max_frames = 40;        ///< frames used, picked for pose variety over the stretch
   double residual_mm = 10;    ///< expected marker noise: weighs the data against the priors
   double bone_sigma = 0.15;   ///< prior: a bone's length within this fraction of the template's (plus 10 mm)
   double bone_across_mm = 5;  ///< and its end within this of the template's direction
+  /// A bone length or marker offset is poorly constrained when the motion leaves its posterior
+  /// standard deviation above this fraction of its prior's (a marker: on average over its axes):
+  /// the prior, not the markers, decided it.
+  double poorly_constrained = 0.75;
+};
+
+/// How well the take pinned down one marker offset or bone.
+struct Constraint {
+  Vec3 prior_sigma_mm = Vec3::Zero();      ///< per axis (bones: along, across, across)
+  Vec3 posterior_sigma_mm = Vec3::Zero();  ///< the same axes, after the frames
+  bool poorly_constrained = false;
+};
+
+struct MarkerResidual {
+  double rms_mm = 0;  ///< RMS over the picked frames where it was seen, robust inliers and outliers alike
+  int frames = 0;     ///< picked frames it was seen in
+};
+
+struct BodyCalibration {
+  KinematicBody body;
+  std::vector<int> frames;               ///< the picked frames (0-based within the stretch), in order
+  std::vector<MarkerResidual> residuals; ///< per marker
+  std::vector<Constraint> markers;       ///< per marker offset
+  std::vector<Constraint> bones;         ///< per joint (the root's is empty)
+  double rms_mm = 0;                     ///< over every seen marker of every picked frame
 };
 
 /// Bundle adjustment over a stretch of `frames` frames (markers * 3 floats and markers flags
-/// each): the poses of up to max_frames of them (started by the per-frame fit with the template)
-/// and the bone offsets b_j and marker offsets o_m together, robust to outliers, with Gaussian
-/// priors around the template (marker_sigma_mm, bone_sigma): what the frames do not pin down
-/// (a joint's twist that no marker shows, say) stays as the template has it.
-KinematicBody calibrate_body(const KinematicBody& template_body, const float* xyz_mm, const std::uint8_t* observed,
-                             int frames, const FitOptions& fit = {}, const CalibrationOptions& options = {});
+/// each): the poses of up to max_frames of them and the bone offsets b_j and marker offsets o_m
+/// together, robust to outliers, with Gaussian priors around the template (marker_sigma_mm per
+/// axis, bone_sigma): what the frames do not pin down (a joint's twist that no marker shows, say)
+/// stays as the template has it, and is reported as poorly constrained. The frames are picked
+/// greedily for the most different poses (the template's own track of the stretch): a range of
+/// motion pins the joint centres, as a functional calibration does.
+BodyCalibration calibrate_body(const KinematicBody& template_body, const float* xyz_mm, const std::uint8_t* observed,
+                               int frames, const FitOptions& fit = {}, const CalibrationOptions& options = {});
 
 }  // namespace usolver::fit

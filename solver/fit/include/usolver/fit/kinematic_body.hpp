@@ -16,7 +16,7 @@ struct KinematicBody {
   std::vector<Vec3> bone_mm;       ///< b_j: joint j's rest position relative to its parent (root: 0)
   std::vector<int> marker_joint;   ///< the joint marker m rides
   std::vector<Vec3> marker_mm;     ///< o_m: marker m in its joint's frame
-  std::vector<double> marker_sigma_mm;  ///< how far o_m may sit from the template between people
+  std::vector<Vec3> marker_sigma_mm;  ///< per axis of o_m: how far it may sit from the template between actors
 
   int joints() const { return static_cast<int>(parents.size()); }
   int markers() const { return static_cast<int>(marker_joint.size()); }

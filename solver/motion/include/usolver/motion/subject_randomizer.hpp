@@ -1,6 +1,6 @@
 #pragma once
-// Draws a synthetic subject: body proportions and a marker layout around the calibrated one,
-// sized per marker from how real placements vary between people.
+// Draws a synthetic subject: body proportions and a marker layout from the layout model (the
+// layout's mean placements, per-axis spreads and groups; docs/data.md "Layout variety").
 #include <vector>
 
 #include "usolver/motion/marker_layout.hpp"
@@ -11,7 +11,7 @@ namespace usolver::motion {
 struct RandomizationConfig {
   double body_scale = 0.10;         ///< every bone scaled by one factor uniform in 1 +- this
   double bone_scale = 0.03;         ///< and each bone by its own factor uniform in 1 +- this
-  double marker_spread = 1.0;       ///< multiplies every marker's sigma_mm and slide_mm
+  double marker_spread = 1.0;       ///< multiplies every marker's sigma_mm
   double volume_half_mm = 2000.0;   ///< root placed uniformly in +-this on X and Y (capture volume)
   bool random_heading = true;       ///< subject turned about Z by a uniform angle
 };
@@ -22,11 +22,15 @@ struct SubjectSample {
   std::vector<Vec3> marker_offset_mm;  ///< p_JM per marker, joint frame
 };
 
+/// True for R... when the layout also has L...: the right twin of a left/right marker pair.
+bool is_right_twin(const MarkerLayout& layout, const std::string& name);
+
 /// The subject as calibrated: unit scales, the layout's own offsets.
 SubjectSample reference_subject(const MarkerLayout& layout, int joints);
 
-/// `rest_offsets_mm` / `parents`: the profile skeleton (a segment's direction is its first
-/// child's rest offset; thigh, shank and arm markers slide along it by up to slide_mm).
+/// `rest_offsets_mm` / `parents`: the profile skeleton. A marker's mean offset scales with its
+/// segment (the joint's first child), its deviation with the body; each axis is normal with the
+/// marker's sigma_mm (clipped at 2.5 sigma), part of it drawn once per group (MarkerGroup).
 SubjectSample sample_subject(const RandomizationConfig& config, const MarkerLayout& layout, const BoundLayout& bound,
                              const std::vector<Vec3>& rest_offsets_mm, const std::vector<int>& parents, Rng& rng);
 

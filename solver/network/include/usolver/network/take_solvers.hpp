@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "usolver/fit/actor.hpp"
+#include "usolver/fit/body_calibration.hpp"
 #include "usolver/network/take_solver.hpp"
 
 namespace usolver::network {
@@ -22,7 +24,19 @@ class TakeSolver {
   /// True when each frame depends on earlier frames only, so offline and live are one solve.
   virtual bool causal() const = 0;
   virtual std::int64_t parameter_count() const = 0;  ///< learnt parameters (0 for a fit)
+  /// Solves every later take with this actor (ik: its body, no calibration of its own). False
+  /// when the solver cannot use an actor (the networks infer the actor from the markers); the
+  /// caller says so. Throws BadInputError when the actor is not in the solver's skeleton.
+  virtual bool use_actor(const fit::Actor&) { return false; }
+  /// The layout model the solver's own calibration starts from (ik); the others ignore it.
+  virtual void use_layout(const motion::MarkerLayout&) {}
 };
+
+/// usolver-calibrate's calibration of the actor in frames [first, first + count) of `slotted`
+/// (info.markers order; count < 0: to the end), with `layout` (a layout model) as the prior on
+/// marker offsets and info's reference skeleton as the template; `picks` frames for pose variety.
+fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
+                          int first = 0, int count = -1, int picks = 60, fit::BodyCalibration* report = nullptr);
 
 /// (name, what it is) of every solver make_take_solver knows.
 const std::vector<std::pair<std::string, std::string>>& take_solver_names();

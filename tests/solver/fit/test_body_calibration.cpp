@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include "toy_body.hpp"
+#include "usolver/fit/body_calibration.hpp"
+
+using namespace usolver;
+using namespace usolver::fit;
+
+namespace {
+
+// An actor unlike the template: every bone 8 % longer, every marker moved by up to 25 mm.
+KinematicBody actor_of(const KinematicBody& templ) {
+  KinematicBody a = templ;
+  for (int j = 1; j < a.joints(); ++j) a.bone_mm[j] *= 1.08;
+  for (int m = 0; m < a.markers(); ++m) a.marker_mm[m] += Vec3(std::sin(1.7 * m), std::cos(2.3 * m), std::sin(0.9 * m + 1)) * 14.0;
+  return a;
+}
+
+struct Take {
+  std::vector<float> xyz;
+  std::vector<std::uint8_t> seen;
+  int frames = 0;
+};
+
+// `frames` frames of the actor's markers; `motion` scales the pose's time (0: one pose held).
+Take take_of(const KinematicBody& actor, int frames, double motion) {
+  Take t;
+  t.frames = frames;
+  for (int f = 0; f < frames; ++f) {
+    const auto x = toy::markers(actor, toy::pose(actor, static_cast<int>(f * motion)));
+    t.xyz.insert(t.xyz.end(), x.begin(), x.end());
+  }
+  t.seen.assign(static_cast<std::size_t>(frames) * actor.markers(), 1);
+  return t;
+}
+
+}  // namespace
+
+TEST(BodyCalibration, RecoversAnActorsBonesAndMarkersFromARangeOfMotion) {
+  const KinematicBody templ = toy::body(), actor = actor_of(templ);
+  const Take t = take_of(actor, 400, 1.0);
+  CalibrationOptions options;
+  options.residual_mm = 2;
+  const BodyCalibration cal = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames, {}, options);
+  EXPECT_EQ(static_cast<int>(cal.frames.size()), options.max_frames);
+  EXPECT_LT(cal.rms_mm, 1.0);
+  double bone = 0, marker = 0, before = 0;
+  for (int j = 1; j < actor.joints(); ++j) bone = std::max(bone, (cal.body.bone_mm[j] - actor.bone_mm[j]).norm());
+  for (int m = 0; m < actor.markers(); ++m) {
+    marker = std::max(marker, (cal.body.marker_mm[m] - actor.marker_mm[m]).norm());
+    before = std::max(before, (templ.marker_mm[m] - actor.marker_mm[m]).norm());
+  }
+  EXPECT_LT(bone, 3.0);    // mm: from up to 34 mm off
+  EXPECT_LT(marker, 3.0);  // mm
+  EXPECT_GT(before, 20.0);
+  for (const auto& c : cal.markers) EXPECT_FALSE(c.poorly_constrained);
+}
+
+TEST(BodyCalibration, PicksFramesOfDifferentPoses) {
+  const KinematicBody templ = toy::body();
+  // The motion holds still for 300 frames, then moves for 100: the picks go to the moving part.
+  Take still = take_of(templ, 300, 0.0), moving = take_of(templ, 100, 3.0);
+  still.xyz.insert(still.xyz.end(), moving.xyz.begin(), moving.xyz.end());
+  still.seen.insert(still.seen.end(), moving.seen.begin(), moving.seen.end());
+  const BodyCalibration cal = calibrate_body(templ, still.xyz.data(), still.seen.data(), 400);
+  int in_still = 0;
+  for (int f : cal.frames) in_still += f < 300;
+  EXPECT_LE(in_still, 1);
+  EXPECT_GE(cal.frames.size(), 30u);
+}
+
+TEST(BodyCalibration, ATakeWithTooLittleMotionIsReportedAsPoorlyConstrained) {
+  const KinematicBody templ = toy::body(), actor = actor_of(templ);
+  const Take t = take_of(actor, 200, 0.0);  // one pose, held
+  const BodyCalibration cal = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames);
+  int weak_bones = 0;
+  for (const auto& b : cal.bones) weak_bones += b.poorly_constrained;
+  EXPECT_GE(weak_bones, 3);
+  const Take moving = take_of(actor, 400, 1.0);
+  const BodyCalibration good = calibrate_body(templ, moving.xyz.data(), moving.seen.data(), moving.frames);
+  int good_weak = 0;
+  for (const auto& b : good.bones) good_weak += b.poorly_constrained;
+  EXPECT_LT(good_weak, weak_bones);
+}
+
+TEST(BodyCalibration, NoUsableFrameLeavesTheTemplate) {
+  const KinematicBody templ = toy::body();
+  Take t = take_of(templ, 10, 1.0);
+  std::fill(t.seen.begin(), t.seen.end(), 0);
+  const BodyCalibration cal = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames);
+  EXPECT_TRUE(cal.frames.empty());
+  EXPECT_EQ(cal.body.marker_mm, templ.marker_mm);
+}
