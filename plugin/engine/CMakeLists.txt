@@ -5,9 +5,10 @@ add_library(usolver::engine_api ALIAS usolver_engine_api)
 target_include_directories(usolver_engine_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_engine_api INTERFACE usolver::wire)
 
-# usolver::engine, SolveEngine: label mapping, per-subject window rings, the solve thread, output profiles.
-add_library(usolver_engine src/marker_mapper.cpp src/window_ring.cpp src/solve_engine.cpp)
+# usolver::engine, SolveEngine: label mapping, per-subject window rings, the solve thread, output
+# profiles, online actor calibration.
+add_library(usolver_engine src/marker_mapper.cpp src/window_ring.cpp src/online_calibration.cpp src/solve_engine.cpp)
 add_library(usolver::engine ALIAS usolver_engine)
 target_link_libraries(usolver_engine
-  PUBLIC usolver::engine_api usolver::solver usolver::core
+  PUBLIC usolver::engine_api usolver::solver usolver::fit usolver::core
   PRIVATE usolver::concurrentqueue spdlog::spdlog)

@@ -17,6 +17,7 @@ struct Options {
   std::string solver = "usolver", model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
+  bool per_joint = false;
 };
 
 int evaluate(const Options& o) {
@@ -38,6 +39,19 @@ int evaluate(const Options& o) {
     std::printf("| %s | %s | %s | %.0f | %.1f | %.1f | %.1f | %.2f |\n", r.data.c_str(), r.noise.c_str(), r.protocol.c_str(),
                 r.frames, r.mpjpe_mm, r.mpjre_deg, r.mpmpe_mm, r.accel_error_mm);
     rows.push_back(r);
+  }
+  if (o.per_joint) {
+    const auto& joints = solver->info().joints;
+    std::printf("\nMPJPE per joint, mm (rows as above)\n\n| data | protocol |");
+    for (const auto& j : joints) std::printf(" %s |", j.c_str());
+    std::printf("\n|---|---|");
+    for (std::size_t j = 0; j < joints.size(); ++j) std::printf("---:|");
+    std::printf("\n");
+    for (const auto& r : results) {
+      std::printf("| %s, %s | %s |", r.data.substr(0, r.data.find(" (")).c_str(), r.noise.c_str(), r.protocol.c_str());
+      for (double v : r.joint_mpjpe_mm) std::printf(" %.1f |", v);
+      std::printf("\n");
+    }
   }
   if (!eval.real_missing().empty()) {
     std::string m;
@@ -63,6 +77,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", o.json, "also write the results here");
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
+  app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));
   app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 256));
   return tool_main(app, argc, argv, [&] { return evaluate(o); });

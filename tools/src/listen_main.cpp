@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
             ? " | solver behind: " + std::to_string(status->skipped) + " of " + std::to_string(status->frames_in) + " skipped"
             : "";
         if (status && status->refused) behind += " | refused " + std::to_string(status->refused) + " (limits)";
+        if (status)
+          for (const auto& cal : status->calibrations)
+            behind += " | " + cal.subject + ": " + cal.state +
+                      (cal.updates ? " (" + std::to_string(cal.updates) + "x, " + std::to_string(static_cast<int>(cal.rms_mm + 0.5f)) + " mm)" : "");
         std::fprintf(stderr, "%spose rate %6.1f Hz | frames %llu | dropped %llu | pipeline p50 %.3f ms p99 %.3f ms | solver %s%s%s",
                      tty ? "\r" : "", last_print ? static_cast<double>(window) * 1e9 / static_cast<double>(now - last_print) : 0.0,
                      static_cast<unsigned long long>(c.poses), static_cast<unsigned long long>(c.dropped), l.p50, l.p99,
@@ -84,7 +88,7 @@ int main(int argc, char** argv) {
         }
         case ReceiverEvent::skeleton: {
           const auto* s = receiver.skeleton(receiver.last_subject());
-          spdlog::debug("skeleton '{}' version {:016x}", s->subject, s->version);
+          spdlog::info("skeleton of '{}': version {:016x}", s->subject, s->version);
           break;
         }
         case ReceiverEvent::publisher_restarted:
@@ -104,6 +108,11 @@ int main(int argc, char** argv) {
         skeletons[subject] = {{"joints", s->joint_names.size()}, {"profile", s->profile}, {"length_unit", s->length_unit},
                               {"up_axis", s->up_axis}, {"handedness", s->handedness}, {"version", s->version}};
     const auto* status = receiver.status();
+    nlohmann::json calibrations = nlohmann::json::object();  // per subject, as the publisher's newest Status says
+    if (status)
+      for (const auto& cal : status->calibrations)
+        calibrations[cal.subject] = {{"state", cal.state}, {"updates", cal.updates}, {"rms_mm", cal.rms_mm},
+                                     {"skeleton_version", cal.skeleton_version}};
     nlohmann::json summary = {
         {"frames", c.poses},
         {"rate_hz", span_s > 0 ? static_cast<double>(c.poses - 1) / span_s : 0.0},
@@ -119,6 +128,7 @@ int main(int argc, char** argv) {
         {"publisher_refused", status ? status->refused : 0},  // frames past the publisher's limits
         {"subjects", receiver.subjects()},
         {"skeletons", skeletons},
+        {"calibrations", calibrations},
         {"solver", status ? status->solver : ""},
         {"pipeline_latency_ms", latency_json(pl)},
         {"end_to_end_latency_ms", latency_json(e2e)},

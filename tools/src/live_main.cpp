@@ -50,8 +50,20 @@ int main(int argc, char** argv) {
   bool json = false;
   app.add_option("--in", options.in_endpoint, "endpoint to connect for MarkerFrames")->capture_default_str();
   app.add_option("--out", options.out_endpoint, "endpoint to bind for poses")->capture_default_str();
-  app.add_option("--solver", engine.solver, "usolver (the network) or cluster (classical, approximate)")
-      ->check(CLI::IsMember({"usolver", "cluster"}))->capture_default_str();
+  app.add_option("--solver", engine.solver, "usolver (the network), ik (the kinematic fit, solving with each subject's actor) "
+                 "or cluster (classical, approximate)")
+      ->check(CLI::IsMember({"usolver", "ik", "cluster"}))->capture_default_str();
+  std::vector<std::string> actors;
+  app.add_option("--actor", actors, "SUBJECT=ACTOR.json (repeatable): solve that subject with an actor from usolver-calibrate")
+      ->check([](const std::string& v) {
+        const auto eq = v.find('=');
+        return eq == std::string::npos || eq == 0 || eq + 1 == v.size() ? "expected SUBJECT=ACTOR.json, got '" + v + "'" : std::string();
+      });
+  bool no_calibration = false;
+  app.add_flag("--no-online-calibration", no_calibration, "do not calibrate subjects' actors from their streams");
+  app.add_option("--freeze-calibration-after", engine.calibration_freeze_s,
+                 "stop refining each subject's calibration after this many seconds of its stream (0 = never)")
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--model", engine.model_path, "U-Solver model file (default: the shipped streaming model, which solves every frame; "
                  "a window model such as usolver-cmu41 solves the newest window when it can)");
   app.add_option("--output-profile", engine.output_profile,
@@ -68,6 +80,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
   app.add_flag("--json", json, "at the end, print the run's summary (counters, latency, memory) as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
+    engine.online_calibration = !no_calibration;
+    for (const auto& a : actors) engine.actors.emplace_back(a.substr(0, a.find('=')), a.substr(a.find('=') + 1));
     auto solver = std::make_unique<PluginEngine>(engine);
     const auto info = solver->info();
     const auto skeleton = solver->skeleton("");

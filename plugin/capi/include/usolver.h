@@ -32,14 +32,15 @@ extern "C" {
 /* 2: usolver_pose and usolver_counters carry struct_size (set by the caller; they may grow at the
    end), usolver_counters gains source_restarts and subjects_refused, usolver_options max_subjects.
    A host built against ABI 1 still gets its own table from usolver_get_api(1). */
-#define USOLVER_ABI_VERSION 2u
+#define USOLVER_ABI_VERSION 3u
 #define USOLVER_SUBJECT_CAPACITY 64 /* bytes, including the terminating NUL */
 
 typedef enum usolver_result {
   USOLVER_OK = 0,
   USOLVER_NO_POSE = 1,             /* an expected non-event: no new pose (yet) */
   USOLVER_ERROR_ARGUMENT = -1,     /* a null pointer, a bad count, an unknown name */
-  USOLVER_ERROR_INPUT = -2,        /* a model or marker profile file it cannot use */
+  USOLVER_ERROR_INPUT = -2,        /* a model, marker profile or actor file it cannot use */
+  USOLVER_ERROR_MODEL = -2,        /* the same code, by the name of its commonest cause */
   USOLVER_ERROR_CAPACITY = -3,     /* the caller's joint arrays are too small */
   USOLVER_ERROR_INTERNAL = -4,     /* anything else (e.g. out of memory) */
   USOLVER_ERROR_CPU = -5           /* the library was built for instructions this CPU lacks
@@ -56,7 +57,8 @@ typedef struct usolver_engine usolver_engine; /* opaque */
 
 typedef struct usolver_options {
   uint32_t struct_size;          /* sizeof(usolver_options); default_options sets it */
-  const char* solver;            /* "usolver" (the network, default) or "cluster" */
+  const char* solver;            /* "usolver" (the network, default), "ik" (the kinematic fit; model_path:
+                                    a model file whose skeleton and markers it uses) or "cluster" */
   const char* marker_profile;    /* the cluster solver's marker profile JSON; NULL = shipped */
   int32_t threads;               /* LibTorch threads of a window network solver, 1..64; default 1 */
   int32_t lookahead_frames;      /* solve frame newest - k; default 0 (causal); a streaming
@@ -68,6 +70,13 @@ typedef struct usolver_options {
   /* ABI 2 */
   int32_t max_subjects;          /* subjects solved at once, 1..1024; frames of further subjects are
                                     refused and counted (subjects_refused); default 16 */
+  /* ABI 3 */
+  int32_t online_calibration;    /* 1 (default): calibrate each subject's actor from its stream (a
+                                    first estimate after 3 s, refined every 10 s; the ik solver
+                                    solves with it, and each new actor's bones make a new skeleton
+                                    version); 0: off */
+  float calibration_freeze_s;    /* > 0: a subject's calibration stops refining after this many seconds
+                                    of its stream (frozen); default 0: refined while it runs */
 } usolver_options;
 
 /* SMPTE timecode of a frame; rate_num / rate_den frames per second (e.g. 30000/1001); subframe
@@ -116,6 +125,8 @@ typedef struct usolver_pose {
   uint32_t joint_capacity;
   usolver_joint_pose* joints;
   float* confidence;             /* per joint, 0 (guessed) .. 1 (well observed) */
+  /* ABI 3, filled when struct_size holds it */
+  uint64_t skeleton_version;     /* of the subject's skeleton (get_subject_skeleton) this pose indexes into */
 } usolver_pose;
 
 typedef struct usolver_skeleton {
@@ -141,6 +152,23 @@ typedef struct usolver_counters {
                                     ahead or back: a new take, a replay loop, a corrupt number */
   uint64_t subjects_refused;     /* frames of subjects beyond options.max_subjects */
 } usolver_counters;
+
+/* Where a subject's actor calibration stands (ABI 3). */
+typedef enum usolver_calibration_state {
+  USOLVER_CALIBRATION_NONE = 0,        /* none: online calibration off, or the subject not seen yet */
+  USOLVER_CALIBRATION_COLLECTING = 1,  /* keeping frames for the first estimate */
+  USOLVER_CALIBRATION_CALIBRATED = 2,  /* an actor calibrated from the stream; still refined */
+  USOLVER_CALIBRATION_FROZEN = 3,      /* calibrated, no longer refined */
+  USOLVER_CALIBRATION_GIVEN = 4        /* an actor file was given (set_actor) */
+} usolver_calibration_state;
+
+typedef struct usolver_calibration {
+  uint32_t struct_size;          /* sizeof(usolver_calibration), set by the caller */
+  int32_t state;                 /* usolver_calibration_state */
+  uint32_t updates;              /* actors calibrated from the stream so far */
+  float rms_mm;                  /* marker residual of the newest one */
+  float seconds;                 /* of stream it was calibrated on */
+} usolver_calibration;
 
 typedef struct usolver_api {
   uint32_t abi_version;          /* USOLVER_ABI_VERSION this table implements */
@@ -173,6 +201,17 @@ typedef struct usolver_api {
 
   /* The calling thread's last error message ("" if none); valid until its next failing call. */
   const char* (*last_error)(void);
+
+  /* ABI 3: actors (docs/data.md). `subject`'s skeleton: its actor's bones once it has one; the
+     pointers stay valid until the next call for that subject or destroy. */
+  usolver_result (*get_subject_skeleton)(usolver_engine* engine, const char* subject, usolver_skeleton* out);
+  usolver_result (*get_calibration)(const usolver_engine* engine, const char* subject, usolver_calibration* out);
+  /* Stops refining `subject`'s calibration (it keeps its newest actor); USOLVER_ERROR_ARGUMENT
+     when the engine has not seen the subject. */
+  usolver_result (*freeze_calibration)(usolver_engine* engine, const char* subject);
+  /* Solves `subject` with the actor file at actor_path (usolver-calibrate) from its next frame;
+     a bad or mismatched file is USOLVER_ERROR_MODEL (= USOLVER_ERROR_INPUT), named in last_error. */
+  usolver_result (*set_actor)(usolver_engine* engine, const char* subject, const char* actor_path);
 } usolver_api;
 
 #if defined(_WIN32)
@@ -181,8 +220,9 @@ typedef struct usolver_api {
 #define USOLVER_EXPORT __attribute__((visibility("default")))
 #endif
 
-/* The library's only exported symbol. NULL when abi_version is not one it implements (1 and 2:
-   an ABI 1 table writes ABI 1's usolver_counters, without struct_size). */
+/* The library's only exported symbol. NULL when abi_version is not one it implements (1, 2 and
+   3: an ABI 1 table writes ABI 1's usolver_counters, without struct_size; an ABI 2 table ends
+   before get_subject_skeleton). */
 USOLVER_EXPORT const usolver_api* usolver_get_api(uint32_t abi_version);
 
 #ifdef __cplusplus

@@ -6,22 +6,40 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "c_api_table.hpp"
 #include "usolver/plugin/c_conversions.hpp"
 #include "usolver/plugin/solve_engine.hpp"
+#include "usolver/fit/actor.hpp"
 #include "usolver/solver/cluster_solver.hpp"
+#include "usolver/solver/kinematic_solver.hpp"
 #include "usolver/solver/network_solver.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/wire/codec.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/core/printable.hpp"
+
+// A skeleton and the C arrays get_skeleton points into.
+struct CSkeleton {
+  usolver::SkeletonDefinition def;
+  std::vector<const char*> joint_names;
+  std::vector<float> rest_offsets;
+  void set(usolver::SkeletonDefinition d) {
+    def = std::move(d);
+    joint_names.clear(), rest_offsets.clear();
+    for (const auto& n : def.joint_names) joint_names.push_back(n.c_str());
+    for (const auto& r : def.rest_offsets) rest_offsets.insert(rest_offsets.end(), {r.x, r.y, r.z});
+  }
+};
 
 struct usolver_engine {
   std::unique_ptr<usolver::SolveEngine> engine;
-  usolver::SkeletonDefinition skeleton;  // in the output profile
-  std::vector<const char*> joint_names;
-  std::vector<float> rest_offsets;
+  CSkeleton skeleton;  // in the output profile, before any actor
+  std::mutex subject_skeletons_mutex;
+  std::map<std::string, CSkeleton> subject_skeletons;  // get_subject_skeleton's, per subject
   std::atomic<std::uint64_t> rejected_frames{0};
   usolver::MarkerFrame scratch;  // push_frame's, one pushing thread
 };
@@ -64,11 +82,12 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     usolver_options o;
     c_abi::default_options(&o);
     if (user) {
-      // An ABI 1 host's options end before max_subjects: what it did not set keeps its default.
+      // An older host's options end sooner: what it did not set keeps its default.
       if (user->struct_size < c_abi::options_size_v1 || user->struct_size > sizeof(usolver_options))
         return fail(USOLVER_ERROR_ARGUMENT, "create: options.struct_size is " + std::to_string(user->struct_size) +
                                                 ", expected " + std::to_string(sizeof(usolver_options)) + " (or ABI 1's " +
-                                                std::to_string(c_abi::options_size_v1) + "; call default_options first)");
+                                                std::to_string(c_abi::options_size_v1) + ", ABI 2's " +
+                                                std::to_string(c_abi::options_size_v2) + "; call default_options first)");
       std::memcpy(&o, user, user->struct_size);
     }
     if (auto problem = c_abi::options_problem(o); !problem.empty()) return fail(USOLVER_ERROR_ARGUMENT, "create: " + problem);
@@ -80,10 +99,12 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     std::unique_ptr<PoseSolver> solver;
     if (solver_name == "usolver") {
       solver = make_network_solver(model_path ? model_path : default_streaming_model_path(), o.threads);
+    } else if (solver_name == "ik") {
+      solver = make_kinematic_solver(model_path ? model_path : default_model_path(), motion::default_marker_layout_path());
     } else if (solver_name == "cluster") {
       solver = make_cluster_solver(load_marker_profile(o.marker_profile ? o.marker_profile : default_profile_path()));
     } else {
-      return fail(USOLVER_ERROR_ARGUMENT, "create: unknown solver '" + solver_name + "' (expected usolver or cluster)");
+      return fail(USOLVER_ERROR_ARGUMENT, "create: unknown solver '" + solver_name + "' (expected usolver, ik or cluster)");
     }
     if (o.lookahead_frames < 0 || o.lookahead_frames >= solver->window_frames())
       return fail(USOLVER_ERROR_ARGUMENT, "create: lookahead_frames " + std::to_string(o.lookahead_frames) +
@@ -94,11 +115,11 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     eo.frames_in_flight = o.frames_in_flight;
     eo.poses_queued = o.poses_queued;
     eo.max_subjects = o.max_subjects;
+    eo.online_calibration = o.online_calibration != 0;
+    eo.calibration.freeze_after_s = o.calibration_freeze_s;
     auto e = std::make_unique<usolver_engine>();
     e->engine = std::make_unique<SolveEngine>(std::move(solver), eo);
-    e->skeleton = e->engine->skeleton("");
-    for (const auto& n : e->skeleton.joint_names) e->joint_names.push_back(n.c_str());
-    for (const auto& r : e->skeleton.rest_offsets) e->rest_offsets.insert(e->rest_offsets.end(), {r.x, r.y, r.z});
+    e->skeleton.set(e->engine->skeleton(""));
     *out = e.release();
     return USOLVER_OK;
   });
@@ -163,10 +184,10 @@ usolver_result push_frame(usolver_engine* e, const usolver_marker_frame* f) {
 
 usolver_result check_pose_buffer(const usolver_engine* e, const usolver_pose* out, const char* call) {
   if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, std::string(call) + ": engine or pose is NULL");
-  if (out->struct_size < sizeof(usolver_pose))
+  if (out->struct_size < c_abi::pose_size_v2)  // ABI 2's ends before skeleton_version
     return fail(USOLVER_ERROR_ARGUMENT, std::string(call) + ": pose.struct_size is " + std::to_string(out->struct_size) +
                                             ", expected " + std::to_string(sizeof(usolver_pose)));
-  const auto joints = e->skeleton.joint_names.size();
+  const auto joints = e->skeleton.def.joint_names.size();
   if (!out->joints || out->joint_capacity < joints)
     return fail(USOLVER_ERROR_CAPACITY, std::string(call) + ": pose.joints holds " +
                                             std::to_string(out->joints ? out->joint_capacity : 0) + " joints, the skeleton has " +
@@ -186,6 +207,7 @@ void copy_pose(const PoseFrame& p, usolver_pose* out) {
   if (p.timecode) out->timecode = c_abi::to_c(*p.timecode);
   out->quality = p.quality;
   out->joint_count = static_cast<std::uint32_t>(p.joints.size());
+  if (out->struct_size >= sizeof(usolver_pose)) out->skeleton_version = p.skeleton_version;
   for (std::size_t j = 0; j < p.joints.size(); ++j) {
     out->joints[j] = c_abi::to_c(p.joints[j]);
     if (out->confidence) out->confidence[j] = j < p.confidence.size() ? p.confidence[j] : 0.f;
@@ -222,13 +244,12 @@ usolver_result flush(usolver_engine* e) {
   });
 }
 
-usolver_result get_skeleton(const usolver_engine* e, usolver_skeleton* out) {
-  if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_skeleton: engine or output is NULL");
-  const auto& s = e->skeleton;
+void fill_skeleton(const usolver_engine* e, const CSkeleton& c, usolver_skeleton* out) {
+  const auto& s = c.def;
   out->joint_count = static_cast<std::uint32_t>(s.joint_names.size());
-  out->joint_names = e->joint_names.data();
+  out->joint_names = c.joint_names.data();
   out->parents = s.parents.data();
-  out->rest_offsets = e->rest_offsets.data();
+  out->rest_offsets = c.rest_offsets.data();
   out->profile = s.profile.c_str();
   out->length_unit = s.length_unit.c_str();
   out->up_axis = s.up_axis.c_str();
@@ -236,7 +257,55 @@ usolver_result get_skeleton(const usolver_engine* e, usolver_skeleton* out) {
   out->solver = e->engine->info().solver.c_str();
   out->model = e->engine->info().model.c_str();
   out->window_frames = e->engine->window_frames();
+}
+
+usolver_result get_skeleton(const usolver_engine* e, usolver_skeleton* out) {
+  if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_skeleton: engine or output is NULL");
+  fill_skeleton(e, e->skeleton, out);
   return USOLVER_OK;
+}
+
+usolver_result get_subject_skeleton(usolver_engine* e, const char* subject, usolver_skeleton* out) {
+  return guarded([&]() -> usolver_result {
+    if (!e || !subject || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_subject_skeleton: engine, subject or output is NULL");
+    std::lock_guard<std::mutex> lock(e->subject_skeletons_mutex);
+    CSkeleton& c = e->subject_skeletons[subject];
+    c.set(e->engine->skeleton(subject));
+    fill_skeleton(e, c, out);
+    return USOLVER_OK;
+  });
+}
+
+usolver_result get_calibration(const usolver_engine* e, const char* subject, usolver_calibration* out) {
+  return guarded([&]() -> usolver_result {
+    if (!e || !subject || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_calibration: engine, subject or output is NULL");
+    if (out->struct_size < sizeof(usolver_calibration))
+      return fail(USOLVER_ERROR_ARGUMENT, "get_calibration: struct_size is " + std::to_string(out->struct_size) + ", expected " +
+                                              std::to_string(sizeof(usolver_calibration)));
+    const SubjectCalibration c = e->engine->calibration(subject);
+    out->state = static_cast<std::int32_t>(c.state);
+    out->updates = c.updates;
+    out->rms_mm = c.rms_mm;
+    out->seconds = c.seconds;
+    return USOLVER_OK;
+  });
+}
+
+usolver_result freeze_calibration(usolver_engine* e, const char* subject) {
+  return guarded([&]() -> usolver_result {
+    if (!e || !subject) return fail(USOLVER_ERROR_ARGUMENT, "freeze_calibration: engine or subject is NULL");
+    if (!e->engine->freeze_calibration(subject))
+      return fail(USOLVER_ERROR_ARGUMENT, std::string("freeze_calibration: no calibration of subject '") + printable(subject) + "'");
+    return USOLVER_OK;
+  });
+}
+
+usolver_result set_actor(usolver_engine* e, const char* subject, const char* path) {
+  return guarded([&]() -> usolver_result {
+    if (!e || !subject || !*subject || !path) return fail(USOLVER_ERROR_ARGUMENT, "set_actor: engine, subject or path is NULL or empty");
+    e->engine->set_actor(subject, fit::load_actor(path));  // a bad file: BadInputError, USOLVER_ERROR_MODEL
+    return USOLVER_OK;
+  });
 }
 
 std::uint32_t marker_slot_count(const usolver_engine* e) {
@@ -332,17 +401,22 @@ usolver_result get_counters_v1(const usolver_engine* e, usolver_counters* out_v1
 const char* version() { return USOLVER_VERSION; }
 const char* last_error() { return last_error_message.c_str(); }
 
+const usolver_api api_v3 = {
+    3, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
+    push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
+    marker_slot, get_counters, last_error, get_subject_skeleton, get_calibration, freeze_calibration, set_actor,
+};
 const usolver_api api_v2 = {
-    2, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
+    2, c_abi::api_size_v2, version, c_abi::default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters, last_error,
 };
 const usolver_api api_v1 = {
-    1, sizeof(usolver_api), version, c_abi::default_options, create, destroy,
+    1, c_abi::api_size_v2, version, c_abi::default_options, create, destroy,
     push_frame, take_next_pose_v1, take_latest_pose_v1, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters_v1, last_error,
 };
-static_assert(USOLVER_ABI_VERSION == 2, "a new ABI version needs its table here");
+static_assert(USOLVER_ABI_VERSION == 3, "a new ABI version needs its table here");
 
 }  // namespace
 
@@ -351,8 +425,12 @@ std::string usolver::c_abi::options_problem(const usolver_options& o) {
   for (auto problem : {out_of_range("threads", o.threads, 1, 64), out_of_range("frames_in_flight", o.frames_in_flight, 1, 65536),
                        out_of_range("poses_queued", o.poses_queued, 1, 65536), out_of_range("max_subjects", o.max_subjects, 1, 1024)})
     if (!problem.empty()) return problem;
+  if (!(o.calibration_freeze_s >= 0 && o.calibration_freeze_s <= 1e6))
+    return "options.calibration_freeze_s is " + std::to_string(o.calibration_freeze_s) + ", expected 0..1e6 seconds";
   return {};
 }
 
 // usolver_get_api: c_api_entry.cpp
-const usolver_api* usolver::c_abi::working_api(std::uint32_t abi_version) { return abi_version == 1 ? &api_v1 : &api_v2; }
+const usolver_api* usolver::c_abi::working_api(std::uint32_t abi_version) {
+  return abi_version == 1 ? &api_v1 : abi_version == 2 ? &api_v2 : &api_v3;
+}

@@ -18,6 +18,7 @@ void default_options(usolver_options* out) {
   out->frames_in_flight = 512;
   out->poses_queued = 256;
   out->max_subjects = 16;
+  out->online_calibration = 1;
 }
 
 namespace {
@@ -39,14 +40,23 @@ usolver_result get_skeleton(const usolver_engine*, usolver_skeleton*) { return U
 uint32_t marker_slot_count(const usolver_engine*) { return 0; }
 const char* marker_slot(const usolver_engine*, uint32_t) { return nullptr; }
 usolver_result get_counters(const usolver_engine*, usolver_counters*) { return USOLVER_ERROR_CPU; }
+usolver_result get_subject_skeleton(usolver_engine*, const char*, usolver_skeleton*) { return USOLVER_ERROR_CPU; }
+usolver_result get_calibration(const usolver_engine*, const char*, usolver_calibration*) { return USOLVER_ERROR_CPU; }
+usolver_result freeze_calibration(usolver_engine*, const char*) { return USOLVER_ERROR_CPU; }
+usolver_result set_actor(usolver_engine*, const char*, const char*) { return USOLVER_ERROR_CPU; }
 
+const usolver_api unsupported_cpu_api_v3 = {
+    3, sizeof(usolver_api), version, default_options, create, destroy,
+    push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
+    marker_slot, get_counters, last_error, get_subject_skeleton, get_calibration, freeze_calibration, set_actor,
+};
 const usolver_api unsupported_cpu_api_v1 = {
-    1, sizeof(usolver_api), version, default_options, create, destroy,
+    1, api_size_v2, version, default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters, last_error,
 };
 const usolver_api unsupported_cpu_api_v2 = {
-    2, sizeof(usolver_api), version, default_options, create, destroy,
+    2, api_size_v2, version, default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
     marker_slot, get_counters, last_error,
 };
@@ -56,10 +66,10 @@ const usolver_api unsupported_cpu_api_v2 = {
 
 extern "C" const usolver_api* usolver_get_api(std::uint32_t abi_version) {
   using namespace usolver;
-  if (abi_version != 1 && abi_version != 2) return nullptr;
+  if (abi_version < 1 || abi_version > 3) return nullptr;
   if (missing_cpu_features()[0] == '\0') return c_abi::working_api(abi_version);
   static const int written =  // once, however many threads ask
       describe_missing_cpu_features("libusolver.so", c_abi::cpu_message, sizeof c_abi::cpu_message);
   if (written <= 0) return nullptr;
-  return abi_version == 1 ? &c_abi::unsupported_cpu_api_v1 : &c_abi::unsupported_cpu_api_v2;
+  return abi_version == 1 ? &c_abi::unsupported_cpu_api_v1 : abi_version == 2 ? &c_abi::unsupported_cpu_api_v2 : &c_abi::unsupported_cpu_api_v3;
 }

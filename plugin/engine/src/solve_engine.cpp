@@ -14,6 +14,7 @@
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/window_ring.hpp"
 #include "usolver/core/clock.hpp"
+#include "usolver/core/errors.hpp"
 #include "usolver/core/printable.hpp"
 #include "usolver/core/rate_limited_log.hpp"
 
@@ -47,6 +48,7 @@ struct SubjectState {
   WindowRing ring;
   int pending = 0;                      // frames admitted since the last solve (window solvers)
   std::unique_ptr<SolverStream> stream;  // streaming solvers: fed every frame
+  std::uint64_t skeleton_version = 0;   // of the skeleton its poses index into
 };
 
 }  // namespace
@@ -77,6 +79,72 @@ struct SolveEngine::Impl {
   std::vector<float> empty_positions;       // a missing source frame, fed to streams
   std::vector<std::uint8_t> empty_observed;
 
+  std::unique_ptr<OnlineCalibration> calibration;  // null when off
+  std::mutex actors_mutex;                          // set_actor -> the solve thread
+  std::map<std::string, fit::Actor> new_actors;
+  std::atomic<bool> have_new_actors{false};
+  mutable std::mutex skeletons_mutex;
+  std::map<std::string, SkeletonDefinition> skeletons;  // subjects with an actor: their own
+
+  // The solver's own skeleton, for a subject without an actor.
+  SkeletonDefinition default_skeleton(const std::string& name) const {
+    SkeletonDefinition d = converter.skeleton();
+    d.subject = name;
+    d.solver = solver->info().name;
+    d.version = skeleton_version(d);
+    return d;
+  }
+
+  // The solver's skeleton with the actor's bones, in the output profile, versioned.
+  SkeletonDefinition skeleton_with(const fit::Actor& actor, const std::string& name) const {
+    SkeletonDefinition raw = solver->skeleton();
+    for (std::size_t j = 1; j < raw.rest_offsets.size() && j < actor.body.bone_mm.size(); ++j) {
+      const auto& b = actor.body.bone_mm[j];
+      raw.rest_offsets[j] = {static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())};
+    }
+    SkeletonDefinition d = ProfileConverter(options.profile, raw).skeleton();
+    d.subject = name;
+    d.solver = solver->info().name;
+    d.version = skeleton_version(d);
+    return d;
+  }
+
+  // A new actor for `name`: its stream solves with it where it can, its skeleton carries its bones.
+  void apply_actor(const std::string& name, SubjectState& state, const fit::Actor& actor) {
+    if (streaming) {
+      if (!state.stream) state.stream = solver->open_stream();
+      try {
+        state.stream->use_actor(actor);
+      } catch (const std::exception& e) {
+        spdlog::warn("subject '{}': actor not used: {}", printable(name), e.what());
+        return;
+      }
+    }
+    SkeletonDefinition d = skeleton_with(actor, name);
+    state.skeleton_version = d.version;
+    std::lock_guard<std::mutex> lock(skeletons_mutex);
+    skeletons[name] = std::move(d);
+  }
+
+  void start_calibration() {
+    if (!options.online_calibration && options.actors.empty()) return;
+    try {
+      const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
+      if (layout.names() != solver->marker_slots()) {
+        spdlog::info("online calibration off: the {} solver's markers are not the {} layout's", info.solver, layout.name);
+        return;
+      }
+      const SkeletonDefinition& raw = solver->skeleton();
+      std::vector<int> parents(raw.parents.begin(), raw.parents.end());
+      std::vector<float> rest;
+      for (const auto& r : raw.rest_offsets) rest.insert(rest.end(), {r.x, r.y, r.z});
+      calibration = std::make_unique<OnlineCalibration>(fit::template_body(raw.joint_names, parents, rest, layout), raw.joint_names,
+                                                        layout.skeleton, layout, options.calibration);
+    } catch (const std::exception& e) {
+      spdlog::warn("online calibration off: {}", e.what());
+    }
+  }
+
   Impl(std::unique_ptr<PoseSolver> s, EngineOptions o)
       : solver(std::move(s)),
         options(o),
@@ -100,6 +168,7 @@ struct SolveEngine::Impl {
     options.poses_queued = std::max(1, options.poses_queued);
     options.max_subjects = std::max(1, options.max_subjects);
     for (int i = 0; i < options.poses_queued + 1; ++i) pool.push_back(std::make_unique<PoseFrame>());
+    start_calibration();
   }
 
   void push(const MarkerFrame& frame, std::uint64_t receive_time_ns) {
@@ -170,9 +239,11 @@ struct SolveEngine::Impl {
 
   // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
   // hands it to the takers.
-  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const FrameStamp& own, const FrameStamp& newest, int k) {
+  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const SubjectState& state, const FrameStamp& own,
+              const FrameStamp& newest, int k) {
     converter.convert(*pose);
     pose->subject = name;
+    pose->skeleton_version = state.skeleton_version;
     pose->frame_number = own.frame_number;
     pose->timecode = own.timecode;
     pose->capture_time_ns = own.capture_time_ns ? own.capture_time_ns : newest.capture_time_ns;
@@ -194,7 +265,7 @@ struct SolveEngine::Impl {
       recycle(std::move(pose));
       return;
     }
-    finish(std::move(pose), name, state.ring.stamp(target), state.ring.stamp(t - 1), k);
+    finish(std::move(pose), name, state, state.ring.stamp(target), state.ring.stamp(t - 1), k);
   }
 
   // Streaming solvers: every admitted frame, in order; a gap enters as unobserved frames (as in
@@ -211,7 +282,19 @@ struct SolveEngine::Impl {
       recycle(std::move(pose));
       return;
     }
-    finish(std::move(pose), name, f.stamp, f.stamp, 0);
+    finish(std::move(pose), name, state, f.stamp, f.stamp, 0);
+  }
+
+  // Actors given since the last frame: known subjects take them now, others when they appear.
+  void take_new_actors(std::map<std::string, SubjectState>& subjects) {
+    std::lock_guard<std::mutex> lock(actors_mutex);
+    for (auto& [name, actor] : new_actors) {
+      if (auto it = subjects.find(name); it != subjects.end()) apply_actor(name, it->second, actor);
+      if (calibration) calibration->give(name);
+      options.actors.insert_or_assign(name, std::move(actor));
+    }
+    new_actors.clear();
+    have_new_actors = false;
   }
 
   void run_solve() {
@@ -224,14 +307,26 @@ struct SolveEngine::Impl {
       const std::size_t n = to_solve.wait_dequeue_bulk_timed(batch.begin(), batch.size(), milliseconds(20));
       // Window solvers, latest wins: admit everything into the rings, then solve each subject's
       // newest window once. Streaming solvers solve each frame as it is admitted.
+      if (have_new_actors.load()) take_new_actors(subjects);
       for (std::size_t i = 0; i < n; ++i) {
         auto& f = batch[i];
         auto it = subjects.find(f->subject);
-        if (it == subjects.end()) it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr}).first;
+        if (it == subjects.end()) {
+          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version}).first;
+          if (auto given = options.actors.find(f->subject); given != options.actors.end()) {
+            apply_actor(f->subject, it->second, given->second);
+            if (calibration) calibration->give(f->subject);
+          }
+        }
         const auto a = it->second.ring.push(f->stamp, f->positions_mm.data(), f->observed.data());
         if (a.kind == Admission::appended || a.kind == Admission::restarted) {
           counters.dropped += static_cast<std::uint64_t>(a.gap);
           if (a.kind == Admission::restarted) ++counters.source_restarts;
+          if (calibration && options.online_calibration) {
+            if (a.kind == Admission::restarted) calibration->restart(it->first);
+            calibration->offer(it->first, f->stamp.receive_time_ns, f->positions_mm.data(), f->observed.data());
+            if (auto actor = calibration->take(it->first)) apply_actor(it->first, it->second, *actor);
+          }
           if (streaming) solve_streamed(it->first, it->second, *f, a);
           else ++it->second.pending;
         } else {
@@ -319,14 +414,33 @@ void SolveEngine::flush() {
 }
 
 SkeletonDefinition SolveEngine::skeleton(const std::string& subject) const {
-  SkeletonDefinition d = impl_->converter.skeleton();
-  d.subject = subject;
-  d.solver = impl_->solver->info().name;
-  d.version = skeleton_version(d);
-  return d;
+  {
+    std::lock_guard<std::mutex> lock(impl_->skeletons_mutex);
+    if (auto it = impl_->skeletons.find(subject); it != impl_->skeletons.end()) return it->second;
+  }
+  return impl_->default_skeleton(subject);
 }
 
 EngineCounters SolveEngine::counters() const { return impl_->counters.snapshot(); }
+
+SubjectCalibration SolveEngine::calibration(const std::string& subject) const {
+  return impl_->calibration ? impl_->calibration->state(subject) : SubjectCalibration{subject};
+}
+
+bool SolveEngine::freeze_calibration(const std::string& subject) {
+  return impl_->calibration && impl_->calibration->freeze(subject);
+}
+
+void SolveEngine::set_actor(const std::string& subject, fit::Actor actor) {
+  const SkeletonDefinition& raw = impl_->solver->skeleton();
+  const std::vector<int> parents(raw.parents.begin(), raw.parents.end());
+  if (actor.joints != raw.joint_names || actor.body.parents != parents)
+    throw BadInputError("actor " + actor.name + ": its skeleton (" + actor.skeleton + ", " + std::to_string(actor.joints.size()) +
+                        " joints) is not the " + impl_->info.solver + " solver's (" + std::to_string(raw.joint_names.size()) + " joints)");
+  std::lock_guard<std::mutex> lock(impl_->actors_mutex);
+  impl_->new_actors.insert_or_assign(subject, std::move(actor));
+  impl_->have_new_actors = true;
+}
 
 const EngineInfo& SolveEngine::info() const { return impl_->info; }
 bool SolveEngine::failed() const noexcept { return impl_->solve_failed.load(); }

@@ -81,6 +81,7 @@ struct Pipeline::Impl {
   void run_publish(Publisher& pub) {
     Encoder encoder;
     std::map<std::string, SkeletonDefinition> skeletons;
+    std::map<std::string, std::uint64_t> engine_versions;  // the engine's skeleton version each was fetched at
     RateLimitedLog send_log;
     auto send_skeletons = [&] {
       for (const auto& [subject, def] : skeletons)
@@ -93,9 +94,13 @@ struct Pipeline::Impl {
     PoseFrame pose;
     for (;;) {
       if (engine->take_next(pose, milliseconds(10))) {
+        // A new subject, or a new actor for one (the engine's version of its skeleton moved on):
+        // the hierarchy first.
         auto sk = skeletons.find(pose.subject);
-        if (sk == skeletons.end()) {
-          sk = skeletons.emplace(pose.subject, engine->skeleton(pose.subject)).first;
+        auto seen = engine_versions.find(pose.subject);
+        if (sk == skeletons.end() || seen == engine_versions.end() || seen->second != pose.skeleton_version) {
+          sk = skeletons.insert_or_assign(pose.subject, engine->skeleton(pose.subject)).first;
+          engine_versions[pose.subject] = pose.skeleton_version;
           pub.send(topic(MessageKind::skeleton_definition, pose.subject), encoder.encode(sk->second));
         }
         pose.skeleton_version = sk->second.version;
@@ -140,6 +145,10 @@ struct Pipeline::Impl {
         s.refused = c.subjects_refused;
         s.latency_p50_us = static_cast<float>(summary.p50);
         s.latency_p99_us = static_cast<float>(summary.p99);
+        for (const auto& [subject, def] : skeletons) {
+          const SubjectCalibration c = engine->calibration(subject);
+          s.calibrations.push_back({subject, to_string(c.state), c.updates, c.rms_mm, def.version});
+        }
         pub.send(topic(MessageKind::status, "live"), encoder.encode(s));
         last_in = s.frames_in;
         last_out = s.frames_out;

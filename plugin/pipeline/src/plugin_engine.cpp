@@ -48,9 +48,16 @@ PluginEngine::PluginEngine(const PluginEngineOptions& o) : impl_(std::make_uniqu
   co.threads = o.threads;
   co.lookahead_frames = o.lookahead_frames;
   co.max_subjects = o.max_subjects;
+  co.online_calibration = o.online_calibration ? 1 : 0;
+  co.calibration_freeze_s = static_cast<float>(o.calibration_freeze_s);
   const auto r = i.c.create(o.model_path.empty() ? nullptr : o.model_path.c_str(), o.output_profile.c_str(), &co, &i.handle);
   if (r == USOLVER_ERROR_INPUT) throw BadInputError(i.c.last_error());
   if (r != USOLVER_OK) throw std::invalid_argument(i.c.last_error());
+  for (const auto& [subject, path] : o.actors) {
+    const auto a = i.c.set_actor(i.handle, subject.c_str(), path.c_str());
+    if (a == USOLVER_ERROR_MODEL) throw BadInputError(i.c.last_error());
+    if (a != USOLVER_OK) throw std::invalid_argument(i.c.last_error());
+  }
   usolver_skeleton s;
   i.c.get_skeleton(i.handle, &s);
   for (std::uint32_t j = 0; j < s.joint_count; ++j) {
@@ -116,6 +123,7 @@ bool PluginEngine::take_next(PoseFrame& out, std::chrono::milliseconds timeout) 
   out.publish_time_ns = 0;
   out.lookahead_frames = static_cast<std::uint16_t>(p.lookahead_frames);
   out.quality = p.quality;
+  out.skeleton_version = p.skeleton_version;
   out.joints.resize(p.joint_count);
   out.confidence.assign(i.confidence.begin(), i.confidence.begin() + p.joint_count);
   for (std::uint32_t j = 0; j < p.joint_count; ++j) out.joints[j] = c_abi::from_c(i.joints[j]);
@@ -127,8 +135,27 @@ void PluginEngine::flush() { impl_->c.flush(impl_->handle); }
 SkeletonDefinition PluginEngine::skeleton(const std::string& subject) const {
   SkeletonDefinition d = impl_->skeleton;
   d.subject = subject;
+  usolver_skeleton s;
+  if (impl_->c.get_subject_skeleton(impl_->handle, subject.c_str(), &s) == USOLVER_OK)  // its actor's bones
+    for (std::uint32_t j = 0; j < s.joint_count && j < d.rest_offsets.size(); ++j) d.rest_offsets[j] = c_abi::vec_from_c(s.rest_offsets + 3 * j);
   d.version = skeleton_version(d);
   return d;
+}
+
+SubjectCalibration PluginEngine::calibration(const std::string& subject) const {
+  usolver_calibration c{};
+  c.struct_size = sizeof c;
+  SubjectCalibration out{subject};
+  if (impl_->c.get_calibration(impl_->handle, subject.c_str(), &c) != USOLVER_OK) return out;
+  out.state = static_cast<SubjectCalibration::State>(c.state);
+  out.updates = c.updates;
+  out.rms_mm = c.rms_mm;
+  out.seconds = c.seconds;
+  return out;
+}
+
+bool PluginEngine::freeze_calibration(const std::string& subject) {
+  return impl_->c.freeze_calibration(impl_->handle, subject.c_str()) == USOLVER_OK;
 }
 
 EngineCounters PluginEngine::counters() const {

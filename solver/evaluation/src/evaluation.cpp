@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 
 #include "usolver/motion/asf_amc.hpp"
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/metrics.hpp"
 #include "usolver/motion/window_generator.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -20,8 +22,15 @@ namespace {
 
 struct Score {
   double frames = 0, mpjpe = 0, mpjre = 0, mpmpe = 0, accel = 0, seconds = 0;
+  std::vector<double> joint;  // per joint: sum over frames of its position error, mm
   void add(const std::vector<float>& pred, const std::vector<float>& truth, int F, int J, const BoundLayout& layout,
            const float* offsets) {
+    joint.resize(static_cast<std::size_t>(J), 0.0);
+    for (int t = 0; t < F; ++t)
+      for (int j = 0; j < J; ++j) {
+        const std::size_t i = (static_cast<std::size_t>(t) * J + j) * kJointValues + 6;
+        joint[j] += std::sqrt(std::pow(pred[i] - truth[i], 2) + std::pow(pred[i + 1] - truth[i + 1], 2) + std::pow(pred[i + 2] - truth[i + 2], 2));
+      }
     frames += F;
     mpjpe += mpjpe_mm(pred.data(), truth.data(), F, J) * F;
     mpjre += mpjre_deg(pred.data(), truth.data(), F, J) * F;
@@ -33,7 +42,10 @@ struct Score {
   }
   EvalResult result(std::string data, std::string noise, std::string protocol) const {
     const double n = std::max(frames, 1.0);
-    return {std::move(data), std::move(noise), std::move(protocol), frames, mpjpe / n, mpjre / n, mpmpe / n, accel / n, seconds};
+    std::vector<double> per_joint;
+    for (double s : joint) per_joint.push_back(s / n);
+    return {std::move(data), std::move(noise), std::move(protocol), frames, mpjpe / n, mpjre / n, mpmpe / n, accel / n, seconds,
+            std::move(per_joint)};
   }
 };
 
@@ -61,7 +73,8 @@ void both_protocols(TakeSolver& solver, const MarkerTrajectories& slotted, doubl
 void to_json(nlohmann::json& j, const EvalResult& r) {
   j = {{"data", r.data},           {"noise", r.noise},         {"protocol", r.protocol},
        {"frames", r.frames},       {"mpjpe_mm", r.mpjpe_mm},   {"mpjre_deg", r.mpjre_deg},
-       {"mpmpe_mm", r.mpmpe_mm},   {"accel_error_mm", r.accel_error_mm}, {"solve_seconds", r.solve_seconds}};
+       {"mpmpe_mm", r.mpmpe_mm},   {"accel_error_mm", r.accel_error_mm}, {"solve_seconds", r.solve_seconds},
+       {"joint_mpjpe_mm", r.joint_mpjpe_mm}};
 }
 
 CorruptionConfig clean_noise() {

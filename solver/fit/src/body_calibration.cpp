@@ -275,7 +275,14 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
   Normal normal;
   linearize(pr, out.body, poses, detail::ancestor_chains(templ.parents), normal);
   const Eigen::MatrixXd S = reduced(normal, 0, nullptr, nullptr);
-  const Eigen::MatrixXd C = S.ldlt().solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(S.rows(), S.cols());
+  const Eigen::MatrixXd C = S.ldlt().solve(I);
+  // What the markers alone pin: the same with every prior ten times wider. A bone length the
+  // motion does not pin (no joint turned about it) then spreads past its own prior.
+  Eigen::MatrixXd S_weak = S;
+  for (int j = 1; j < J; ++j) S_weak.block<3, 3>(pr.bone(j), pr.bone(j)) -= 0.99 * pr.bone_prior[j];
+  for (int m = 0; m < M; ++m) S_weak.block<3, 3>(pr.marker(m), pr.marker(m)).diagonal() -= 0.99 * pr.marker_weight[m];
+  const Eigen::MatrixXd C_weak = S_weak.ldlt().solve(I);
   for (int m = 0; m < M; ++m) {
     const int i = pr.marker(m);
     out.markers[m].prior_sigma_mm = marker_sigma[m];
@@ -291,7 +298,8 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
     const double across = std::sqrt(std::max((Cb.trace() - along * along) / 2, 0.0));
     out.bones[j] = {bone_sigma[j], Vec3(along, across, across), false};
     // Only a bone's length is free; its direction is the rest pose's convention, held by the prior.
-    out.bones[j].poorly_constrained = along > options.poorly_constrained * bone_sigma[j].x();
+    const double along_weak = std::sqrt(std::max(u.dot(C_weak.block<3, 3>(pr.bone(j), pr.bone(j)) * u), 0.0));
+    out.bones[j].poorly_constrained = along_weak > options.poorly_constrained * bone_sigma[j].x();
   }
   return out;
 }

@@ -46,9 +46,19 @@ TEST(BodyCalibration, RecoversAnActorsBonesAndMarkersFromARangeOfMotion) {
   EXPECT_LT(cal.rms_mm, 1.0);
   double bone = 0, marker = 0, before = 0;
   for (int j = 1; j < actor.joints(); ++j) bone = std::max(bone, (cal.body.bone_mm[j] - actor.bone_mm[j]).norm());
+  // A segment's rest orientation about its child bone (a twist) is a convention no marker shows:
+  // turning its frame and its markers together moves nothing. What the markers do pin is where
+  // each sits on its segment: its distance from the joint and from the segment's other markers.
+  auto placement_error = [&](const KinematicBody& b, int m) {
+    double worst = std::abs(b.marker_mm[m].norm() - actor.marker_mm[m].norm());
+    for (int n = 0; n < actor.markers(); ++n)
+      if (n != m && actor.marker_joint[n] == actor.marker_joint[m])
+        worst = std::max(worst, std::abs((b.marker_mm[m] - b.marker_mm[n]).norm() - (actor.marker_mm[m] - actor.marker_mm[n]).norm()));
+    return worst;
+  };
   for (int m = 0; m < actor.markers(); ++m) {
-    marker = std::max(marker, (cal.body.marker_mm[m] - actor.marker_mm[m]).norm());
-    before = std::max(before, (templ.marker_mm[m] - actor.marker_mm[m]).norm());
+    marker = std::max(marker, placement_error(cal.body, m));
+    before = std::max(before, placement_error(templ, m));
   }
   EXPECT_LT(bone, 3.0);    // mm: from up to 34 mm off
   EXPECT_LT(marker, 3.0);  // mm

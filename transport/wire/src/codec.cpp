@@ -169,10 +169,15 @@ ByteView Encoder::encode(const StatusReport& s) {
   fbb.Clear();
   auto solver = fbb.CreateString(s.solver);
   auto model = fbb.CreateString(s.model);
+  std::vector<flatbuffers::Offset<wire::SubjectCalibration>> cals;
+  for (const auto& c : s.calibrations)
+    cals.push_back(wire::CreateSubjectCalibration(fbb, fbb.CreateString(c.subject), fbb.CreateString(c.state), c.updates, c.rms_mm,
+                                                  c.skeleton_version));
+  auto calibrations = fbb.CreateVector(cals);
   fbb.Finish(wire::CreateStatus(fbb, schema_version, s.time_ns, solver, model, s.rate_in_hz,
                                 s.rate_out_hz, s.frames_in, s.frames_out, s.dropped, s.skipped,
                                 s.rejected, s.duplicates, s.latency_p50_us, s.latency_p99_us,
-                                s.started_ns, s.source_restarts, s.refused),
+                                s.started_ns, s.source_restarts, s.refused, calibrations),
              wire::StatusIdentifier());
   return view(fbb);
 }
@@ -277,6 +282,10 @@ DecodeError decode(ByteView bytes, StatusReport& out) {
   out.started_ns = s->started_ns();
   out.source_restarts = s->source_restarts();
   out.refused = s->refused();
+  out.calibrations.clear();
+  if (s->calibrations())
+    for (const auto* c : *s->calibrations())
+      if (c) out.calibrations.push_back({to_string(c->subject()), to_string(c->state()), c->updates(), c->rms_mm(), c->skeleton_version()});
   return DecodeError::none;
 }
 

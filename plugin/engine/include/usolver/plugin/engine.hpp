@@ -4,6 +4,7 @@
 #include <string>
 
 #include "usolver/plugin/engine_counters.hpp"
+#include "usolver/plugin/subject_calibration.hpp"
 #include "usolver/wire/marker_frame.hpp"
 #include "usolver/wire/pose_frame.hpp"
 #include "usolver/wire/skeleton_definition.hpp"
@@ -29,9 +30,14 @@ class Engine {
   virtual bool take_next(PoseFrame& out, std::chrono::milliseconds timeout) = 0;
   /// Returns once every frame pushed so far is solved (or counted as skipped).
   virtual void flush() = 0;
-  /// The hierarchy poses index into, in the output profile, with `subject` and `version` set.
+  /// The hierarchy `subject`'s poses index into, in the output profile, with `subject` and
+  /// `version` set: its calibrated actor's bones once it has one (a new actor, a new version).
   virtual SkeletonDefinition skeleton(const std::string& subject) const = 0;
   virtual EngineCounters counters() const = 0;
+  /// Where `subject`'s actor calibration stands (State::none for a subject it does not know).
+  virtual SubjectCalibration calibration(const std::string& subject) const = 0;
+  /// Stops refining `subject`'s calibration (it keeps the newest actor); false when unknown.
+  virtual bool freeze_calibration(const std::string& subject) = 0;
   virtual const EngineInfo& info() const = 0;
   /// True once the engine can no longer solve (its solve thread stopped on an error); it then
   /// says why in the log. Pushing on is harmless, but no pose will come.

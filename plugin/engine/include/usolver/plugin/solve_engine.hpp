@@ -1,5 +1,9 @@
 #pragma once
+#include <map>
 #include <memory>
+
+#include "usolver/fit/actor.hpp"
+#include "usolver/plugin/online_calibration.hpp"
 
 #include "usolver/plugin/engine.hpp"
 #include "usolver/solver/pose_solver.hpp"
@@ -14,12 +18,19 @@ struct EngineOptions {
   int frames_in_flight = 512; ///< bound on frames pushed but not yet admitted by the solve thread
   int poses_queued = 256;     ///< bound on solved poses not yet taken; the oldest goes first
   int max_subjects = 16;      ///< subjects solved at once; frames of others are refused and counted
+  /// Calibrate each subject's actor from its stream (needs the solver's markers to be the shipped
+  /// layout's); a subject in `actors` is solved with that actor instead.
+  bool online_calibration = true;
+  OnlineCalibrationOptions calibration;
+  std::map<std::string, fit::Actor> actors;
 };
 
 /// The solving engine in this process: push() maps labels onto the solver's slots and queues the
 /// frame; a solve thread keeps each subject's ring of the last T frames, solves the newest window
 /// (latest wins when it falls behind) or, with a streaming solver, feeds the subject's stream every
 /// frame and solves each, converts to the output profile and queues the pose.
+/// A new actor (calibrated online or given) goes to the subject's stream when the solver can use
+/// one (ik) and into the subject's SkeletonDefinition (its bones; a new version) for every solver.
 /// Never throws after construction; bad frames are counted and logged, rate-limited.
 class SolveEngine final : public Engine {
  public:
@@ -35,6 +46,11 @@ class SolveEngine final : public Engine {
   void flush() override;
   SkeletonDefinition skeleton(const std::string& subject) const override;
   EngineCounters counters() const override;
+  SubjectCalibration calibration(const std::string& subject) const override;
+  bool freeze_calibration(const std::string& subject) override;
+  /// Solves `subject` with `actor` from its next frame on (nothing is calibrated for it). Throws
+  /// BadInputError when the actor is not in the solver's skeleton.
+  void set_actor(const std::string& subject, fit::Actor actor);
   const EngineInfo& info() const override;
   bool failed() const noexcept override;
   /// The marker labels the solver wants, in slot order.

@@ -1,6 +1,8 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "usolver/plugin/engine.hpp"
 
@@ -10,11 +12,15 @@ namespace usolver {
 struct PluginEngineOptions {
   std::string model_path;         ///< empty = the shipped model
   std::string output_profile = "raw";
-  std::string solver = "usolver";  ///< or "cluster"
+  std::string solver = "usolver";  ///< or "ik" or "cluster"
   std::string marker_profile;     ///< the cluster solver's; empty = shipped
   int threads = 1;
   int lookahead_frames = 0;
   int max_subjects = 16;          ///< subjects solved at once; frames of others are refused and counted
+  bool online_calibration = true; ///< calibrate each subject's actor from its stream
+  double calibration_freeze_s = 0; ///< > 0: stop refining after this many stream seconds
+  /// (subject, ACTOR.json): those subjects are solved with that actor (set_actor).
+  std::vector<std::pair<std::string, std::string>> actors;
 };
 
 /// An engine driven through libusolver.so's C ABI, exactly as any host would drive it: this is
@@ -32,6 +38,8 @@ class PluginEngine final : public Engine {
   void flush() override;
   SkeletonDefinition skeleton(const std::string& subject) const override;
   EngineCounters counters() const override;
+  SubjectCalibration calibration(const std::string& subject) const override;
+  bool freeze_calibration(const std::string& subject) override;
   const EngineInfo& info() const override;
   bool failed() const noexcept override;
 

@@ -19,6 +19,7 @@ struct EvalResult {
   std::string data, noise, protocol;
   double frames = 0, mpjpe_mm = 0, mpjre_deg = 0, mpmpe_mm = 0, accel_error_mm = 0;
   double solve_seconds = 0;  ///< time spent in the solver, this protocol
+  std::vector<double> joint_mpjpe_mm;  ///< per joint of the skeleton profile, in its order
 };
 /// Every field, as usolver-eval's and usolver-compare's JSON write it (`nlohmann::json j = r`).
 void to_json(nlohmann::json& j, const EvalResult& r);

@@ -15,9 +15,9 @@ struct CalibrationOptions {
   double residual_mm = 10;    ///< expected marker noise: weighs the data against the priors
   double bone_sigma = 0.15;   ///< prior: a bone's length within this fraction of the template's (plus 10 mm)
   double bone_across_mm = 5;  ///< and its end within this of the template's direction
-  /// A bone length or marker offset is poorly constrained when the motion leaves its posterior
-  /// standard deviation above this fraction of its prior's (a marker: on average over its axes):
-  /// the prior, not the markers, decided it.
+  /// Poorly constrained: a marker offset whose posterior standard deviation stays above this
+  /// fraction of its prior's (on average over its axes), a bone length whose posterior with every
+  /// prior ten times wider does: the priors, not the markers, decided it.
   double poorly_constrained = 0.75;
 };
 

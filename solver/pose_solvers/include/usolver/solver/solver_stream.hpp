@@ -1,6 +1,10 @@
 #pragma once
 #include "usolver/wire/pose_frame.hpp"
 
+namespace usolver::fit {
+struct Actor;
+}
+
 namespace usolver {
 
 /// One subject's state in a streaming solver (PoseSolver::open_stream): it is fed every frame in
@@ -14,6 +18,9 @@ class SolverStream {
   virtual bool push(const float* positions_mm, const std::uint8_t* observed, PoseFrame& out) noexcept = 0;
   /// Forgets the past: the next frame starts a new stream (a restarted capture or take).
   virtual void reset() noexcept = 0;
+  /// Solves the following frames as this actor (a calibrated body). False when the solver
+  /// cannot use one (a network infers the actor from the markers). Called between pushes.
+  virtual bool use_actor(const fit::Actor&) { return false; }
 };
 
 }  // namespace usolver

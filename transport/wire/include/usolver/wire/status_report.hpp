@@ -1,10 +1,20 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace usolver {
 
 /// Health of a live pipeline, published about once per second (see status.fbs).
+/// One subject's actor calibration as a Status carries it.
+struct CalibrationReport {
+  std::string subject;
+  std::string state;                  ///< none, collecting, calibrated, frozen or given
+  std::uint32_t updates = 0;          ///< actors calibrated from the stream so far
+  float rms_mm = 0.f;                 ///< marker residual of the newest one
+  std::uint64_t skeleton_version = 0; ///< of the SkeletonDefinition its poses index into
+};
+
 struct StatusReport {
   std::uint64_t time_ns = 0;
   std::string solver;
@@ -16,6 +26,7 @@ struct StatusReport {
   std::uint64_t started_ns = 0;  ///< when the publisher started (ns since Unix epoch): a restart changes it
   std::uint64_t source_restarts = 0;  ///< a subject's frame numbers jumped a window or more
   std::uint64_t refused = 0;          ///< frames past a limit (subjects beyond the engine's maximum)
+  std::vector<CalibrationReport> calibrations;  ///< per subject published so far
 };
 
 }  // namespace usolver

@@ -1,0 +1,73 @@
+#pragma once
+// Calibrates each subject's actor from its own stream while it is solved: a first estimate after
+// a few seconds of motion, refined while it runs, until frozen. The bundle adjustment runs on a
+// worker thread of its own, never on the solve thread.
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "usolver/fit/actor.hpp"
+#include "usolver/plugin/subject_calibration.hpp"
+
+namespace usolver {
+
+struct OnlineCalibrationOptions {
+  double first_s = 3;         ///< stream seconds before the first estimate
+  double every_s = 10;        ///< then a refinement this often, on everything kept so far
+  double sample_hz = 30;      ///< frames kept per second of stream (the rest only solve)
+  int max_frames = 1800;      ///< kept per subject (the oldest goes): memory is bounded
+  int picks = 40;             ///< frames each calibration picks for pose variety
+  double freeze_after_s = 0;  ///< > 0: no refinement after this many stream seconds
+};
+
+class OnlineCalibration {
+ public:
+  /// `templ`: the template body of `joints` and `layout` (the layout model), its prior.
+  OnlineCalibration(fit::KinematicBody templ, std::vector<std::string> joints, std::string skeleton, motion::MarkerLayout layout,
+                    OnlineCalibrationOptions options);
+  ~OnlineCalibration();  ///< stops the worker; a calibration under way is abandoned
+  OnlineCalibration(const OnlineCalibration&) = delete;
+  OnlineCalibration& operator=(const OnlineCalibration&) = delete;
+
+  /// The solve thread's frame of `subject` (markers in the layout's slots, mm world) at stream
+  /// time t_ns. Keeps a copy sample_hz times a second and wakes the worker when one is due.
+  void offer(const std::string& subject, std::uint64_t t_ns, const float* positions_mm, const std::uint8_t* observed);
+  /// The actor calibrated for `subject` since the last call, if any (the solve thread).
+  std::optional<fit::Actor> take(const std::string& subject);
+  /// `subject` is given this actor: nothing is calibrated for it.
+  void give(const std::string& subject);
+  /// Stops refining `subject`; false when it is not known.
+  bool freeze(const std::string& subject);
+  /// Forgets what was kept of `subject` (its source restarted); its actor stays until a new one.
+  void restart(const std::string& subject);
+  SubjectCalibration state(const std::string& subject) const;
+
+ private:
+  struct Subject {
+    SubjectCalibration status;
+    std::vector<float> xyz;            // kept frames, markers * 3 each
+    std::vector<std::uint8_t> seen;
+    std::uint64_t first_ns = 0, last_kept_ns = 0, due_ns = 0;
+    bool busy = false;
+    std::optional<fit::Actor> result;
+  };
+  void work();
+
+  const fit::KinematicBody template_;
+  const std::vector<std::string> joints_;
+  const std::string skeleton_;
+  const motion::MarkerLayout layout_;
+  const OnlineCalibrationOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::map<std::string, Subject> subjects_;
+  bool stopping_ = false;
+  std::thread worker_;
+};
+
+}  // namespace usolver

@@ -1,0 +1,140 @@
+#include "usolver/plugin/online_calibration.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "usolver/core/printable.hpp"
+#include "usolver/fit/actor_calibration.hpp"
+
+namespace usolver {
+
+OnlineCalibration::OnlineCalibration(fit::KinematicBody templ, std::vector<std::string> joints, std::string skeleton,
+                                     motion::MarkerLayout layout, OnlineCalibrationOptions options)
+    : template_(std::move(templ)),
+      joints_(std::move(joints)),
+      skeleton_(std::move(skeleton)),
+      layout_(std::move(layout)),
+      options_(options),
+      worker_([this] { work(); }) {}
+
+OnlineCalibration::~OnlineCalibration() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const float* xyz, const std::uint8_t* observed) {
+  const std::size_t M = static_cast<std::size_t>(template_.markers());
+  std::lock_guard<std::mutex> lock(mutex_);
+  Subject& s = subjects_[name];
+  using State = SubjectCalibration::State;
+  if (s.status.state == State::given || s.status.state == State::frozen) return;
+  if (s.status.state == State::none) {
+    s.status.subject = name;
+    s.status.state = State::collecting;
+    s.first_ns = t_ns;
+    s.due_ns = t_ns + static_cast<std::uint64_t>(options_.first_s * 1e9);
+  }
+  if (s.last_kept_ns && t_ns < s.last_kept_ns + static_cast<std::uint64_t>(1e9 / options_.sample_hz)) return;
+  s.last_kept_ns = t_ns;
+  if (s.seen.size() >= static_cast<std::size_t>(options_.max_frames) * M) {  // bounded: the oldest goes
+    s.xyz.erase(s.xyz.begin(), s.xyz.begin() + static_cast<std::ptrdiff_t>(M * 3));
+    s.seen.erase(s.seen.begin(), s.seen.begin() + static_cast<std::ptrdiff_t>(M));
+  }
+  s.xyz.insert(s.xyz.end(), xyz, xyz + M * 3);
+  s.seen.insert(s.seen.end(), observed, observed + M);
+  if (t_ns >= s.due_ns && !s.busy) wake_.notify_one();
+}
+
+std::optional<fit::Actor> OnlineCalibration::take(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = subjects_.find(name);
+  if (it == subjects_.end() || !it->second.result) return std::nullopt;
+  std::optional<fit::Actor> out = std::move(it->second.result);
+  it->second.result.reset();
+  return out;
+}
+
+void OnlineCalibration::give(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Subject& s = subjects_[name];
+  s.status.subject = name;
+  s.status.state = SubjectCalibration::State::given;
+  s.xyz.clear(), s.seen.clear();
+}
+
+bool OnlineCalibration::freeze(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = subjects_.find(name);
+  if (it == subjects_.end()) return false;
+  if (it->second.status.state != SubjectCalibration::State::given) it->second.status.state = SubjectCalibration::State::frozen;
+  it->second.xyz.clear(), it->second.seen.clear();
+  return true;
+}
+
+void OnlineCalibration::restart(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = subjects_.find(name);
+  if (it == subjects_.end()) return;
+  it->second.xyz.clear(), it->second.seen.clear();
+  it->second.last_kept_ns = 0;
+}
+
+SubjectCalibration OnlineCalibration::state(const std::string& name) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = subjects_.find(name);
+  if (it == subjects_.end()) return {name};
+  return it->second.status;
+}
+
+void OnlineCalibration::work() {
+  const int M = template_.markers();
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stopping_) {
+    // The subject most overdue, if any.
+    Subject* next = nullptr;
+    for (auto& [name, s] : subjects_)
+      if (!s.busy && !s.seen.empty() && s.last_kept_ns >= s.due_ns &&
+          (s.status.state == SubjectCalibration::State::collecting || s.status.state == SubjectCalibration::State::calibrated) &&
+          (!next || s.due_ns < next->due_ns))
+        next = &s;
+    if (!next) {
+      wake_.wait_for(lock, std::chrono::milliseconds(200));
+      continue;
+    }
+    Subject& s = *next;
+    s.busy = true;
+    const std::vector<float> xyz = s.xyz;
+    const std::vector<std::uint8_t> seen = s.seen;
+    const std::string name = s.status.subject;
+    const double seconds = static_cast<double>(s.last_kept_ns - s.first_ns) / 1e9;
+    lock.unlock();
+    fit::CalibrationOptions options;
+    options.max_frames = options_.picks;
+    fit::BodyCalibration report;
+    fit::Actor actor = fit::calibrate_actor(template_, joints_, skeleton_, layout_, xyz.data(), seen.data(),
+                                            static_cast<int>(seen.size() / static_cast<std::size_t>(M)), options, &report);
+    actor.name = name;
+    actor.source = "online calibration of subject '" + printable(name) + "' on " + std::to_string(static_cast<int>(seconds)) + " s of its stream";
+    lock.lock();
+    s.busy = false;  // std::map never moves its nodes: `s` is still this subject
+    if (stopping_) break;
+    if (s.status.state != SubjectCalibration::State::collecting && s.status.state != SubjectCalibration::State::calibrated) continue;
+    s.due_ns = s.last_kept_ns + static_cast<std::uint64_t>(options_.every_s * 1e9);
+    if (report.frames.empty()) continue;  // nothing usable yet: try again later
+    ++s.status.updates;
+    s.status.rms_mm = static_cast<float>(report.rms_mm);
+    s.status.seconds = static_cast<float>(seconds);
+    s.status.state = options_.freeze_after_s > 0 && seconds >= options_.freeze_after_s ? SubjectCalibration::State::frozen
+                                                                                      : SubjectCalibration::State::calibrated;
+    spdlog::info("subject '{}': actor calibrated on {:.0f} s of its stream ({} frames picked), RMS residual {:.1f} mm{}", printable(name),
+                 seconds, report.frames.size(), report.rms_mm, s.status.state == SubjectCalibration::State::frozen ? "; frozen" : "");
+    s.result = std::move(actor);
+  }
+}
+
+}  // namespace usolver
