@@ -79,6 +79,7 @@ add_dependencies(test_network_solver usolver_window)
 usolver_test(plugin/engine/test_marker_mapper usolver::engine)
 usolver_test(plugin/engine/test_window_ring usolver::engine)
 usolver_test(plugin/engine/test_solve_engine usolver::engine)
+usolver_test(plugin/engine/test_online_calibration usolver::engine)
 usolver_test(plugin/pipeline/test_pipeline usolver::plugin usolver::engine usolver::transport)
 usolver_test(plugin/pipeline/test_plugin_engine usolver::plugin usolver::replay)
 # The plugin's C ABI, from C: the header compiles as strict C99 and the library exports only

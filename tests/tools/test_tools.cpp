@@ -484,6 +484,50 @@ TEST(Tools, CalibrateWritesAnActorThatSolveUses) {
   EXPECT_EQ(run(dir, "calibrate", {demo_capture(), "-o", dir / "x.json", "--start", "5", "--end", "9999999"}).rc, 3);
 }
 
+// Online calibration, replay -> live -> listen: the ik solver publishes from the first frame, the
+// subject's actor is calibrated from its stream after 3 s, its new bones reach the listener as a
+// new skeleton version, and Status says where the calibration stands. An actor given by file is
+// used as it is.
+TEST(Tools, LiveCalibratesEachSubjectOnlineAndPublishesItsSkeleton) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  auto stream = [&](std::vector<std::string> live_args, const char* name) {
+    live_args.insert(live_args.begin(), {"--in", in, "--out", out, "--solver", "ik"});
+    test::Process live(tool("live"), live_args, dir / (std::string(name) + ".live.out"), dir / (std::string(name) + ".live.err"));
+    test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
+                         dir / (std::string(name) + ".listen.out"), dir / (std::string(name) + ".listen.err"));
+    std::this_thread::sleep_for(1s);
+    // 1,200 frames at twice real time: 5 s of stream.
+    const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--rate", "2", "--start", "40", "--end", "1239"});
+    EXPECT_EQ(replay.rc, 0) << replay.err;
+    EXPECT_EQ(listen.wait(40s), 0) << listen.err();
+    live.signal(SIGINT);
+    EXPECT_EQ(live.wait(10s), 0) << live.err();
+    return std::make_pair(nlohmann::json::parse(listen.out()), live.err());
+  };
+  const auto [online, online_log] = stream({}, "online");
+  EXPECT_EQ(online["frames"].get<int>(), 1200) << online.dump();  // a pose for every frame, from the first
+  EXPECT_GE(online["skeleton_updates"].get<int>(), 2) << online.dump();  // the template's, then the actor's
+  const auto& cal = online["calibrations"]["cmu_01_01"];
+  EXPECT_EQ(cal["state"], "calibrated") << online.dump();
+  EXPECT_GE(cal["updates"].get<int>(), 1);
+  EXPECT_LT(cal["rms_mm"].get<double>(), 15.0);
+  EXPECT_EQ(cal["skeleton_version"], online["skeletons"]["cmu_01_01"]["version"]);
+  EXPECT_NE(online_log.find("subject 'cmu_01_01': actor calibrated on"), std::string::npos) << online_log;
+
+  const auto made = run(dir, "calibrate", {demo_capture(), "-o", dir / "actor.json", "--end", "1600"}, 120s);
+  ASSERT_EQ(made.rc, 0) << made.err;
+  const auto [given, given_log] = stream({"--actor", "cmu_01_01=" + (dir / "actor.json")}, "given");
+  EXPECT_EQ(given["frames"].get<int>(), 1200) << given.dump();
+  EXPECT_EQ(given["calibrations"]["cmu_01_01"]["state"], "given") << given.dump();
+  EXPECT_EQ(given_log.find("actor calibrated on"), std::string::npos) << given_log;
+
+  std::ofstream(dir / "bad.json") << "{}";
+  const auto bad = run(dir, "live", {"--in", in, "--out", out, "--solver", "ik", "--actor", "x=" + (dir / "bad.json")});
+  EXPECT_EQ(bad.rc, 3);
+  EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+}
+
 // Every baseline through usolver-solve --solver: the same CSV contract, the pelvis on the waist.
 TEST(Tools, SolveRunsEveryBaselineToTheSameCsv) {
   test::ScratchDir dir;

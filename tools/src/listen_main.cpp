@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "usolver/receiver/receiver.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/latency_summary.hpp"
+#include "usolver/core/printable.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
     const bool live_line = !json && !print_poses;
     const bool tty = isatty(STDERR_FILENO);
     const auto start = monotonic_ns();
+    std::map<std::string, std::uint64_t> versions;  // the skeleton version last seen per subject
     while (!stop_requested()) {
       const auto now = monotonic_ns();
       if (duration_s > 0 && static_cast<double>(now - start) / 1e9 >= duration_s) break;
@@ -86,9 +89,11 @@ int main(int argc, char** argv) {
           }
           break;
         }
-        case ReceiverEvent::skeleton: {
+        case ReceiverEvent::skeleton: {  // re-sent every second; a new version is worth a line
           const auto* s = receiver.skeleton(receiver.last_subject());
-          spdlog::info("skeleton of '{}': version {:016x}", s->subject, s->version);
+          auto& known = versions[s->subject];
+          if (known != s->version) spdlog::info("skeleton of '{}': version {:016x}", printable(s->subject), s->version);
+          known = s->version;
           break;
         }
         case ReceiverEvent::publisher_restarted:

@@ -111,7 +111,8 @@ void OnlineCalibration::work() {
     const std::vector<float> xyz = s.xyz;
     const std::vector<std::uint8_t> seen = s.seen;
     const std::string name = s.status.subject;
-    const double seconds = static_cast<double>(s.last_kept_ns - s.first_ns) / 1e9;
+    const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
+    const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;
     lock.unlock();
     fit::CalibrationOptions options;
     options.max_frames = options_.picks;
@@ -124,7 +125,7 @@ void OnlineCalibration::work() {
     s.busy = false;  // std::map never moves its nodes: `s` is still this subject
     if (stopping_) break;
     if (s.status.state != SubjectCalibration::State::collecting && s.status.state != SubjectCalibration::State::calibrated) continue;
-    s.due_ns = s.last_kept_ns + static_cast<std::uint64_t>(options_.every_s * 1e9);
+    s.due_ns = until_ns + static_cast<std::uint64_t>(options_.every_s * 1e9);
     if (report.frames.empty()) continue;  // nothing usable yet: try again later
     ++s.status.updates;
     s.status.rms_mm = static_cast<float>(report.rms_mm);

@@ -251,6 +251,31 @@ int main(int argc, char** argv) {
   CHECK(counters.rejected_frames == 3);
   CHECK(counters.non_finite == 1);
   CHECK(counters.unknown_labels == 1);
+
+  /* ABI 3, actors: a subject's calibration state and skeleton; a bad actor file is
+     USOLVER_ERROR_MODEL naming the file; freezing a subject never seen is an argument error. */
+  {
+    usolver_calibration cal;
+    usolver_skeleton own;
+    memset(&cal, 0, sizeof cal);
+    CHECK(api->get_calibration(engine, "Bastian", &cal) == USOLVER_ERROR_ARGUMENT); /* struct_size */
+    cal.struct_size = sizeof cal;
+    CHECK(api->get_calibration(engine, "Bastian", &cal) == USOLVER_OK);
+    CHECK(cal.state == USOLVER_CALIBRATION_COLLECTING); /* 42 frames: not yet the 3 s of a first estimate */
+    CHECK(api->get_calibration(engine, "Nobody", &cal) == USOLVER_OK);
+    CHECK(cal.state == USOLVER_CALIBRATION_NONE);
+    CHECK(api->freeze_calibration(engine, "Nobody") == USOLVER_ERROR_ARGUMENT);
+    CHECK(api->freeze_calibration(engine, "Bastian") == USOLVER_OK);
+    CHECK(api->get_calibration(engine, "Bastian", &cal) == USOLVER_OK);
+    CHECK(cal.state == USOLVER_CALIBRATION_FROZEN);
+    CHECK(api->get_subject_skeleton(engine, "Bastian", &own) == USOLVER_OK);
+    CHECK(own.joint_count == skeleton.joint_count);
+    CHECK(api->set_actor(engine, "Bastian", bad_model) == USOLVER_ERROR_MODEL);
+    CHECK(strstr(api->last_error(), "not_a_model.safetensors") != NULL);
+    CHECK(pose.skeleton_version != 0);
+    /* An ABI 2 host's table ends before these, and its pose before skeleton_version. */
+    CHECK(usolver_get_api(2) != NULL && usolver_get_api(2)->struct_size == offsetof(usolver_api, get_subject_skeleton));
+  }
   api->destroy(engine);
   api->destroy(NULL);
 

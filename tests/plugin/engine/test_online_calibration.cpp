@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "toy_body.hpp"
+#include "usolver/plugin/online_calibration.hpp"
+
+using namespace usolver;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Toy {
+  fit::KinematicBody templ = toy::body(), actor = toy::body();
+  std::vector<std::string> joints;
+  motion::MarkerLayout layout;
+  Toy() {
+    for (int j = 1; j < actor.joints(); ++j) actor.bone_mm[j] *= 1.06;
+    for (int j = 0; j < templ.joints(); ++j) joints.push_back("j" + std::to_string(j));
+    layout.name = "toy28";
+    for (int m = 0; m < templ.markers(); ++m) layout.markers.push_back({"M" + std::to_string(m), joints[templ.marker_joint[m]]});
+  }
+  // Frames [from, to) of the actor's motion at 100 Hz of stream time.
+  void feed(OnlineCalibration& c, const std::string& subject, int from, int to) const {
+    const std::vector<std::uint8_t> seen(static_cast<std::size_t>(actor.markers()), 1);
+    for (int t = from; t < to; ++t)
+      c.offer(subject, static_cast<std::uint64_t>(t) * 10'000'000, toy::markers(actor, toy::pose(actor, t)).data(), seen.data());
+  }
+};
+
+std::optional<fit::Actor> wait_for(OnlineCalibration& c, const std::string& subject) {
+  for (int i = 0; i < 300; ++i) {
+    if (auto a = c.take(subject)) return a;
+    std::this_thread::sleep_for(50ms);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TEST(OnlineCalibration, AFirstEstimateAfterTheFirstSecondsThenRefinements) {
+  const Toy toy;
+  OnlineCalibrationOptions o;
+  o.first_s = 2, o.every_s = 2;
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  toy.feed(c, "A", 0, 150);  // 1.5 s: not yet
+  std::this_thread::sleep_for(300ms);
+  EXPECT_FALSE(c.take("A"));
+  EXPECT_EQ(c.state("A").state, SubjectCalibration::State::collecting);
+  toy.feed(c, "A", 150, 250);
+  const auto first = wait_for(c, "A");
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->name, "A");
+  // The bones it found are the actor's (6 % longer than the template's), to a few mm.
+  for (int j = 1; j < toy.actor.joints(); ++j) EXPECT_LT((first->body.bone_mm[j] - toy.actor.bone_mm[j]).norm(), 5.0) << j;
+  const SubjectCalibration s = c.state("A");
+  EXPECT_EQ(s.state, SubjectCalibration::State::calibrated);
+  EXPECT_EQ(s.updates, 1u);
+  EXPECT_LT(s.rms_mm, 2.0f);
+  toy.feed(c, "A", 250, 500);
+  ASSERT_TRUE(wait_for(c, "A"));  // refined on everything kept
+  EXPECT_GE(c.state("A").updates, 2u);
+  EXPECT_EQ(c.state("B").state, SubjectCalibration::State::none);  // never seen
+}
+
+TEST(OnlineCalibration, FrozenAndGivenSubjectsAreLeftAlone) {
+  const Toy toy;
+  OnlineCalibrationOptions o;
+  o.first_s = 1, o.every_s = 1, o.freeze_after_s = 1.5;
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  toy.feed(c, "A", 0, 400);
+  // The first calibration on 1.5 s of stream or more freezes it (one on less is still refined).
+  for (int i = 0; i < 300 && c.state("A").state != SubjectCalibration::State::frozen; ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_EQ(c.state("A").state, SubjectCalibration::State::frozen);
+  const auto updates = c.state("A").updates;
+  toy.feed(c, "A", 400, 700);
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(c.state("A").updates, updates);  // frozen: no more calibrations
+
+  c.give("G");
+  toy.feed(c, "G", 0, 300);
+  std::this_thread::sleep_for(500ms);
+  EXPECT_FALSE(c.take("G"));
+  EXPECT_EQ(c.state("G").state, SubjectCalibration::State::given);
+  EXPECT_FALSE(c.freeze("nobody"));
+}
