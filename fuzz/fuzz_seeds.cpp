@@ -26,7 +26,15 @@ void write(const fs::path& path, ByteView bytes) {
 int main(int argc, char** argv) {
   if (argc < 2) return 2;
   const fs::path dir = argv[1];
-  for (const char* t : {"c3d", "recording", "wire", "model"}) fs::create_directories(dir / t);
+  for (const char* t : {"c3d", "recording", "wire", "model", "actor"}) fs::create_directories(dir / t);
+  // An actor file as usolver-calibrate writes them, cut to three joints and two markers.
+  std::ofstream(dir / "actor/three-joints.json")
+      << R"({"format": "usolver-actor", "version": 1, "units": "mm", "name": "seed", "skeleton": "cmu-asf-23", "layout": "cmu41",)"
+      << R"( "rms_mm": 4.8, "source": "fuzz_seeds", "joints": [{"name": "root", "parent": ""},)"
+      << R"( {"name": "lfemur", "parent": "root", "offset_mm": [0.0, 95.2, -70.1]},)"
+      << R"( {"name": "ltibia", "parent": "lfemur", "offset_mm": [0.0, 0.0, -404.0], "poorly_constrained": true}],)"
+      << R"( "markers": [{"name": "LFWT", "joint": "root", "offset_mm": [99.4, 124.9, -18.9], "residual_mm": 5.8},)"
+      << R"( {"name": "LKNE", "joint": "lfemur", "offset_mm": [11.8, 204.8, -320.6], "residual_mm": 5.9, "poorly_constrained": true}]})";
   C3dTake take = read_c3d(demo_capture_path());
   C3dTake cut = take;
   cut.frame_count = 4;

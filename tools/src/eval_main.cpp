@@ -17,14 +17,14 @@ struct Options {
   std::string solver = "usolver", model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
-  bool per_joint = false;
+  bool per_joint = false, no_hold_out = false;
 };
 
 int evaluate(const Options& o) {
   configure_torch(o.threads);
   const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
-  const Evaluation eval(o.data, o.max_takes, o.seed);
+  const Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
   for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver),
                  eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{})})
@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
+  app.add_flag("--no-hold-out", o.no_hold_out, "real takes with the shipped layout model, fitted with their own calibrations too "
+               "(default: each with the model fitted without it, a cross-actor figure)");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));
   app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 256));
   return tool_main(app, argc, argv, [&] { return evaluate(o); });

@@ -83,7 +83,7 @@ CorruptionConfig clean_noise() {
   return c;
 }
 
-Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t seed)
+Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t seed, bool hold_out)
     : seed_(seed), layout_(load_marker_layout(default_marker_layout_path())) {
   const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
   bound_ = bind_layout(layout_, profile.joints);
@@ -106,7 +106,7 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
     r.slotted = to_model_slots(r.paired.markers, layout_.names(), &missing);
     for (const auto& m : missing) missing_.push_back(r.name + ":" + m);
     r.rate_hz = c3d.rate_hz;
-    r.held_out = load_marker_layout(data_path("profiles/layouts/cmu41-without-" + r.name + ".json"));
+    r.held_out = hold_out ? load_marker_layout(data_path("profiles/layouts/cmu41-without-" + r.name + ".json")) : layout_;
     real_.push_back(std::move(r));
   }
 }

@@ -29,7 +29,9 @@ class Evaluation {
  public:
   /// data_dir is ../shared/data; max_takes limits the synthetic takes (0 = all 49); seed picks
   /// the synthetic subjects and noise. Throws BadInputError naming a missing or broken file.
-  Evaluation(const std::string& data_dir, int max_takes = 0, std::uint64_t seed = 7);
+  /// `hold_out` false: the real takes' layout model is the shipped one, fitted with their own
+  /// calibrations too (not a cross-actor figure; for comparison only).
+  Evaluation(const std::string& data_dir, int max_takes = 0, std::uint64_t seed = 7, bool hold_out = true);
 
   /// Every synthetic test take (or the first `takes`, when positive) as one stream with a random
   /// subject, corrupted by `noise`: the offline result, then (unless !live) the live one.
