@@ -66,7 +66,7 @@ LiveRun live_on_demo_capture(const test::ScratchDir& dir, std::vector<std::strin
 
 TEST(Tools, HelpVersionAndBadUsage) {
   test::ScratchDir dir;
-  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "report", "compare"}) {
+  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "calibrate", "report", "compare"}) {
     SCOPED_TRACE(verb);
     const auto help = run(dir, verb, {"--help"});
     EXPECT_EQ(help.rc, 0);
