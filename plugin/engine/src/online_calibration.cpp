@@ -41,12 +41,15 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
   }
   if (s.last_kept_ns && t_ns < s.last_kept_ns + static_cast<std::uint64_t>(1e9 / options_.sample_hz)) return;
   s.last_kept_ns = t_ns;
-  if (s.seen.size() >= static_cast<std::size_t>(options_.max_frames) * M) {  // bounded: the oldest goes
-    s.xyz.erase(s.xyz.begin(), s.xyz.begin() + static_cast<std::ptrdiff_t>(M * 3));
-    s.seen.erase(s.seen.begin(), s.seen.begin() + static_cast<std::ptrdiff_t>(M));
+  const std::size_t kept = s.seen.size() / M, capacity = static_cast<std::size_t>(options_.max_frames);
+  if (kept < capacity) {
+    s.xyz.insert(s.xyz.end(), xyz, xyz + M * 3);
+    s.seen.insert(s.seen.end(), observed, observed + M);
+  } else {  // bounded: the oldest goes, overwritten in place (no shifting on the solve thread)
+    std::copy(xyz, xyz + M * 3, s.xyz.begin() + static_cast<std::ptrdiff_t>(s.oldest * M * 3));
+    std::copy(observed, observed + M, s.seen.begin() + static_cast<std::ptrdiff_t>(s.oldest * M));
+    s.oldest = (s.oldest + 1) % capacity;
   }
-  s.xyz.insert(s.xyz.end(), xyz, xyz + M * 3);
-  s.seen.insert(s.seen.end(), observed, observed + M);
   if (t_ns >= s.due_ns && !s.busy) wake_.notify_one();
 }
 
@@ -64,7 +67,7 @@ void OnlineCalibration::give(const std::string& name) {
   Subject& s = subjects_[name];
   s.status.subject = name;
   s.status.state = SubjectCalibration::State::given;
-  s.xyz.clear(), s.seen.clear();
+  s.forget();
 }
 
 bool OnlineCalibration::freeze(const std::string& name) {
@@ -72,7 +75,7 @@ bool OnlineCalibration::freeze(const std::string& name) {
   auto it = subjects_.find(name);
   if (it == subjects_.end()) return false;
   if (it->second.status.state != SubjectCalibration::State::given) it->second.status.state = SubjectCalibration::State::frozen;
-  it->second.xyz.clear(), it->second.seen.clear();
+  it->second.forget();
   return true;
 }
 
@@ -80,7 +83,7 @@ void OnlineCalibration::restart(const std::string& name) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = subjects_.find(name);
   if (it == subjects_.end()) return;
-  it->second.xyz.clear(), it->second.seen.clear();
+  it->second.forget();
   it->second.last_kept_ns = 0;
 }
 
@@ -108,8 +111,11 @@ void OnlineCalibration::work() {
     }
     Subject& s = *next;
     s.busy = true;
-    const std::vector<float> xyz = s.xyz;
-    const std::vector<std::uint8_t> seen = s.seen;
+    // In stream order: the ring's oldest frame first.
+    std::vector<float> xyz = s.xyz;
+    std::vector<std::uint8_t> seen = s.seen;
+    std::rotate(xyz.begin(), xyz.begin() + static_cast<std::ptrdiff_t>(s.oldest * M * 3), xyz.end());
+    std::rotate(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(s.oldest * M), seen.end());
     const std::string name = s.status.subject;
     const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
     const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;

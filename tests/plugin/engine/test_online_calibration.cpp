@@ -19,7 +19,7 @@ struct Toy {
     for (int j = 1; j < actor.joints(); ++j) actor.bone_mm[j] *= 1.06;
     for (int j = 0; j < templ.joints(); ++j) joints.push_back("j" + std::to_string(j));
     layout.name = "toy28";
-    for (int m = 0; m < templ.markers(); ++m) layout.markers.push_back({"M" + std::to_string(m), joints[templ.marker_joint[m]]});
+    for (int m = 0; m < templ.markers(); ++m) layout.markers.push_back({"M" + std::to_string(m), joints[templ.marker_joint[m]], motion::Vec3::Zero(), motion::Vec3::Constant(10), "", -1});
   }
   // Frames [from, to) of the actor's motion at 100 Hz of stream time.
   void feed(OnlineCalibration& c, const std::string& subject, int from, int to) const {
@@ -84,4 +84,16 @@ TEST(OnlineCalibration, FrozenAndGivenSubjectsAreLeftAlone) {
   EXPECT_FALSE(c.take("G"));
   EXPECT_EQ(c.state("G").state, SubjectCalibration::State::given);
   EXPECT_FALSE(c.freeze("nobody"));
+}
+
+TEST(OnlineCalibration, KeepsABoundedRingOfFramesAndCalibratesOnThemInStreamOrder) {
+  const Toy toy;
+  OnlineCalibrationOptions o;
+  o.first_s = 3, o.sample_hz = 100, o.max_frames = 80;  // 4 s kept at 100 Hz: the ring wraps four times
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  toy.feed(c, "A", 0, 400);
+  const auto actor = wait_for(c, "A");
+  ASSERT_TRUE(actor);
+  for (int j = 1; j < toy.actor.joints(); ++j) EXPECT_LT((actor->body.bone_mm[j] - toy.actor.bone_mm[j]).norm(), 5.0) << j;
+  EXPECT_LT(c.state("A").rms_mm, 2.0f);
 }

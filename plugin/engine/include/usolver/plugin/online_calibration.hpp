@@ -50,8 +50,10 @@ class OnlineCalibration {
  private:
   struct Subject {
     SubjectCalibration status;
-    std::vector<float> xyz;            // kept frames, markers * 3 each
+    std::vector<float> xyz;            // kept frames, markers * 3 each; once full, a ring
     std::vector<std::uint8_t> seen;
+    std::size_t oldest = 0;            // when full: the frame the next one overwrites
+    void forget() { xyz.clear(), seen.clear(), oldest = 0; }
     std::uint64_t first_ns = 0, last_kept_ns = 0, due_ns = 0;
     bool busy = false;
     std::optional<fit::Actor> result;
