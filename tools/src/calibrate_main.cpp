@@ -26,7 +26,6 @@ int calibrate(const Options& o, const std::string& command) {
   const MarkerLayout layout = load_marker_layout(o.layout);
   if (layout.names() != info.markers)
     throw BadInputError(o.layout + ": its markers are not the marker slots of " + model + " (" + info.layout + ")");
-  const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
 
   const C3dTake c3d = read_c3d(o.in);
   for (const auto& w : c3d.warnings) spdlog::warn("{}: {}", o.in, w);
@@ -59,7 +58,7 @@ int calibrate(const Options& o, const std::string& command) {
     const auto& c = report.markers[m];
     const Vec3 o_m = actor.body.marker_mm[m];
     std::printf("| %s | %s | %.1f, %.1f, %.1f | %.1f | %.1f | %d | %.2f%s |\n", info.markers[m].c_str(),
-                info.joints[templ.marker_joint[m]].c_str(), o_m.x(), o_m.y(), o_m.z(), (o_m - templ.marker_mm[m]).norm(),
+                layout.markers[m].joint.c_str(), o_m.x(), o_m.y(), o_m.z(), (o_m - layout.markers[m].offset_mm).norm(),
                 report.residuals[m].rms_mm, report.residuals[m].frames,
                 (c.posterior_sigma_mm.array() / c.prior_sigma_mm.array()).mean(), c.poorly_constrained ? " **poorly constrained**" : "");
     if (c.poorly_constrained) weak.push_back("marker " + info.markers[m]);
@@ -67,7 +66,8 @@ int calibrate(const Options& o, const std::string& command) {
   std::printf("\n| bone | length mm | template mm | posterior / prior sigma of the length |\n|---|---:|---:|---|\n");
   for (std::size_t j = 1; j < info.joints.size(); ++j) {
     const auto& c = report.bones[j];
-    std::printf("| %s | %.1f | %.1f | %.2f%s |\n", info.joints[j].c_str(), actor.body.bone_mm[j].norm(), templ.bone_mm[j].norm(),
+    const Vec3 rest(info.rest_offsets_mm[3 * j], info.rest_offsets_mm[3 * j + 1], info.rest_offsets_mm[3 * j + 2]);
+    std::printf("| %s | %.1f | %.1f | %.2f%s |\n", info.joints[j].c_str(), actor.body.bone_mm[j].norm(), rest.norm(),
                 c.posterior_sigma_mm.x() / c.prior_sigma_mm.x(), c.poorly_constrained ? " **poorly constrained**" : "");
     if (c.poorly_constrained) weak.push_back("bone " + info.joints[j]);
   }

@@ -86,27 +86,25 @@ struct SolveEngine::Impl {
   mutable std::mutex skeletons_mutex;
   std::map<std::string, SkeletonDefinition> skeletons;  // subjects with an actor: their own
 
-  // The solver's own skeleton, for a subject without an actor.
-  SkeletonDefinition default_skeleton(const std::string& name) const {
-    SkeletonDefinition d = converter.skeleton();
+  // A skeleton in the output profile, stamped for `name`: subject, solver, version.
+  SkeletonDefinition stamped(SkeletonDefinition d, const std::string& name) const {
     d.subject = name;
     d.solver = solver->info().name;
     d.version = skeleton_version(d);
     return d;
   }
 
-  // The solver's skeleton with the actor's bones, in the output profile, versioned.
+  // The solver's own skeleton, for a subject without an actor.
+  SkeletonDefinition default_skeleton(const std::string& name) const { return stamped(converter.skeleton(), name); }
+
+  // The solver's skeleton with the actor's bones.
   SkeletonDefinition skeleton_with(const fit::Actor& actor, const std::string& name) const {
     SkeletonDefinition raw = solver->skeleton();
     for (std::size_t j = 1; j < raw.rest_offsets.size() && j < actor.body.bone_mm.size(); ++j) {
       const auto& b = actor.body.bone_mm[j];
       raw.rest_offsets[j] = {static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())};
     }
-    SkeletonDefinition d = ProfileConverter(options.profile, raw).skeleton();
-    d.subject = name;
-    d.solver = solver->info().name;
-    d.version = skeleton_version(d);
-    return d;
+    return stamped(ProfileConverter(options.profile, raw).skeleton(), name);
   }
 
   // A new actor for `name`: its stream solves with it where it can, its skeleton carries its bones.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -28,8 +27,8 @@ struct Score {
     joint.resize(static_cast<std::size_t>(J), 0.0);
     for (int t = 0; t < F; ++t)
       for (int j = 0; j < J; ++j) {
-        const std::size_t i = (static_cast<std::size_t>(t) * J + j) * kJointValues + 6;
-        joint[j] += std::sqrt(std::pow(pred[i] - truth[i], 2) + std::pow(pred[i + 1] - truth[i + 1], 2) + std::pow(pred[i + 2] - truth[i + 2], 2));
+        const std::size_t i = (static_cast<std::size_t>(t) * J + j) * kJointValues;
+        joint[j] += (joint_position_mm(&pred[i]) - joint_position_mm(&truth[i])).norm();
       }
     frames += F;
     mpjpe += mpjpe_mm(pred.data(), truth.data(), F, J) * F;

@@ -120,8 +120,8 @@ Eigen::MatrixXd reduced(const Normal& n, double lambda, Eigen::VectorXd* rhs, st
   return S;
 }
 
-// Tracks the whole stretch with `body` (small steps from frame to frame); `keep` gets the pose of
-// each frame in `frames` (sorted), `descriptor` (when given) every usable frame's local rotations.
+// Tracks frames 0..until-1 with `body` (small steps from frame to frame) and returns the poses of
+// pr.frames (sorted); `descriptor`, when given, gets every fitted frame's local rotations.
 std::vector<BodyPose> track(const Problem& pr, const KinematicBody& body, const FitOptions& fit, int until,
                             std::vector<std::vector<float>>* descriptor = nullptr) {
   const int J = pr.templ.joints(), M = pr.templ.markers();
