@@ -230,7 +230,9 @@ TEST(Tools, DataSummaryCalibrateAndCrosscheckReportTheirFigures) {
     ASSERT_EQ(a.markers.size(), b.markers.size());
     for (std::size_t i = 0; i < a.markers.size(); ++i) {
       EXPECT_LT((a.markers[i].offset_mm - b.markers[i].offset_mm).norm(), 0.01) << a.markers[i].name;
-      if (sigma) EXPECT_LT((a.markers[i].sigma_mm - b.markers[i].sigma_mm).norm(), 0.01) << a.markers[i].name;
+      if (sigma) {
+        EXPECT_LT((a.markers[i].sigma_mm - b.markers[i].sigma_mm).norm(), 0.01) << a.markers[i].name;
+      }
     }
   };
   same_offsets(load_marker_layout(profiles / "calibrations/cmu-01_01.json"), load_marker_layout(dir / "layout.json"), false);

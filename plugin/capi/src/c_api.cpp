@@ -409,12 +409,12 @@ const usolver_api api_v3 = {
 const usolver_api api_v2 = {
     2, c_abi::api_size_v2, version, c_abi::default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
-    marker_slot, get_counters, last_error,
+    marker_slot, get_counters, last_error, nullptr, nullptr, nullptr, nullptr,  // ABI 3's calls: past its struct_size
 };
 const usolver_api api_v1 = {
     1, c_abi::api_size_v2, version, c_abi::default_options, create, destroy,
     push_frame, take_next_pose_v1, take_latest_pose_v1, flush, get_skeleton, marker_slot_count,
-    marker_slot, get_counters_v1, last_error,
+    marker_slot, get_counters_v1, last_error, nullptr, nullptr, nullptr, nullptr,  // ABI 3's calls: past its struct_size
 };
 static_assert(USOLVER_ABI_VERSION == 3, "a new ABI version needs its table here");
 

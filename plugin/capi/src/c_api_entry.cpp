@@ -53,12 +53,12 @@ const usolver_api unsupported_cpu_api_v3 = {
 const usolver_api unsupported_cpu_api_v1 = {
     1, api_size_v2, version, default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
-    marker_slot, get_counters, last_error,
+    marker_slot, get_counters, last_error, nullptr, nullptr, nullptr, nullptr,  // ABI 3's calls: past its struct_size
 };
 const usolver_api unsupported_cpu_api_v2 = {
     2, api_size_v2, version, default_options, create, destroy,
     push_frame, take_next_pose, take_latest_pose, flush, get_skeleton, marker_slot_count,
-    marker_slot, get_counters, last_error,
+    marker_slot, get_counters, last_error, nullptr, nullptr, nullptr, nullptr,  // ABI 3's calls: past its struct_size
 };
 
 }  // namespace
