@@ -29,6 +29,7 @@ endfunction()
 
 # core/
 usolver_test(core/test_cpu_features usolver::core usolver::tool_frame)
+usolver_test(core/test_subject_shard usolver::core)
 # The C ABI's host for an older CPU, which test_cpu_features runs under qemu-x86_64.
 add_executable(c_api_on_old_cpu core/c_api_on_old_cpu.c)
 set_source_files_properties(core/c_api_on_old_cpu.c PROPERTIES COMPILE_OPTIONS "-march=x86-64")
@@ -46,6 +47,8 @@ usolver_test(transport/wire/test_message_kind usolver::wire)
 usolver_test(transport/wire/test_timecode usolver::wire)
 usolver_test(transport/wire/test_output_profile usolver::wire)
 usolver_test(transport/sockets/test_publisher_subscriber usolver::transport)
+usolver_test(transport/sockets/test_curve_keys usolver::transport)
+usolver_test(transport/sockets/test_zap_authenticator usolver::transport)
 usolver_test(transport/receiver/test_receiver usolver::receiver usolver::transport)
 
 # replay/

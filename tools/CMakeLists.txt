@@ -26,5 +26,7 @@ usolver_tool(calibrate usolver::network usolver::fit usolver::replay)
 usolver_tool(report usolver::report usolver::network usolver::replay)
 usolver_tool(replay usolver::replay usolver::transport nlohmann_json::nlohmann_json)
 usolver_tool(record usolver::replay usolver::transport nlohmann_json::nlohmann_json)
-usolver_tool(listen usolver::receiver nlohmann_json::nlohmann_json)
+usolver_tool(listen usolver::receiver usolver::transport nlohmann_json::nlohmann_json)  # transport: key files
 usolver_tool(live usolver::plugin nlohmann_json::nlohmann_json)
+usolver_tool(proxy usolver::transport nlohmann_json::nlohmann_json)
+usolver_tool(keygen usolver::transport)

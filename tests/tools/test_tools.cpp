@@ -16,6 +16,7 @@
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/replay/recording.hpp"
 #include "usolver/core/clock.hpp"
+#include "usolver/core/subject_shard.hpp"
 #include "usolver/wire/codec.hpp"
 #include "usolver/wire/message_kind.hpp"
 #include "usolver/transport/publisher.hpp"
@@ -66,7 +67,8 @@ LiveRun live_on_demo_capture(const test::ScratchDir& dir, std::vector<std::strin
 
 TEST(Tools, HelpVersionAndBadUsage) {
   test::ScratchDir dir;
-  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "calibrate", "report", "compare"}) {
+  for (const char* verb : {"live", "replay", "record", "listen", "data", "train", "eval", "solve", "calibrate", "report", "compare",
+                           "proxy", "keygen"}) {
     SCOPED_TRACE(verb);
     const auto help = run(dir, verb, {"--help"});
     EXPECT_EQ(help.rc, 0);
@@ -627,4 +629,96 @@ TEST(Tools, ReportOfARealSolveRendersInChromium) {
   EXPECT_GT(inked / pixels, 0.02) << "the page rendered blank";
   EXPECT_GT(blue, 2000u);
   EXPECT_GT(orange, 500u);
+}
+
+// Issue 21 item 5: with CURVE, usolver-live takes frames from keyed sources only and serves keyed
+// receivers only; a stranger's key or no key at all gets nothing and injects nothing.
+TEST(Tools, CurveAdmitsKeyedSourcesAndReceiversOnly) {
+  test::ScratchDir dir;
+  fs::create_directories(dir / "clients");
+  const std::string clients = dir / "clients", keys = dir.path().string();
+  for (const auto& [name, where] : std::vector<std::pair<std::string, std::string>>{
+           {"live", keys}, {"source", clients}, {"receiver", clients}, {"stranger", keys}}) {
+    const auto made = run(dir, "keygen", {name, "-o", where});
+    ASSERT_EQ(made.rc, 0) << made.err;
+    EXPECT_EQ(made.out.size(), 41u);  // the public key, printed
+  }
+  fs::rename(dir / "clients/source.key_secret", dir / "source.key_secret");  // secrets stay with their owners
+  fs::rename(dir / "clients/receiver.key_secret", dir / "receiver.key_secret");
+  EXPECT_EQ(run(dir, "keygen", {"live", "-o", keys}).rc, 3);  // never overwrites a key by accident
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
+  const std::string server = dir / "live.key";
+  auto as = [&](const std::string& who) { return std::vector<std::string>{"--curve-key", dir / (who + ".key_secret"), "--curve-server", server}; };
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--json", "--solver", "cluster", "--curve-key",
+                                    dir / "live.key_secret", "--curve-clients", clients},
+                     dir / "live.out", dir / "live.err");
+  auto listener = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{"--from", out, "--json", "--duration", "12", "--idle", "2"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<test::Process>(tool("listen"), args, dir / (name + ".out"), dir / (name + ".err"));
+  };
+  auto keyed = listener("keyed", as("receiver")), stranger = listener("stranger", as("stranger")), plain = listener("plain", {});
+  std::this_thread::sleep_for(1s);
+  auto replay_as = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{demo_capture(), "--to", in, "--start", "40", "--end", "279", "--rate", "2", "--wait", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return test::run_to_end(tool("replay"), args, dir / ("replay-" + name + ".out"), dir / ("replay-" + name + ".err"), 60s);
+  };
+  EXPECT_EQ(replay_as("stranger", as("stranger")).rc, 0);
+  EXPECT_EQ(replay_as("plain", {}).rc, 0);
+  const auto keyed_replay = replay_as("source", as("source"));
+  EXPECT_EQ(keyed_replay.rc, 0) << keyed_replay.err;
+  EXPECT_EQ(keyed->wait(30s), 0) << keyed->err();
+  EXPECT_EQ(stranger->wait(30s), 0) << stranger->err();
+  EXPECT_EQ(plain->wait(30s), 0) << plain->err();
+  live.signal(SIGINT);
+  ASSERT_EQ(live.wait(10s), 0) << live.err();
+  const auto summary = nlohmann::json::parse(live.out());
+  EXPECT_EQ(summary["frames_in"], 240) << "only the keyed source's frames came in";
+  EXPECT_EQ(nlohmann::json::parse(keyed->out())["frames"].get<int>() + nlohmann::json::parse(keyed->out())["dropped"].get<int>(), 240);
+  EXPECT_EQ(nlohmann::json::parse(stranger->out())["frames"], 0);
+  EXPECT_GT(nlohmann::json::parse(stranger->out())["refused_handshakes"], 0);
+  EXPECT_EQ(nlohmann::json::parse(plain->out())["frames"], 0);
+  EXPECT_NE(live.err().find("refused a CURVE client"), std::string::npos) << live.err();
+  // A public key alone is not this side's key pair: said, exit 3.
+  const auto wrong = run(dir, "listen", {"--from", out, "--duration", "1", "--curve-key", server, "--curve-server", server});
+  EXPECT_EQ(wrong.rc, 3);
+  EXPECT_NE(wrong.err.find("expected this side's secret key"), std::string::npos) << wrong.err;
+}
+
+// Issue 21 item 6: two subjects, two workers (sharded by subject name) behind usolver-proxy, one
+// listener on the proxy: every frame of both, each solved by its own worker.
+TEST(Tools, ShardedWorkersBehindOneProxyDeliverEveryFrame) {
+  test::ScratchDir dir;
+  const std::string in = "ipc://" + (dir / "in.ipc"), workers = "ipc://" + (dir / "workers.ipc"), out = "ipc://" + (dir / "out.ipc");
+  std::string base = "actor";  // a base name whose two copies land on different workers
+  while (subject_shard(base + "-1", 2) == subject_shard(base + "-2", 2)) base += "x";
+  test::Process proxy(tool("proxy"), {"--workers", workers, "--out", out, "--json"}, dir / "proxy.out", dir / "proxy.err");
+  std::vector<std::unique_ptr<test::Process>> live;
+  for (int i = 0; i < 2; ++i)
+    live.push_back(std::make_unique<test::Process>(
+        tool("live"), std::vector<std::string>{"--in", in, "--out", workers, "--out-connect", "--shard", std::to_string(i) + "/2", "--json"},
+        dir / ("live" + std::to_string(i) + ".out"), dir / ("live" + std::to_string(i) + ".err")));
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"}, dir / "listen.out", dir / "listen.err");
+  std::this_thread::sleep_for(2s);
+  const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279", "--subjects", "2", "--subject", base});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  ASSERT_EQ(listen.wait(30s), 0) << listen.err();
+  for (auto& w : live) w->signal(SIGINT);
+  for (auto& w : live) ASSERT_EQ(w->wait(10s), 0) << w->err();
+  proxy.signal(SIGTERM);
+  ASSERT_EQ(proxy.wait(5s), 0) << proxy.err();
+  const auto summary = nlohmann::json::parse(listen.out());
+  EXPECT_EQ(summary["frames"], 480) << listen.out();
+  EXPECT_EQ(summary["dropped"], 0);
+  EXPECT_EQ(summary["publisher_restarts"], 0) << "two workers' start times are not a restart";
+  EXPECT_EQ(summary["publishers"], nlohmann::json::array({"live-0", "live-1"}));
+  EXPECT_EQ(summary["subjects"], nlohmann::json::array({base + "-1", base + "-2"}));
+  EXPECT_EQ(summary["skeletons"].size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const auto w = nlohmann::json::parse(live[i]->out());
+    EXPECT_EQ(w["poses_out"], 240) << "worker " << i << " solves its one subject, every frame";
+    EXPECT_EQ(w["other_shards"], 240) << "and leaves the other's frames";
+  }
+  EXPECT_GT(nlohmann::json::parse(proxy.out())["messages_from_workers"].get<int>(), 480);  // poses, skeletons, statuses
 }

@@ -11,6 +11,7 @@
 #include "usolver/core/clock.hpp"
 #include "usolver/core/latency_summary.hpp"
 #include "usolver/core/printable.hpp"
+#include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -23,6 +24,27 @@ nlohmann::json latency_json(const LatencySummary& s) {
 // The latest `n` samples' summary, for the live line.
 LatencySummary recent(const std::vector<double>& samples, std::size_t n) {
   return summarize({samples.end() - static_cast<std::ptrdiff_t>(std::min(n, samples.size())), samples.end()});
+}
+
+// Every publisher's newest Status summed: one usolver-live, or its sharded workers behind a proxy.
+struct PublisherTotals {
+  std::uint64_t frames_in = 0, skipped = 0, refused = 0;
+  std::vector<usolver::CalibrationReport> calibrations;
+  std::vector<std::string> names;
+  std::string solver;
+};
+
+PublisherTotals publisher_totals(const usolver::Receiver& receiver) {
+  PublisherTotals t;
+  for (const auto& [name, s] : receiver.statuses()) {
+    t.frames_in += s.frames_in;
+    t.skipped += s.skipped;
+    t.refused += s.refused;
+    t.calibrations.insert(t.calibrations.end(), s.calibrations.begin(), s.calibrations.end());
+    t.names.push_back(name);
+    t.solver = s.solver;
+  }
+  return t;
 }
 
 }  // namespace
@@ -41,7 +63,14 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "stop after this many poses (0 = no limit)");
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
   app.add_option("--idle", idle_s, "stop once no pose arrived for this many seconds after a first one");
+  CurveFlags curve;
+  curve.add_client_flags(app);
   return tool_main(app, argc, argv, [&] {
+    if (const auto security = curve.security(); security.role == SocketSecurity::Role::curve_client) {
+      options.curve_server_key = security.server_public_key;
+      options.curve_public_key = security.own.public_key;
+      options.curve_secret_key = security.own.secret_key;
+    }
     Receiver receiver(options);
     const auto& c = receiver.counters();
     std::uint64_t first_ns = 0, last_ns = 0, last_print = 0, printed_poses = 0;
@@ -56,24 +85,29 @@ int main(int argc, char** argv) {
       if (live_line && now - last_print >= 1'000'000'000) {
         const auto window = c.poses - printed_poses;
         const auto l = recent(receiver.pipeline_latency_ms(), window);
-        const auto* status = receiver.status();
-        // The publisher's own count of frames it could not solve in time (latest wins).
-        std::string behind = status && status->skipped
-            ? " | solver behind: " + std::to_string(status->skipped) + " of " + std::to_string(status->frames_in) + " skipped"
+        const auto status = publisher_totals(receiver);
+        // The publishers' own count of frames they could not solve in time.
+        std::string behind = status.skipped
+            ? " | solver behind: " + std::to_string(status.skipped) + " of " + std::to_string(status.frames_in) + " skipped"
             : "";
-        if (status && status->refused) behind += " | refused " + std::to_string(status->refused) + " (limits)";
-        if (status)
-          for (const auto& cal : status->calibrations)
+        if (status.refused) behind += " | refused " + std::to_string(status.refused) + " (limits)";
+        if (status.names.size() > 1) behind += " | " + std::to_string(status.names.size()) + " workers";
+        for (const auto& cal : status.calibrations)
             behind += " | " + cal.subject + ": " + cal.state +
                       (cal.updates ? " (" + std::to_string(cal.updates) + "x, " + std::to_string(static_cast<int>(cal.rms_mm + 0.5f)) + " mm)" : "");
         std::fprintf(stderr, "%spose rate %6.1f Hz | frames %llu | dropped %llu | pipeline p50 %.3f ms p99 %.3f ms | solver %s%s%s",
                      tty ? "\r" : "", last_print ? static_cast<double>(window) * 1e9 / static_cast<double>(now - last_print) : 0.0,
                      static_cast<unsigned long long>(c.poses), static_cast<unsigned long long>(c.dropped), l.p50, l.p99,
-                     status ? status->solver.c_str() : "?", behind.c_str(), tty ? "   " : "\n");
+                     status.names.empty() ? "?" : status.solver.c_str(), behind.c_str(), tty ? "   " : "\n");
         printed_poses = c.poses;
         last_print = now;
       }
-      switch (receiver.poll(std::chrono::milliseconds(20))) {
+      const auto refused = c.refused_handshakes;
+      const auto event = receiver.poll(std::chrono::milliseconds(20));
+      if (c.refused_handshakes != refused && (c.refused_handshakes == 1 || c.refused_handshakes % 60 == 0))
+        spdlog::warn("the CURVE handshake with {} failed ({} so far): is this receiver's key among the server's clients, and "
+                     "--curve-server that server's key? Retrying every second", options.endpoint, c.refused_handshakes);
+      switch (event) {
         case ReceiverEvent::pose: {
           last_ns = monotonic_ns();
           if (!first_ns) first_ns = last_ns;
@@ -112,10 +146,9 @@ int main(int argc, char** argv) {
       if (const auto* s = receiver.skeleton(subject))
         skeletons[subject] = {{"joints", s->joint_names.size()}, {"profile", s->profile}, {"length_unit", s->length_unit},
                               {"up_axis", s->up_axis}, {"handedness", s->handedness}, {"version", s->version}};
-    const auto* status = receiver.status();
-    nlohmann::json calibrations = nlohmann::json::object();  // per subject, as the publisher's newest Status says
-    if (status)
-      for (const auto& cal : status->calibrations)
+    const auto status = publisher_totals(receiver);
+    nlohmann::json calibrations = nlohmann::json::object();  // per subject, as the publishers' newest Status says
+    for (const auto& cal : status.calibrations)
         calibrations[cal.subject] = {{"state", cal.state}, {"updates", cal.updates}, {"rms_mm", cal.rms_mm},
                                      {"skeleton_version", cal.skeleton_version}};
     nlohmann::json summary = {
@@ -129,12 +162,14 @@ int main(int argc, char** argv) {
         {"skeleton_updates", c.skeleton_updates},
         {"poses_without_skeleton", c.poses_without_skeleton},
         {"publisher_restarts", c.publisher_restarts},
-        {"publisher_skipped", status ? status->skipped : 0},  // frames the solver could not keep up with
-        {"publisher_refused", status ? status->refused : 0},  // frames past the publisher's limits
+        {"refused_handshakes", c.refused_handshakes},
+        {"publisher_skipped", status.skipped},  // frames the solvers could not keep up with
+        {"publisher_refused", status.refused},  // frames past the publishers' limits
+        {"publishers", status.names},           // "live", or one "live-I" per sharded worker
         {"subjects", receiver.subjects()},
         {"skeletons", skeletons},
         {"calibrations", calibrations},
-        {"solver", status ? status->solver : ""},
+        {"solver", status.solver},
         {"pipeline_latency_ms", latency_json(pl)},
         {"end_to_end_latency_ms", latency_json(e2e)},
         {"waiting_latency_ms", latency_json(summarize(receiver.waiting_latency_ms()))},

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 #include <string>
 #include <thread>
 
 #include "usolver/plugin/pipeline.hpp"
 #include "usolver/plugin/plugin_engine.hpp"
 #include "usolver/core/clock.hpp"
+#include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -21,6 +23,30 @@ std::uint64_t proc_status_kb(const std::string& key) {
   for (std::string line; std::getline(in, line);)
     if (line.rfind(key + ":", 0) == 0) return std::stoull(line.substr(key.size() + 1));
   return 0;
+}
+
+// CPU seconds this process used (user + system), for load tests that compare worker counts.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+}
+
+// "I/N" with 0 <= I < N <= 256, or an error message.
+std::string parse_shard(const std::string& text, int& shard, int& shards) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(text);
+    std::size_t used_i = 0, used_n = 0;
+    shard = std::stoi(text.substr(0, slash), &used_i);
+    shards = std::stoi(text.substr(slash + 1), &used_n);
+    if (used_i != slash || used_n != text.size() - slash - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    return "expected I/N (this worker's index and the worker count, e.g. 0/2), got '" + text + "'";
+  }
+  if (shards < 1 || shards > 256 || shard < 0 || shard >= shards)
+    return "expected 0 <= I < N <= 256 in I/N, got '" + text + "'";
+  return {};
 }
 
 nlohmann::json latency_ms_json(const usolver::LatencySummary& us) {
@@ -77,10 +103,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 63))->capture_default_str();
   app.add_option("--max-subjects", engine.max_subjects, "subjects solved at once; frames of further subjects are refused and counted")
       ->check(CLI::Range(1, 1024))->capture_default_str();
+  std::string shard = "0/1";
+  app.add_option("--shard", shard, "I/N: this worker of N solves the subjects whose name hashes to I (FNV-1a mod N); "
+                 "frames of the others are left to their workers. Its Status is 'status/live-I'")
+      ->check([&](const std::string& v) { int i = 0, n = 1; return parse_shard(v, i, n); })->capture_default_str();
+  app.add_flag("--out-connect", options.out_connect, "connect to --out (a usolver-proxy's worker side) instead of binding it");
+  CurveFlags curve;
+  curve.add_server_flags(app);
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
   app.add_flag("--json", json, "at the end, print the run's summary (counters, latency, memory) as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
     engine.online_calibration = !no_calibration;
+    parse_shard(shard, options.shard, options.shards);
+    if (options.shards > 1) options.status_name = "live-" + std::to_string(options.shard);
+    options.security = curve.security();
+    options.curve_clients_dir = curve.clients_dir;
     for (const auto& a : actors) engine.actors.emplace_back(a.substr(0, a.find('=')), a.substr(a.find('=') + 1));
     auto solver = std::make_unique<PluginEngine>(engine);
     const auto info = solver->info();
@@ -90,7 +127,9 @@ int main(int argc, char** argv) {
                  skeleton.up_axis, skeleton.handedness);
     Pipeline pipeline(std::move(solver), options);
     pipeline.start();
-    spdlog::info("listening on {} -> publishing on {}", options.in_endpoint, options.out_endpoint);
+    spdlog::info("listening on {} -> publishing {} {}{}{}", options.in_endpoint, options.out_connect ? "to" : "on", options.out_endpoint,
+                 options.shards > 1 ? fmt::format(", worker {} of {} (status/{})", options.shard, options.shards, options.status_name) : "",
+                 curve.key_file.empty() ? "" : ", CURVE with clients from " + curve.clients_dir);
     const auto start = monotonic_ns();
     auto last_check = start;
     auto before = pipeline.counters();
@@ -120,6 +159,8 @@ int main(int argc, char** argv) {
           {"rejected", c.rejected}, {"duplicates", c.duplicates}, {"source_restarts", c.source_restarts}, {"subjects_refused", c.subjects_refused},
           {"solve_failures", c.solve_failures}, {"publish_failures", c.publish_failures},
           {"unknown_labels", c.unknown_labels}, {"duplicate_labels", c.duplicate_labels}, {"non_finite", c.non_finite},
+          {"shard", options.shard}, {"shards", options.shards}, {"other_shards", c.other_shards},
+          {"cpu_s", process_cpu_s()},
           {"latency_ms", latency_ms_json(l)},  // receive -> publish, in this process
           {"resident_memory_kb", proc_status_kb("VmRSS")}, {"peak_resident_memory_kb", proc_status_kb("VmHWM")},
           {"failed", pipeline.failed()}};

@@ -6,6 +6,7 @@
 #include "usolver/replay/recording.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/transport/subscriber.hpp"
+#include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 int main(int argc, char** argv) {
@@ -19,9 +20,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
   app.add_option("--count", count, "stop after this many messages (0 = no limit)");
   app.add_option("--idle", idle_s, "stop once nothing arrived for this many seconds after a first message");
+  CurveFlags curve;
+  curve.add_client_flags(app);
   return tool_main(app, argc, argv, [&] {
     zmq::context_t context(1);
-    Subscriber sub(context, endpoint);
+    Subscriber sub(context, endpoint, {""}, curve.security());
     RecordingWriter writer(output);
     ReceivedMessage msg;
     const auto start = monotonic_ns();

@@ -13,6 +13,7 @@
 #include "usolver/wire/codec.hpp"
 #include "usolver/wire/message_kind.hpp"
 #include "usolver/transport/publisher.hpp"
+#include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -22,6 +23,7 @@ struct Options {
   std::string file, endpoint = "tcp://127.0.0.1:5550", subject;
   double speed = 1.0, wait_s = 5.0;
   bool loop = false;
+  int subjects = 1;  // copies of the take sent as subjects NAME-1..NAME-N (a load test's actors)
   std::int64_t start = std::numeric_limits<std::int64_t>::min(), end = std::numeric_limits<std::int64_t>::max();
 };
 
@@ -60,12 +62,17 @@ std::uint64_t replay_c3d(const Options& o, const C3dTake& take, Publisher& pub) 
                         std::to_string(take.first_frame) + " to " +
                         std::to_string(take.first_frame + take.frame_count - 1) + ")");
   MarkerFrame frame;
-  frame.subject = o.subject.empty() ? default_subject(take) : o.subject;
+  const std::string subject = o.subject.empty() ? default_subject(take) : o.subject;
   frame.frame_rate_hz = static_cast<float>(take.rate_hz);
-  spdlog::info("{}: {} frames {}..{} at {:g} Hz, {} markers ({}, {}), subject '{}'", o.file, last - first + 1,
+  std::vector<std::string> subjects, topics;
+  for (int k = 1; k <= o.subjects; ++k) {
+    subjects.push_back(o.subjects == 1 ? subject : subject + "-" + std::to_string(k));
+    topics.push_back(topic(MessageKind::marker_frame, subjects.back()));
+  }
+  spdlog::info("{}: {} frames {}..{} at {:g} Hz, {} markers ({}, {}), subject '{}'{}", o.file, last - first + 1,
                first, last, take.rate_hz, take.point_count, take.processor,
-               take.float_storage ? "float" : "int16", frame.subject);
-  const auto topic_name = topic(MessageKind::marker_frame, frame.subject);
+               take.float_storage ? "float" : "int16", subjects.front(),
+               o.subjects > 1 ? fmt::format(" to '{}' ({} subjects)", subjects.back(), o.subjects) : "");
   Encoder encoder;
   Pacer pacer(o.speed);
   std::uint64_t sent = 0;
@@ -76,7 +83,10 @@ std::uint64_t replay_c3d(const Options& o, const C3dTake& take, Publisher& pub) 
       fill_marker_frame(take, n - take.first_frame, frame);
       pacer.wait_until(static_cast<std::uint64_t>(static_cast<double>(n - first) * period_ns));
       frame.capture_time_ns = wall_clock_ns();
-      if (pub.send(topic_name, encoder.encode(frame))) ++sent;
+      for (std::size_t k = 0; k < subjects.size(); ++k) {
+        frame.subject = subjects[k];
+        if (pub.send(topics[k], encoder.encode(frame))) ++sent;
+      }
     }
   } while (o.loop && !stop_requested());
   return sent;
@@ -142,13 +152,18 @@ int main(int argc, char** argv) {
   app.add_option("--end", o.end, "last frame number to send");
   app.add_option("--subject", o.subject, "subject name (default: the labels' prefix, else the file name)");
   app.add_option("--wait", o.wait_s, "seconds to wait for a first subscriber (0 = none)")->capture_default_str();
+  app.add_option("--subjects", o.subjects, "send each frame of a C3D take as this many subjects, SUBJECT-1..SUBJECT-N "
+                 "(a load test's actors)")->check(CLI::Range(1, 1024))->capture_default_str();
+  CurveFlags curve;
+  curve.add_client_flags(app);
   return tool_main(app, argc, argv, [&] {
     if (!std::filesystem::exists(o.file)) throw BadInputError(o.file + ": no such file");
     const bool recording = is_recording(o.file);
     std::optional<C3dTake> take;
     if (!recording) take = read_c3d(o.file);  // a broken file is reported before anything binds
+    if (recording && o.subjects > 1) throw BadInputError(o.file + ": --subjects copies C3D takes; a recording is sent as it was");
     zmq::context_t context(1);
-    Publisher pub(context, o.endpoint);
+    Publisher pub(context, o.endpoint, curve.security());
     wait_for_subscriber(pub, o.wait_s);
     const auto sent = recording ? replay_recording(o, pub) : replay_c3d(o, *take, pub);
     spdlog::info("sent {} messages", sent);

@@ -15,7 +15,9 @@
 #include "usolver/wire/message_kind.hpp"
 #include "usolver/transport/publisher.hpp"
 #include "usolver/core/rate_limited_log.hpp"
+#include "usolver/core/subject_shard.hpp"
 #include "usolver/transport/subscriber.hpp"
+#include "usolver/transport/zap_authenticator.hpp"
 
 namespace usolver {
 
@@ -40,10 +42,11 @@ struct Pipeline::Impl {
   std::unique_ptr<Engine> engine;
   PipelineOptions options;
   zmq::context_t context{1};
+  std::unique_ptr<ZapAuthenticator> authenticator;  // after the context: destroyed before it
   std::thread ingest, publish;
   std::atomic<bool> stop_ingest{false}, stop_publish{false}, failed{false};
   bool running = false;
-  std::atomic<std::uint64_t> rejected{0}, published{0}, publish_failures{0};
+  std::atomic<std::uint64_t> rejected{0}, published{0}, publish_failures{0}, other_shards{0};
 
   mutable std::mutex latency_mutex;
   LatencyHistogram latencies_us;  // the whole run, in constant memory
@@ -60,12 +63,32 @@ struct Pipeline::Impl {
     }
   }
 
+  // A frame another worker solves, told by its topic before any decoding. A topic that is not
+  // a MarkerFrame's goes on to be decoded and refused.
+  bool for_another_shard(const ReceivedMessage& msg, const std::string& prefix) const {
+    if (options.shards < 2 || msg.topic.compare(0, prefix.size(), prefix) != 0) return false;
+    return subject_shard(std::string_view(msg.topic).substr(prefix.size()), options.shards) != options.shard;
+  }
+
   void run_ingest(Subscriber& sub) {
     RateLimitedLog bad_log;
     ReceivedMessage msg;
     MarkerFrame frame;
+    const std::string prefix = topic_prefix(MessageKind::marker_frame);
+    std::uint64_t refused_handshakes = 0;
     while (!stop_ingest.load(std::memory_order_relaxed)) {
-      if (!sub.receive(msg, milliseconds(20))) continue;
+      const bool got = sub.receive(msg, milliseconds(20));
+      if (sub.refused_handshakes() != refused_handshakes) {
+        refused_handshakes = sub.refused_handshakes();
+        bad_log.warn(fmt::format("the CURVE handshake with the capture source at {} failed ({} so far; is its key in the "
+                                 "client directory, and does it trust this server's key?); retrying every second",
+                                 options.in_endpoint, refused_handshakes));
+      }
+      if (!got) continue;
+      if (for_another_shard(msg, prefix)) {
+        ++other_shards;
+        continue;
+      }
       const auto error = decode(msg.bytes(), frame);
       const auto problem = error != DecodeError::none ? std::string(to_string(error)) : admission_problem(msg, frame);
       if (!problem.empty()) {
@@ -149,7 +172,7 @@ struct Pipeline::Impl {
           const SubjectCalibration c = engine->calibration(subject);
           s.calibrations.push_back({subject, to_string(c.state), c.updates, c.rms_mm, def.version});
         }
-        pub.send(topic(MessageKind::status, "live"), encoder.encode(s));
+        pub.send(topic(MessageKind::status, options.status_name), encoder.encode(s));
         last_in = s.frames_in;
         last_out = s.frames_out;
         last_status = now;
@@ -166,10 +189,16 @@ Pipeline::~Pipeline() { stop(); }
 void Pipeline::start() {
   auto& i = *impl_;
   if (i.running) return;
-  // Sockets are made here so bind errors reach the caller, then each moves into its thread.
-  auto pub = std::make_unique<Publisher>(i.context, i.options.out_endpoint);
+  // Sockets are made here so bind errors reach the caller, then each moves into its thread. The
+  // authenticator comes first: no handshake may happen without it.
+  if (i.options.security.role == SocketSecurity::Role::curve_server && !i.authenticator)
+    i.authenticator = std::make_unique<ZapAuthenticator>(i.context, i.options.curve_clients_dir);
+  // A worker's link to its proxy stays plain: the proxy guards the receivers' side.
+  auto pub = i.options.out_connect
+                 ? std::make_unique<Publisher>(i.context, i.options.out_endpoint, SocketSecurity{}, Publisher::Attach::connect)
+                 : std::make_unique<Publisher>(i.context, i.options.out_endpoint, i.options.security);
   auto sub = std::make_unique<Subscriber>(i.context, i.options.in_endpoint,
-                                          std::vector<std::string>{topic_prefix(MessageKind::marker_frame)});
+                                          std::vector<std::string>{topic_prefix(MessageKind::marker_frame)}, i.options.security);
   i.running = true;
   i.publish = std::thread([&i, p = std::move(pub)] { i.guarded("publish", [&] { i.run_publish(*p); }); });
   i.ingest = std::thread([&i, s = std::move(sub)] { i.guarded("ingest", [&] { i.run_ingest(*s); }); });
@@ -207,6 +236,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   p.non_finite = c.non_finite;
   p.source_restarts = c.source_restarts;
   p.subjects_refused = c.subjects_refused;
+  p.other_shards = i.other_shards;
   return p;
 }
 

@@ -15,6 +15,7 @@ namespace {
 
 constexpr std::uint64_t skeleton_request_interval_ns = 250'000'000;
 constexpr double max_plausible_latency_ns = 60e9;  // beyond a minute a timestamp is wrong, not late
+constexpr std::size_t max_publishers = 256;          // Status names kept (sharded workers)
 
 struct SubjectState {
   std::optional<std::int64_t> last_frame;
@@ -33,13 +34,15 @@ struct Receiver::Impl {
   PoseFrame pose;
   SkeletonDefinition definition;
   StatusReport incoming_status;
-  std::optional<StatusReport> status;
+  std::map<std::string, StatusReport> statuses;  // by publisher name
+  const StatusReport* status = nullptr;          // the latest, in statuses
   std::map<std::string, SubjectState> subjects;
   std::vector<std::string> subject_names;  // the map's keys in order, kept for subjects()
   std::string last_subject;
   ReceiverCounters counters;
   std::vector<double> pipeline_ms, end_to_end_ms, waiting_ms, solving_ms;
   std::uint64_t last_message_ns = 0;  // monotonic; 0 = nothing since the socket was made
+  std::uint64_t refused_before = 0;   // refused handshakes of the sockets before this one
 
   explicit Impl(ReceiverOptions o) : options(std::move(o)) { connect(); }
 
@@ -54,11 +57,16 @@ struct Receiver::Impl {
   }
 
   void connect() {
+    if (subscriber) refused_before += subscriber->refused_handshakes();
     subscriber.reset();
+    SocketSecurity security;
+    if (!options.curve_server_key.empty())
+      security = SocketSecurity::curve_client({options.curve_public_key, options.curve_secret_key}, options.curve_server_key);
     subscriber = std::make_unique<Subscriber>(
         context, options.endpoint,
         std::vector<std::string>{topic_of(MessageKind::skeleton_definition), topic_of(MessageKind::pose_frame),
-                                 topic_prefix(MessageKind::status)});
+                                 topic_prefix(MessageKind::status)},
+        security);
     last_message_ns = 0;
   }
 
@@ -130,8 +138,15 @@ struct Receiver::Impl {
 
   ReceiverEvent on_status() {
     if (decode(message.bytes(), incoming_status) != DecodeError::none) return reject();
-    const bool restarted = status && status->started_ns != 0 && incoming_status.started_ns != status->started_ns;
-    status = incoming_status;
+    const std::string prefix = topic_prefix(MessageKind::status);
+    if (message.topic.compare(0, prefix.size(), prefix) != 0) return reject();
+    const std::string name = message.topic.substr(prefix.size());
+    if (statuses.size() >= max_publishers && !statuses.count(name)) return reject();  // bounded under any input
+    const auto [it, first] = statuses.try_emplace(name);
+    // Per publisher: sharded workers each have their own start time, which is no restart.
+    const bool restarted = !first && it->second.started_ns != 0 && incoming_status.started_ns != it->second.started_ns;
+    std::swap(it->second, incoming_status);
+    status = &it->second;
     if (!restarted) return ReceiverEvent::status;
     ++counters.publisher_restarts;
     for (auto& [name, s] : subjects) s.last_frame.reset();  // a new run's frame numbers
@@ -149,7 +164,9 @@ struct Receiver::Impl {
       connect();  // ZeroMQ reconnects by itself; a fresh socket also survives a half-open TCP peer
       ++counters.reconnects;
     }
-    if (!subscriber->receive(message, timeout)) return ReceiverEvent::none;
+    const bool got = subscriber->receive(message, timeout);
+    counters.refused_handshakes = refused_before + subscriber->refused_handshakes();
+    if (!got) return ReceiverEvent::none;
     last_message_ns = monotonic_ns();
     switch (identify(message.payload.data(), message.payload.size())) {
       case MessageKind::pose_frame: return on_pose();
@@ -180,7 +197,8 @@ const SkeletonDefinition* Receiver::skeleton(const std::string& subject) const {
   return it != impl_->subjects.end() && it->second.skeleton ? &*it->second.skeleton : nullptr;
 }
 
-const StatusReport* Receiver::status() const { return impl_->status ? &*impl_->status : nullptr; }
+const StatusReport* Receiver::status() const { return impl_->status; }
+const std::map<std::string, StatusReport>& Receiver::statuses() const noexcept { return impl_->statuses; }
 const ReceiverCounters& Receiver::counters() const noexcept { return impl_->counters; }
 const std::vector<double>& Receiver::pipeline_latency_ms() const noexcept { return impl_->pipeline_ms; }
 const std::vector<double>& Receiver::end_to_end_latency_ms() const noexcept { return impl_->end_to_end_ms; }

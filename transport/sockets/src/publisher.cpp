@@ -2,6 +2,7 @@
 
 #include <zmq.hpp>
 
+#include "apply_security.hpp"
 #include "usolver/core/errors.hpp"
 
 namespace usolver {
@@ -11,16 +12,21 @@ struct Publisher::Impl {
   std::string endpoint;
 };
 
-Publisher::Publisher(zmq::context_t& context, const std::string& endpoint)
+Publisher::Publisher(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security, Attach attach)
     : impl_(std::make_unique<Impl>(Impl{zmq::socket_t(context, zmq::socket_type::xpub), endpoint})) {
   auto& s = impl_->socket;
   s.set(zmq::sockopt::linger, 1000);  // ms to flush on close, then give up: never hang shutdown
   s.set(zmq::sockopt::sndhwm, 4096);  // messages per subscriber before drops (~17 s at 240 Hz)
   s.set(zmq::sockopt::xpub_verbose, 1);  // every subscribe reaches us, so each joiner is greeted
+  apply_security(s, security);
   try {
-    s.bind(endpoint);
+    if (attach == Attach::bind)
+      s.bind(endpoint);
+    else
+      s.connect(endpoint);
+    if (attach == Attach::bind) impl_->endpoint = s.get(zmq::sockopt::last_endpoint);  // the port a "*" picked
   } catch (const zmq::error_t& e) {
-    throw BindError("cannot bind " + endpoint + ": " + e.what());
+    throw BindError(std::string(attach == Attach::bind ? "cannot bind " : "cannot connect to ") + endpoint + ": " + e.what());
   }
 }
 

@@ -1,37 +1,93 @@
 #include "usolver/transport/subscriber.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <zmq.hpp>
 
+#include "apply_security.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
 
 namespace usolver {
+namespace {
 
+constexpr std::uint64_t handshake_retry_ns = 1'000'000'000;  // after a refused handshake
+constexpr int handshake_failures = ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                                   ZMQ_EVENT_HANDSHAKE_FAILED_AUTH;
+
+std::string monitor_endpoint() {
+  static std::atomic<std::uint64_t> next{0};
+  return "inproc://usolver-subscriber-monitor-" + std::to_string(next++);
+}
+
+}  // namespace
+
+// Under CURVE, ZeroMQ ends a connection whose handshake was refused and never retries it, so a
+// wrong key once (or a stranger on the endpoint) would leave the socket deaf for good. A monitor
+// reports the refusal; the socket is made again a second later.
 struct Subscriber::Impl {
-  zmq::socket_t socket;
+  zmq::context_t& context;
+  std::string endpoint;
+  std::vector<std::string> prefixes;
+  SocketSecurity security;
+  zmq::socket_t socket, monitor;
   zmq::message_t part;
+  std::uint64_t rebuild_at_ns = 0;  // 0: none due
+  std::uint64_t refused = 0;
+
+  void make() {
+    socket = zmq::socket_t(context, zmq::socket_type::sub);
+    socket.set(zmq::sockopt::linger, 0);
+    socket.set(zmq::sockopt::rcvhwm, 100000);  // a deep receive buffer: the reader, not ZeroMQ, decides what to skip
+    socket.set(zmq::sockopt::reconnect_ivl, 50);
+    for (const auto& prefix : prefixes) socket.set(zmq::sockopt::subscribe, prefix);
+    apply_security(socket, security);
+    if (security.role != SocketSecurity::Role::none) {
+      const auto at = monitor_endpoint();
+      if (zmq_socket_monitor(socket.handle(), at.c_str(), handshake_failures) != 0) throw zmq::error_t();
+      monitor = zmq::socket_t(context, zmq::socket_type::pair);
+      monitor.set(zmq::sockopt::linger, 0);
+      monitor.connect(at);
+    }
+    try {
+      socket.connect(endpoint);
+    } catch (const zmq::error_t& e) {
+      throw BindError("cannot connect to " + endpoint + ": " + e.what());
+    }
+  }
+
+  void check_handshakes() {
+    if (!monitor) return;
+    zmq::message_t event;
+    while (monitor.recv(event, zmq::recv_flags::dontwait)) {
+      if (!event.more()) continue;  // frame 1 is the event, frame 2 the peer's address
+      (void)monitor.recv(event);
+      ++refused;
+      if (!rebuild_at_ns) rebuild_at_ns = monotonic_ns() + handshake_retry_ns;
+    }
+    if (rebuild_at_ns && monotonic_ns() >= rebuild_at_ns) {
+      rebuild_at_ns = 0;
+      monitor.close();  // before the socket it watches
+      socket.close();
+      make();
+    }
+  }
 };
 
 Subscriber::Subscriber(zmq::context_t& context, const std::string& endpoint,
-                       const std::vector<std::string>& topic_prefixes)
-    : impl_(std::make_unique<Impl>(Impl{zmq::socket_t(context, zmq::socket_type::sub), {}})) {
-  auto& s = impl_->socket;
-  s.set(zmq::sockopt::linger, 0);
-  s.set(zmq::sockopt::rcvhwm, 100000);  // a deep receive buffer: the reader, not ZeroMQ, decides what to skip
-  s.set(zmq::sockopt::reconnect_ivl, 50);
-  for (const auto& prefix : topic_prefixes) s.set(zmq::sockopt::subscribe, prefix);
-  try {
-    s.connect(endpoint);
-  } catch (const zmq::error_t& e) {
-    throw BindError("cannot connect to " + endpoint + ": " + e.what());
-  }
+                       const std::vector<std::string>& topic_prefixes, const SocketSecurity& security)
+    : impl_(std::make_unique<Impl>(Impl{context, endpoint, topic_prefixes, security, {}, {}, {}})) {
+  impl_->make();
 }
 
-Subscriber::~Subscriber() = default;
+Subscriber::~Subscriber() {
+  if (impl_ && impl_->monitor) impl_->monitor.close();
+}
 Subscriber::Subscriber(Subscriber&&) noexcept = default;
 Subscriber& Subscriber::operator=(Subscriber&&) noexcept = default;
 
 bool Subscriber::receive(ReceivedMessage& out, std::chrono::milliseconds timeout) {
+  impl_->check_handshakes();
   auto& s = impl_->socket;
   zmq::pollitem_t item{static_cast<void*>(s), 0, ZMQ_POLLIN, 0};
   if (zmq::poll(&item, 1, timeout) == 0) return false;
@@ -55,6 +111,12 @@ bool Subscriber::receive(ReceivedMessage& out, std::chrono::milliseconds timeout
   return true;
 }
 
-void Subscriber::resubscribe(const std::string& prefix) { impl_->socket.set(zmq::sockopt::subscribe, prefix); }
+void Subscriber::resubscribe(const std::string& prefix) {
+  impl_->socket.set(zmq::sockopt::subscribe, prefix);
+  auto& p = impl_->prefixes;
+  if (std::find(p.begin(), p.end(), prefix) == p.end()) p.push_back(prefix);  // kept for a rebuilt socket
+}
+
+std::uint64_t Subscriber::refused_handshakes() const noexcept { return impl_->refused; }
 
 }  // namespace usolver

@@ -6,12 +6,25 @@
 #include "usolver/plugin/pipeline_counters.hpp"
 #include "usolver/plugin/engine.hpp"
 #include "usolver/core/latency_summary.hpp"
+#include "usolver/transport/socket_security.hpp"
 
 namespace usolver {
 
 struct PipelineOptions {
   std::string in_endpoint = "tcp://127.0.0.1:5550";   ///< connects a SUB here for MarkerFrames
   std::string out_endpoint = "tcp://127.0.0.1:5551";  ///< binds an XPUB here for poses
+  /// A worker of several: connect the XPUB to a proxy's XSUB (usolver-proxy) instead of binding.
+  bool out_connect = false;
+  /// This worker solves the subjects with subject_shard(name, shards) == shard; frames of the
+  /// others are left to their workers (counted in PipelineCounters::other_shards).
+  int shard = 0, shards = 1;
+  /// The Status topic's name ("status/<name>"); each worker behind one proxy needs its own.
+  std::string status_name = "live";
+  /// CURVE: none (loopback), or curve_server for both sockets with the clients admitted by the
+  /// *.key files of curve_clients_dir (capture sources and receivers alike). With out_connect the
+  /// output stays plain: the proxy guards the receivers' side.
+  SocketSecurity security;
+  std::string curve_clients_dir;
   std::uint64_t skeleton_period_ns = 1'000'000'000;  ///< SkeletonDefinition resend period
   std::uint64_t status_period_ns = 1'000'000'000;    ///< Status period
 };

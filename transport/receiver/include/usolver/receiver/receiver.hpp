@@ -28,6 +28,10 @@ struct ReceiverOptions {
   /// Latency samples kept per kind: at least this many of the newest, at most twice as many
   /// (262,144: 18 minutes at 240 Hz; 8 MB for the four kinds at most).
   std::size_t latency_samples = 262'144;
+  /// CURVE, where usolver-live (or usolver-proxy) runs with --curve-key: the server's public key
+  /// and this receiver's key pair, Z85 text of 40 characters each (usolver-keygen writes them).
+  /// All empty: no security (loopback).
+  std::string curve_server_key{}, curve_public_key{}, curve_secret_key{};
 };
 
 /// What one poll() handled. `none` (nothing arrived) is an expected non-event.
@@ -35,7 +39,7 @@ enum class ReceiverEvent { none, pose, skeleton, status, rejected, publisher_res
 
 /// Subscribes to poses, skeletons and status; keeps each subject's current skeleton and latest
 /// pose. A pose naming a skeleton version it does not hold makes it ask the publisher for the
-/// definitions again; a publisher restart (Status.started_ns changes) or a silence is recovered
+/// definitions again; a publisher restart (a publisher's Status.started_ns changes) or a silence is recovered
 /// from by itself. Move-only; owned by one thread (it owns its ZeroMQ socket).
 class USOLVER_RECEIVER_API Receiver {
  public:
@@ -58,6 +62,9 @@ class USOLVER_RECEIVER_API Receiver {
   const SkeletonDefinition* skeleton(const std::string& subject) const;
   /// The latest Status; nullptr until one arrived.
   const StatusReport* status() const;
+  /// The latest Status of each publisher by name (its topic's "status/<name>": "live", or
+  /// "live-0", "live-1", ... for sharded workers behind usolver-proxy).
+  const std::map<std::string, StatusReport>& statuses() const noexcept;
 
   const ReceiverCounters& counters() const noexcept;
   /// Per accepted pose, the newest ReceiverOptions::latency_samples or more, oldest first:

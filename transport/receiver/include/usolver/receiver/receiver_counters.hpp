@@ -18,6 +18,8 @@ struct ReceiverCounters {
   std::uint64_t poses_without_skeleton = 0;  ///< poses whose skeleton version was not (yet) known
   std::uint64_t publisher_restarts = 0;      ///< the publisher's start time changed
   std::uint64_t reconnects = 0;              ///< sockets rebuilt after a silence
+  std::uint64_t refused_handshakes = 0;      ///< CURVE handshakes that failed (a key not admitted, a
+                                             ///< wrong server key); retried every second
 };
 
 }  // namespace usolver

@@ -3,6 +3,7 @@
 #include <string>
 #include <string_view>
 
+#include "usolver/transport/socket_security.hpp"
 #include "usolver/wire/byte_view.hpp"
 
 namespace zmq {
@@ -15,8 +16,12 @@ namespace usolver {
 /// XPUB (rather than PUB) lets the owner see subscribers arrive, to resend state to late joiners.
 class Publisher {
  public:
-  /// Binds `endpoint` (tcp://, ipc://, inproc://); throws BindError naming it on failure.
-  Publisher(zmq::context_t& context, const std::string& endpoint);
+  /// How it reaches its subscribers: it binds the endpoint they connect to, or (behind a proxy's
+  /// XSUB, for sharded workers) connects to it.
+  enum class Attach { bind, connect };
+  /// Binds or connects `endpoint` (tcp://, ipc://, inproc://); throws BindError naming it on failure.
+  Publisher(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security = {},
+            Attach attach = Attach::bind);
   ~Publisher();
   Publisher(Publisher&&) noexcept;
   Publisher& operator=(Publisher&&) noexcept;
@@ -25,6 +30,7 @@ class Publisher {
   bool send(std::string_view topic, ByteView payload) noexcept;
   /// Number of subscribe requests that arrived since the last call; never blocks.
   int take_new_subscriptions() noexcept;
+  /// The endpoint as bound (a "tcp://host:*" wildcard resolved to its port) or connected.
   const std::string& endpoint() const noexcept;
 
  private:

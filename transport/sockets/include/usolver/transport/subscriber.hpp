@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "usolver/transport/socket_security.hpp"
 #include "usolver/wire/byte_view.hpp"
 
 namespace zmq {
@@ -28,7 +29,7 @@ class Subscriber {
   /// Connects to `endpoint` and subscribes to each topic prefix ("" = everything). Connecting
   /// never fails on an absent peer (ZeroMQ retries); a malformed endpoint throws BindError.
   Subscriber(zmq::context_t& context, const std::string& endpoint,
-             const std::vector<std::string>& topic_prefixes = {""});
+             const std::vector<std::string>& topic_prefixes = {""}, const SocketSecurity& security = {});
   ~Subscriber();
   Subscriber(Subscriber&&) noexcept;
   Subscriber& operator=(Subscriber&&) noexcept;
@@ -39,6 +40,9 @@ class Subscriber {
   /// Subscribes to `prefix` again; a usolver publisher (XPUB, verbose) answers a subscription to
   /// skeleton topics with the current SkeletonDefinitions.
   void resubscribe(const std::string& prefix);
+  /// CURVE handshakes the peer refused (or this side refused), so far. ZeroMQ never retries one;
+  /// this socket is made again a second after each, so a key admitted later gets through.
+  std::uint64_t refused_handshakes() const noexcept;
 
  private:
   struct Impl;
