@@ -15,8 +15,8 @@ inline network::ModelInfo tiny_model_info(int frames, bool causal) {
   info.joints = {"root", "head"};
   info.parents = {-1, 0};
   info.rest_offsets_mm = {0, 0, 0, 0, 0, 500};
-  info.skeleton_profile = "p";
-  info.layout = "l";
+  info.skeleton_profile = "cmu-asf-23";  // installed names: a model must name a layout this installation has
+  info.layout = "cmu41";
   return info;
 }
 

@@ -2,12 +2,26 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 
 #include "usolver/core/printable.hpp"
 #include "usolver/fit/actor_calibration.hpp"
 
 namespace usolver {
+namespace {
+
+// A calibration is background work: at SCHED_IDLE it runs only when nothing else wants a core,
+// so on a loaded machine (many subjects, few cores) every frame is still solved on time and the
+// calibrations wait.
+void background(bool idle) {
+  sched_param none{};
+  pthread_setschedparam(pthread_self(), idle ? SCHED_IDLE : SCHED_OTHER, &none);
+}
+
+}  // namespace
 
 OnlineCalibration::OnlineCalibration(fit::KinematicBody templ, std::vector<std::string> joints, std::string skeleton,
                                      motion::MarkerLayout layout, OnlineCalibrationOptions options)
@@ -120,6 +134,7 @@ void OnlineCalibration::work() {
     const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
     const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;
     lock.unlock();
+    background(true);
     fit::CalibrationOptions options;
     options.max_frames = options_.picks;
     fit::BodyCalibration report;
@@ -127,6 +142,7 @@ void OnlineCalibration::work() {
                                             static_cast<int>(seen.size() / static_cast<std::size_t>(M)), options, &report);
     actor.name = name;
     actor.source = "online calibration of subject '" + printable(name) + "' on " + std::to_string(static_cast<int>(seconds)) + " s of its stream";
+    background(false);  // never hold the solve thread's lock at idle priority (priority inversion)
     lock.lock();
     s.busy = false;  // std::map never moves its nodes: `s` is still this subject
     if (stopping_) break;

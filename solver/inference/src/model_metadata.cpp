@@ -3,7 +3,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/core/printable.hpp"
+#include "usolver/network/installed_layouts.hpp"
 
 namespace usolver::network {
 
@@ -86,6 +89,18 @@ void validate_model_info(const std::string& path, const ModelInfo& info) {
     if (!std::isfinite(info.rest_offsets_mm[k])) bad("expected finite rest_offsets_mm, got " + std::to_string(info.rest_offsets_mm[k]));
   if (info.skeleton_profile.empty()) bad("expected a skeleton_profile name, got none");
   if (info.layout.empty()) bad("expected a marker layout name, got none");
+  // The names are of profiles this installation has: the tools that calibrate, evaluate and
+  // report read the layout and skeleton by the model's names.
+  const auto& layouts = installed_layouts();
+  const auto layout = layouts.find(info.layout);
+  if (layout == layouts.end()) {
+    std::string known;
+    for (const auto& [name, skeleton] : layouts) known += (known.empty() ? "" : ", ") + name;
+    bad("expected a marker layout installed here (" + (known.empty() ? std::string("none found") : known) + "), got '" +
+        printable(info.layout) + "'; a model trained on another layout needs its layout JSON in " + data_path("profiles/layouts"));
+  }
+  if (layout->second != info.skeleton_profile)
+    bad("expected skeleton profile '" + layout->second + "' (layout " + info.layout + "'s), got '" + printable(info.skeleton_profile) + "'");
 }
 
 }  // namespace usolver::network

@@ -109,6 +109,18 @@ TEST(ModelFiles, ARateThatIsNotAPositiveNumberIsRefused) {
   }
 }
 
+// Issue 21: a model naming a layout or skeleton profile this installation does not have.
+TEST(ModelFiles, UnknownLayoutAndSkeletonProfileNamesAreRefused) {
+  test::ScratchDir dir;
+  const auto layout = load_error(with_metadata(dir, "layout", "cmu99"));
+  EXPECT_NE(layout.find("expected a marker layout installed here ("), std::string::npos) << layout;
+  EXPECT_NE(layout.find("cmu41"), std::string::npos) << "lists what is installed: " << layout;
+  EXPECT_NE(layout.find("got 'cmu99'"), std::string::npos) << layout;
+  const auto profile = load_error(with_metadata(dir, "skeleton_profile", "smpl-24"));
+  EXPECT_NE(profile.find("expected skeleton profile 'cmu-asf-23' (layout cmu41's), got 'smpl-24'"), std::string::npos) << profile;
+  EXPECT_EQ(load_error(with_metadata(dir, "layout", "cmu41-without-cmu-01_01")), "");  // every installed layout counts
+}
+
 TEST(ModelFiles, AHugeWindowIsRefusedBeforeAnythingIsAllocated) {
   test::ScratchDir dir;
   auto config = nlohmann::json::parse(read_safetensors(shipped()).metadata.at("config"));

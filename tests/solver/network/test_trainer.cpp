@@ -22,8 +22,8 @@ ModelInfo tiny_info(int frames = 8, int markers = 5, int joints = 3, int d_model
     info.parents.push_back(j - 1);
     for (float v : {0.f, 0.f, j ? 100.f : 0.f}) info.rest_offsets_mm.push_back(v);
   }
-  info.skeleton_profile = "test";
-  info.layout = "test";
+  info.skeleton_profile = "cmu-asf-23";
+  info.layout = "cmu41";
   return info;
 }
 
