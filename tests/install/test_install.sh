@@ -32,7 +32,7 @@ echo "usolver-solve from the moved prefix: $(wc -l < "$work/solved.csv") CSV lin
 (cd "$build" && cpack -G DEB -B "$work/deb" > "$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
 deb=$(ls "$work"/deb/*.deb)
 dpkg-deb -c "$deb" > "$work/deb.txt"
-for f in ./usr/lib/libusolver.so ./usr/include/usolver.h ./usr/bin/usolver-live ./usr/share/usolver/models/usolver-cmu41-stream.safetensors ./usr/lib/cmake/usolver/usolverConfig.cmake ./usr/lib/pkgconfig/usolver.pc; do
+for f in ./usr/lib/libusolver.so ./usr/include/usolver.h ./usr/bin/usolver-live ./usr/bin/usolver-proxy ./usr/bin/usolver-keygen ./usr/share/usolver/models/usolver-cmu41-stream.safetensors ./usr/lib/cmake/usolver/usolverConfig.cmake ./usr/lib/pkgconfig/usolver.pc; do
   grep -q " $f" "$work/deb.txt" || { echo "FAIL: $f not in $(basename "$deb")"; exit 1; }
 done
 echo "$(basename "$deb"): $(du -h "$deb" | cut -f1), depends: $(dpkg-deb -f "$deb" Depends | cut -c1-200)"
