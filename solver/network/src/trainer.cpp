@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <omp.h>
+#include <thread>
 
 #include "model_io.hpp"
 #include "usolver/core/errors.hpp"
@@ -16,6 +18,7 @@ struct Trainer::Impl {
   TrainOptions options;
   torch::Device device{torch::kCPU};
   UsolverNet net{nullptr};
+  std::vector<UsolverNet> copies;  // replicas 1.. (replica 0 is `net`), their parameters aliasing net's
   std::unique_ptr<torch::optim::Adam> adam;
   std::int64_t steps = 0, windows = 0;
   double checkpoint_seconds = 0;  // training time before this run, from the checkpoint
@@ -24,15 +27,84 @@ struct Trainer::Impl {
     const double period = static_cast<double>(options.epoch_windows) * options.decay_every_epochs;
     return options.learning_rate * std::pow(options.lr_decay, std::floor(static_cast<double>(windows) / std::max(1.0, period)));
   }
-  // Centred network input and target for a batch.
-  std::pair<Centred, torch::Tensor> tensors(const motion::WindowBatch& b) const {
-    const auto x = torch::from_blob(const_cast<float*>(b.x.data()), {b.size, b.frames, b.markers, 3}, torch::kFloat);
-    const auto obs = torch::from_blob(const_cast<std::uint8_t*>(b.observed.data()), {b.size, b.frames, b.markers}, torch::kUInt8);
+  // Centred network input and target for windows [first, first + count) of a batch.
+  std::pair<Centred, torch::Tensor> tensors(const motion::WindowBatch& b, int first = 0, int count = -1) const {
+    if (count < 0) count = b.size;
+    const std::int64_t T = b.frames, M = b.markers, J = b.joints;
+    const auto x = torch::from_blob(const_cast<float*>(b.x.data()) + first * T * M * 3, {count, T, M, 3}, torch::kFloat);
+    const auto obs = torch::from_blob(const_cast<std::uint8_t*>(b.observed.data()) + first * T * M, {count, T, M}, torch::kUInt8);
     Centred c = centre_input(info.config, x, obs);
     for (auto* t : {&c.input, &c.centre, &c.anchor_step})
       if (t->defined()) *t = t->to(device);
-    const auto y = torch::from_blob(const_cast<float*>(b.y.data()), {b.size, b.frames, b.joints, 9}, torch::kFloat).to(device);
+    const auto y = torch::from_blob(const_cast<float*>(b.y.data()) + first * T * J * 9, {count, T, J, 9}, torch::kFloat).to(device);
     return {c, to_centred(y, c.centre)};
+  }
+
+  // Loss and gradients (in the parameters' .grad) of the whole batch. With replicas, each copy
+  // takes a slice on its own thread, one LibTorch thread each, and weighs its loss by its share,
+  // so the summed gradients are the whole batch's mean loss's.
+  StepLoss backward(const motion::WindowBatch& batch) {
+    net->train();
+    adam->zero_grad();
+    const int R = std::min<int>(1 + static_cast<int>(copies.size()), batch.size);
+    if (R == 1) {
+      const auto [in, target] = tensors(batch);
+      const Loss loss = usolver_loss(net->forward(in.input, in.anchor_step), target, options.acc_weight);
+      loss.total.backward();
+      return {loss.total.item<double>(), loss.l1.item<double>(), loss.acc.item<double>()};
+    }
+    std::vector<StepLoss> parts(static_cast<std::size_t>(R));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(R));
+    std::vector<std::thread> threads;
+    for (int r = 0; r < R; ++r) {
+      UsolverNet& copy = r == 0 ? net : copies[static_cast<std::size_t>(r - 1)];
+      if (r > 0) alias(copy);
+      const int first = batch.size * r / R, count = batch.size * (r + 1) / R - first;
+      threads.emplace_back([&, r, first, count] {
+        try {
+          // One LibTorch thread here: the copies, not the intra-op pool, use the cores. ATen sets a
+          // new thread's OpenMP count on its first parallel call, so that comes first.
+          (void)at::get_num_threads();
+          omp_set_num_threads(1);
+          copy->train();
+          const auto [in, target] = tensors(batch, first, count);
+          const Loss loss = usolver_loss(copy->forward(in.input, in.anchor_step), target, options.acc_weight);
+          const double share = static_cast<double>(count) / batch.size;
+          (loss.total * share).backward();
+          parts[static_cast<std::size_t>(r)] = {loss.total.item<double>() * share, loss.l1.item<double>() * share,
+                                                loss.acc.item<double>() * share};
+        } catch (...) {
+          errors[static_cast<std::size_t>(r)] = std::current_exception();
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    torch::NoGradGuard no_grad;
+    const auto params = net->parameters();
+    for (int r = 1; r < R; ++r) {
+      const auto other = copies[static_cast<std::size_t>(r - 1)]->parameters();
+      for (std::size_t k = 0; k < params.size(); ++k) {
+        auto& g = params[k].mutable_grad();
+        const auto& h = other[k].grad();
+        if (!h.defined()) continue;
+        if (g.defined()) g.add_(h);
+        else g = h.clone();
+      }
+      copies[static_cast<std::size_t>(r - 1)]->zero_grad();
+    }
+    StepLoss total;
+    for (const auto& p : parts) total.total += p.total, total.l1 += p.l1, total.acc += p.acc;
+    return total;
+  }
+
+  // A copy's parameters share the master's storage (Adam's in-place updates reach every copy);
+  // only their gradients are their own. Done each step: a loaded checkpoint replaces storage.
+  void alias(UsolverNet& copy) const {
+    const auto mine = net->parameters(), theirs = copy->parameters();
+    for (std::size_t k = 0; k < mine.size(); ++k)
+      if (theirs[k].data_ptr() != mine[k].data_ptr()) theirs[k].set_data(mine[k]);
   }
 };
 
@@ -50,6 +122,16 @@ Trainer::Trainer(const ModelInfo& info, const TrainOptions& options) : impl_(std
   impl_->net = UsolverNet(info.config);
   impl_->net->to(impl_->device);
   impl_->adam = std::make_unique<torch::optim::Adam>(impl_->net->parameters(), torch::optim::AdamOptions(options.learning_rate));
+  if (options.replicas < 1 || options.replicas > 64) throw BadInputError("expected 1..64 replicas, got " + std::to_string(options.replicas));
+  if (impl_->device == torch::kCPU)
+    for (int r = 1; r < options.replicas; ++r) {
+      impl_->copies.emplace_back(info.config);
+      impl_->alias(impl_->copies.back());
+    }
+  if (impl_->device == torch::kCPU && options.fused_attention) {
+    impl_->net->use_fused_attention(true);
+    for (auto& c : impl_->copies) c->use_fused_attention(true);
+  }
 }
 
 Trainer::Trainer(Trainer&&) noexcept = default;
@@ -59,15 +141,25 @@ Trainer::~Trainer() = default;
 StepLoss Trainer::step(const motion::WindowBatch& batch) {
   auto& m = *impl_;
   for (auto& group : m.adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(m.lr());
-  m.net->train();
-  const auto [in, target] = m.tensors(batch);
-  m.adam->zero_grad();
-  const Loss loss = usolver_loss(m.net->forward(in.input, in.anchor_step), target, m.options.acc_weight);
-  loss.total.backward();
+  const StepLoss loss = m.backward(batch);
   m.adam->step();
   ++m.steps;
   m.windows += batch.size;
-  return {loss.total.item<double>(), loss.l1.item<double>(), loss.acc.item<double>()};
+  return loss;
+}
+
+StepLoss Trainer::gradient(const motion::WindowBatch& batch, std::vector<float>& gradient) {
+  const StepLoss loss = impl_->backward(batch);
+  gradient.clear();
+  for (const auto& p : impl_->net->parameters()) {
+    if (!p.grad().defined()) {
+      gradient.insert(gradient.end(), static_cast<std::size_t>(p.numel()), 0.0f);
+      continue;
+    }
+    const auto g = p.grad().to(torch::kCPU).contiguous();
+    gradient.insert(gradient.end(), g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
+  }
+  return loss;
 }
 
 void Trainer::predict(const motion::WindowBatch& batch, std::vector<float>& y) {

@@ -1,5 +1,7 @@
 #include "unet.hpp"
 
+#include "fused_attention.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -14,6 +16,8 @@ SelfAttentionImpl::SelfAttentionImpl(int d, int h)
 
 torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& bias) {
   const auto B = x.size(0), S = x.size(1), D = x.size(2), dh = D / heads;
+  if (fused && x.device().is_cpu() && x.scalar_type() == torch::kFloat)
+    return out->forward(fused_attention(qkv->forward(x), bias, heads));
   const auto parts = qkv->forward(x).view({B, S, 3, heads, dh}).permute({2, 0, 3, 1, 4});  // [3, B, H, S, dh]
   const auto q = parts[0], k = parts[1], v = parts[2];
   auto scores = torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(static_cast<double>(dh));
@@ -170,6 +174,11 @@ torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::T
   }
   const auto out = head->forward(g);
   return config.ablation == "quaternion" ? quaternion_to_joint_values(out) : out;
+}
+
+void UsolverNetImpl::use_fused_attention(bool on) {
+  for (const auto& m : modules(/*include_self=*/false))
+    if (auto* a = m->as<SelfAttentionImpl>()) a->fused = on;
 }
 
 std::vector<torch::Tensor> UsolverNetImpl::alphas() const {

@@ -14,6 +14,7 @@ struct SelfAttentionImpl : torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& bias = {});
   torch::nn::Linear qkv{nullptr}, out{nullptr};
   int heads;
+  bool fused = false;  ///< the training fast path: fused_attention.hpp (same values, float CPU)
 };
 TORCH_MODULE(SelfAttention);
 
@@ -68,6 +69,8 @@ struct UsolverNetImpl : torch::nn::Module {
   /// anchor_step [B, T, 3] (causal models: Centred::anchor_step, else undefined).
   torch::Tensor forward(const torch::Tensor& input, const torch::Tensor& anchor_step = {});
   std::vector<torch::Tensor> alphas() const;
+  /// Every attention on the fused path (training's fast path) or on the reference one.
+  void use_fused_attention(bool on);
   NetworkConfig config;
   torch::nn::Linear embed{nullptr};
   torch::Tensor marker_embedding, time_embedding;  ///< time_embedding: window models only

@@ -223,3 +223,56 @@ TEST(Trainer, EveryAblationTrainsWithGradientsEverywhereAndRoundTrips) {
   bad.config.ablation = "no-such";
   EXPECT_THROW(Trainer(bad, TrainOptions{}), BadInputError);
 }
+
+// Issue 19: the fast path (fused attention with its hand-written backward, the batch split
+// between replicas on their own threads) gives the reference's loss and gradients on the same
+// batch, window and causal models alike (the causal one has the learnt attention bias), to 1e-4
+// of the largest gradient (float sums in another order).
+TEST(TrainerFastPath, SameLossAndGradientsAsTheReference) {
+  for (const bool causal : {false, true}) {
+    SCOPED_TRACE(causal ? "causal" : "window");
+    ModelInfo info = tiny_info(12, 7, 4, 16);
+    info.config.causal = causal;
+    info.config.lookback = 6, info.config.man_kernel = 3;
+    const auto batch = tiny_batch(info, 6);
+    for (const auto& [replicas, fused] : std::vector<std::pair<int, bool>>{{1, true}, {2, false}, {3, true}}) {
+      SCOPED_TRACE("replicas " + std::to_string(replicas) + (fused ? ", fused attention" : ""));
+      Trainer reference(info, TrainOptions{});
+      TrainOptions o;
+      o.replicas = replicas, o.fused_attention = fused;
+      Trainer fast(info, o);
+      std::vector<float> g_ref, g_fast;
+      const StepLoss l_ref = reference.gradient(batch, g_ref), l_fast = fast.gradient(batch, g_fast);
+      EXPECT_NEAR(l_fast.total, l_ref.total, 1e-5 * std::abs(l_ref.total));
+      EXPECT_NEAR(l_fast.acc, l_ref.acc, 1e-5 * std::abs(l_ref.acc) + 1e-9);
+      ASSERT_EQ(g_fast.size(), g_ref.size());
+      float largest = 0, worst = 0;
+      for (std::size_t k = 0; k < g_ref.size(); ++k) {
+        largest = std::max(largest, std::abs(g_ref[k]));
+        worst = std::max(worst, std::abs(g_fast[k] - g_ref[k]));
+      }
+      EXPECT_GT(largest, 0.f);
+      EXPECT_LE(worst, 1e-4f * largest);
+    }
+  }
+}
+
+// Steps keep the replicas on the master's weights: after training, the fast and the reference
+// trainer still agree (Adam's updates reach every copy through the shared storage).
+TEST(TrainerFastPath, StepsStayWithTheReference) {
+  const ModelInfo info = tiny_info();
+  const auto batch = tiny_batch(info, 4);
+  Trainer reference(info, TrainOptions{});
+  TrainOptions o;
+  o.replicas = 2, o.fused_attention = true;
+  Trainer fast(info, o);
+  StepLoss a, b;
+  for (int i = 0; i < 5; ++i) a = reference.step(batch), b = fast.step(batch);
+  EXPECT_NEAR(b.total, a.total, 1e-3 * a.total);
+  std::vector<float> ya, yb;
+  reference.predict(batch, ya);
+  fast.predict(batch, yb);
+  ASSERT_EQ(ya.size(), yb.size());
+  for (std::size_t k = 0; k < ya.size(); ++k) ASSERT_NEAR(ya[k], yb[k], 1e-2f) << k;  // mm, after 5 steps
+  EXPECT_THROW(Trainer(info, TrainOptions{.replicas = 0}), BadInputError);
+}

@@ -19,6 +19,13 @@ struct TrainOptions {
   double acc_weight = 0.05;        ///< L = (1 - w) L1(Y) + w L1(Y'')
   std::string device = "cpu";      ///< "cpu" or "cuda"
   std::uint64_t seed = 1;          ///< weight initialisation
+  /// The fast path on CPU (docs/network.md, "Training throughput"): the batch is split between
+  /// this many copies of the network, each on its own thread with one LibTorch thread, their
+  /// gradients summed into one Adam step. 1 (or cuda): today's single graph on the intra-op pool.
+  /// The loss and gradients are those of the whole batch either way (TrainerReplicas test).
+  int replicas = 1;
+  /// The fast path's attention: one autograd function with a hand-written backward (same values).
+  bool fused_attention = false;
 };
 
 struct StepLoss {
@@ -35,6 +42,9 @@ class Trainer {
 
   /// One Adam step on a batch (positions in world mm, as the window generator makes them).
   StepLoss step(const motion::WindowBatch& batch);
+  /// The loss of a batch and its gradient, flattened parameter by parameter, without a step
+  /// (for the parity of the fast path with the reference).
+  StepLoss gradient(const motion::WindowBatch& batch, std::vector<float>& gradient);
   /// Predictions for a batch, in the generator's Y layout (world mm), without gradients.
   void predict(const motion::WindowBatch& batch, std::vector<float>& y);
 
