@@ -95,17 +95,9 @@ int main(int argc, char** argv) {
   nlohmann::json configs = nlohmann::json::array();
   for (const auto& c : shipped_configs()) {
     if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
-    ModelInfo info;
-    info.config = c.net;
-    info.config.ablation = ablation;
-    info.config.markers = layout.size();
-    info.config.joints = lib.profile.size();
-    info.markers = layout.names();
-    info.joints = lib.profile.joints;
-    info.parents = lib.profile.parents;
-    info.skeleton_profile = lib.profile.name;
-    info.layout = layout.name;
-    info.rest_offsets_mm.assign(static_cast<std::size_t>(3 * info.config.joints), 0.0f);
+    NetworkConfig net = c.net;
+    net.ablation = ablation;
+    const ModelInfo info = training_model_info(lib, layout, net);
     WindowConfig wc;
     wc.frames = c.net.frames;
     const WindowGenerator gen(lib, Split::train, layout, wc);

@@ -99,6 +99,9 @@ add_test(NAME CApi.ExportsOnlyTheEntryPoint
 
 # tools/: the real executables end to end.
 find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-report's page
+# scripts/train-gpu.sh dry-run on the CPU (issue 19); 77 = skipped without ../shared.
+add_test(NAME TrainGpuScript.DryRunsOnTheCpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_gpu.sh ${USOLVER_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(TrainGpuScript.DryRunsOnTheCpu PROPERTIES RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
 usolver_test(tools/test_tools SERIAL usolver::replay usolver::motion usolver::fit usolver::transport nlohmann_json::nlohmann_json ZLIB::ZLIB)
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
   usolver-train usolver-eval usolver-solve usolver-calibrate usolver-report usolver-example-receiver)

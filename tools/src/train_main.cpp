@@ -23,7 +23,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   std::string output, data = USOLVER_SOURCE_DIR "/../shared/data", checkpoint, csv, device = "cpu", init_from;
-  bool resume = false;
+  bool resume = false, fast = false;
   std::int64_t steps = 2000;
   double minutes = 0;
   int batch = 64, threads = 1, data_threads = 1, val_every = 100, val_windows = 128, checkpoint_every = 50;
@@ -91,24 +91,16 @@ int train(const Options& o, const std::string& command) {
   spdlog::info("data: {} train windows, {} validation windows, loaded in {:.1f} s", train_gen.size(), val_gen.size(),
                std::chrono::duration<double>(Clock::now() - t_load).count());
 
-  ModelInfo info;
-  info.config = o.net;
-  info.config.markers = layout.size();
-  info.config.joints = lib.profile.size();
-  info.markers = layout.names();
-  info.joints = lib.profile.joints;
-  info.parents = lib.profile.parents;
-  info.skeleton_profile = lib.profile.name;
-  info.layout = layout.name;
-  const ProfileTake* reference = &lib.takes.front();
-  for (const auto& t : lib.takes)
-    if (t.subject == "01") { reference = &t; break; }
-  for (const auto& off : reference->offsets_mm)
-    for (int k = 0; k < 3; ++k) info.rest_offsets_mm.push_back(static_cast<float>(off[k]));
+  const ModelInfo info = training_model_info(lib, layout, o.net);
 
   TrainOptions to = o.train;
   to.epoch_windows = static_cast<std::int64_t>(train_gen.size());
   to.device = o.device;
+  if (o.fast && o.device == "cpu") {
+    to.replicas = o.threads;
+    to.fused_attention = true;
+    spdlog::info("fast path: fused attention, the batch split between {} replicas of one thread each", o.threads);
+  }
   Trainer trainer(info, to);
   if (o.resume && !o.checkpoint.empty() && std::filesystem::exists(o.checkpoint + "/state.json")) {
     trainer.load_checkpoint(o.checkpoint);
@@ -137,7 +129,7 @@ int train(const Options& o, const std::string& command) {
   auto finish_model = [&] {
     ModelInfo out = info;
     out.training = nlohmann::json{{"command", command}, {"seed", o.train.seed}, {"steps", trainer.steps()},
-                                  {"windows", trainer.windows_seen()}, {"batch", o.batch},
+                                  {"windows", trainer.windows_seen()}, {"batch", o.batch}, {"fast", o.fast},
                                   {"epoch_windows", to.epoch_windows}, {"train_seconds_this_run", elapsed()}, {"train_seconds", train_seconds()},
                                   {"machine", machine()}, {"data", "../shared/data/motion, splits.json train"},
                                   {"val_mpjpe_mm", last.mpjpe}, {"val_mpjre_deg", last.mpjre}}.dump();
@@ -210,7 +202,9 @@ int main(int argc, char** argv) {
   app.add_option("--decay-epochs", o.train.decay_every_epochs, "epochs between decays (epoch = the train catalogue, in windows)");
   app.add_option("--acc-weight", o.train.acc_weight, "weight of the acceleration loss");
   app.add_option("--seed", o.train.seed, "seed of the weights and of the data");
-  app.add_option("--threads", o.threads, "LibTorch intra-op threads")->check(CLI::Range(1, 256));
+  app.add_option("--threads", o.threads, "LibTorch intra-op threads (with --fast: replicas of one thread each)")->check(CLI::Range(1, 256));
+  app.add_flag("--fast", o.fast, "CPU: the fast trainer (fused attention, the batch split between --threads replicas; the same loss "
+               "and gradients, docs/network.md)");
   app.add_option("--data-threads", o.data_threads, "window-synthesis threads")->check(CLI::Range(1, 64));
   app.add_option("--val-every", o.val_every, "steps between validations")->check(CLI::PositiveNumber);
   app.add_option("--val-windows", o.val_windows, "validation windows (validation split, paper noise)")->check(CLI::PositiveNumber);

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <omp.h>
 #include <thread>
 
 #include "model_io.hpp"
@@ -62,10 +61,9 @@ struct Trainer::Impl {
       const int first = batch.size * r / R, count = batch.size * (r + 1) / R - first;
       threads.emplace_back([&, r, first, count] {
         try {
-          // One LibTorch thread here: the copies, not the intra-op pool, use the cores. ATen sets a
-          // new thread's OpenMP count on its first parallel call, so that comes first.
-          (void)at::get_num_threads();
-          omp_set_num_threads(1);
+          // One LibTorch thread here: the copies, not the intra-op pool, use the cores. (OpenMP's
+          // count is per thread; the callers' threads keep theirs.)
+          at::set_num_threads(1);
           copy->train();
           const auto [in, target] = tensors(batch, first, count);
           const Loss loss = usolver_loss(copy->forward(in.input, in.anchor_step), target, options.acc_weight);
@@ -107,6 +105,27 @@ struct Trainer::Impl {
       if (theirs[k].data_ptr() != mine[k].data_ptr()) theirs[k].set_data(mine[k]);
   }
 };
+
+ModelInfo training_model_info(const motion::MotionLibrary& lib, const motion::MarkerLayout& layout, NetworkConfig config) {
+  ModelInfo info;
+  info.config = std::move(config);
+  info.config.markers = layout.size();
+  info.config.joints = lib.profile.size();
+  info.markers = layout.names();
+  info.joints = lib.profile.joints;
+  info.parents = lib.profile.parents;
+  info.skeleton_profile = lib.profile.name;
+  info.layout = layout.name;
+  const motion::ProfileTake* reference = &lib.takes.front();
+  for (const auto& t : lib.takes)
+    if (t.subject == "01") {
+      reference = &t;
+      break;
+    }
+  for (const auto& off : reference->offsets_mm)
+    for (int k = 0; k < 3; ++k) info.rest_offsets_mm.push_back(static_cast<float>(off[k]));
+  return info;
+}
 
 Trainer::Trainer(const ModelInfo& info, const TrainOptions& options) : impl_(std::make_unique<Impl>()) {
   info.config.validate();

@@ -274,5 +274,7 @@ TEST(TrainerFastPath, StepsStayWithTheReference) {
   fast.predict(batch, yb);
   ASSERT_EQ(ya.size(), yb.size());
   for (std::size_t k = 0; k < ya.size(); ++k) ASSERT_NEAR(ya[k], yb[k], 1e-2f) << k;  // mm, after 5 steps
-  EXPECT_THROW(Trainer(info, TrainOptions{.replicas = 0}), BadInputError);
+  TrainOptions none;
+  none.replicas = 0;
+  EXPECT_THROW(Trainer(info, none), BadInputError);
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "usolver/motion/marker_layout.hpp"
+#include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/window_stream.hpp"
 #include "usolver/network/model_info.hpp"
 
@@ -31,6 +33,10 @@ struct TrainOptions {
 struct StepLoss {
   double total = 0, l1 = 0, acc = 0;
 };
+
+/// What a model trained on `lib` with `layout` records: `config` with the layout's markers and the
+/// profile's joints, the names, the hierarchy and the rest offsets of subject 01 (mm).
+ModelInfo training_model_info(const motion::MotionLibrary& lib, const motion::MarkerLayout& layout, NetworkConfig config);
 
 class Trainer {
  public:
