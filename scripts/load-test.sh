@@ -32,7 +32,7 @@ for workers in $counts; do
   sleep 3  # models loaded, sockets connected
   start=$(date +%s.%N)
   "$bin/usolver-replay" "$capture" --to "$in" --rate 2 --subjects "$subjects" 2>"$d/replay.err"
-  wall=$(echo "$(date +%s.%N) - $start" | bc)
+  wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   wait "$listen"
   kill -INT "${live[@]}"
   wait "${live[@]}"
