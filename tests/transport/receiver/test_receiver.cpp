@@ -52,11 +52,11 @@ struct FakeLive {
   FakeLive(const std::string& endpoint, std::uint64_t started) : pub(std::make_unique<Publisher>(ctx, endpoint)), started_ns(started) {}
   void send(const SkeletonDefinition& d) { pub->send(topic(MessageKind::skeleton_definition, d.subject), enc.encode(d)); }
   void send(const PoseFrame& p) { pub->send(topic(MessageKind::pose_frame, p.subject), enc.encode(p)); }
-  void send_status() {
+  void send_status(const std::string& name = "live", std::uint64_t started = 0) {
     StatusReport s;
     s.solver = "test";
-    s.started_ns = started_ns;
-    pub->send(topic(MessageKind::status, "live"), enc.encode(s));
+    s.started_ns = started ? started : started_ns;
+    pub->send(topic(MessageKind::status, name), enc.encode(s));
   }
   int wait_for_subscriptions(std::chrono::milliseconds patience = 2000ms) {
     int n = 0;
@@ -178,6 +178,26 @@ TEST(Receiver, RecoversWhenThePublisherRestarts) {
   EXPECT_GE(r.counters().reconnects, 1u);
   EXPECT_EQ(r.counters().dropped, 0u);  // the new run's frame numbers are not a gap
   EXPECT_EQ(r.latest_pose("Bastian")->frame_number, 10);
+}
+
+// Sharded workers behind usolver-proxy (issue 21): each publishes its own Status with its own start
+// time, which is no restart; a restart is one publisher's start time changing.
+TEST(Receiver, EachPublisherHasItsOwnStatus) {
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
+  for (int i = 0; i < 3; ++i) {
+    live.send_status("live-0", 1000);
+    live.send_status("live-1", 2000);
+  }
+  ASSERT_TRUE(poll_until(r, [&] { return r.statuses().size() == 2u && r.counters().rejected == 0; }));
+  for (int i = 0; i < 10; ++i) r.poll(10ms);
+  EXPECT_EQ(r.counters().publisher_restarts, 0u);
+  EXPECT_EQ(r.statuses().at("live-0").started_ns, 1000u);
+  EXPECT_EQ(r.statuses().at("live-1").started_ns, 2000u);
+  live.send_status("live-1", 3000);  // worker 1 restarted
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().publisher_restarts == 1u; }));
+  EXPECT_EQ(r.status()->started_ns, 3000u);  // the latest, of any publisher
 }
 
 TEST(Receiver, BadMessagesAreCountedAndReceivingGoesOn) {

@@ -140,9 +140,9 @@ struct Receiver::Impl {
     if (decode(message.bytes(), incoming_status) != DecodeError::none) return reject();
     const std::string prefix = topic_prefix(MessageKind::status);
     if (message.topic.compare(0, prefix.size(), prefix) != 0) return reject();
-    const std::string name = message.topic.substr(prefix.size());
-    if (statuses.size() >= max_publishers && !statuses.count(name)) return reject();  // bounded under any input
-    const auto [it, first] = statuses.try_emplace(name);
+    const std::string publisher = message.topic.substr(prefix.size());
+    if (statuses.size() >= max_publishers && !statuses.count(publisher)) return reject();  // bounded under any input
+    const auto [it, first] = statuses.try_emplace(publisher);
     // Per publisher: sharded workers each have their own start time, which is no restart.
     const bool restarted = !first && it->second.started_ns != 0 && incoming_status.started_ns != it->second.started_ns;
     std::swap(it->second, incoming_status);
