@@ -90,11 +90,7 @@ int main(int argc, char** argv) {
     to_receivers.set(zmq::sockopt::linger, 0);
     to_receivers.set(zmq::sockopt::sndhwm, 4096);  // per receiver, as usolver-live's own publisher
     to_receivers.set(zmq::sockopt::xpub_verbose, 1);  // every joiner reaches the workers, which greet it with skeletons
-    if (security.role == SocketSecurity::Role::curve_server) {
-      to_receivers.set(zmq::sockopt::curve_server, 1);
-      to_receivers.set(zmq::sockopt::curve_secretkey, security.own.secret_key);
-      to_receivers.set(zmq::sockopt::zap_domain, "usolver");
-    }
+    apply_security(to_receivers, security);
     try {
       to_receivers.bind(out);
     } catch (const zmq::error_t& e) {

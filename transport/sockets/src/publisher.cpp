@@ -2,7 +2,6 @@
 
 #include <zmq.hpp>
 
-#include "apply_security.hpp"
 #include "usolver/core/errors.hpp"
 
 namespace usolver {

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <zmq.hpp>
 
-#include "apply_security.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
 

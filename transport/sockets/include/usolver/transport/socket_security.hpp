@@ -3,6 +3,10 @@
 
 #include "usolver/transport/curve_keys.hpp"
 
+namespace zmq {
+class socket_t;
+}
+
 namespace usolver {
 
 /// How a socket authenticates its peers. Loopback needs nothing (the default). On a stage
@@ -20,5 +24,10 @@ struct SocketSecurity {
     return {Role::curve_client, std::move(own), std::move(server_public_key)};
   }
 };
+
+/// Sets a socket's CURVE options for `security` (nothing for Role::none); call it before the
+/// socket binds or connects. Throws std::runtime_error where libzmq lacks CURVE or the secret
+/// key is missing.
+void apply_security(zmq::socket_t& socket, const SocketSecurity& security);
 
 }  // namespace usolver

@@ -1,13 +1,11 @@
-#pragma once
+#include "usolver/transport/socket_security.hpp"
+
 #include <stdexcept>
 #include <zmq.hpp>
 
-#include "usolver/transport/socket_security.hpp"
-
 namespace usolver {
 
-// Sets a socket's CURVE options before it binds or connects.
-inline void apply_security(zmq::socket_t& s, const SocketSecurity& security) {
+void apply_security(zmq::socket_t& s, const SocketSecurity& security) {
   if (security.role == SocketSecurity::Role::none) return;
   if (!zmq_has("curve")) throw std::runtime_error("this libzmq was built without CURVE (libsodium); security is unavailable");
   if (security.own.secret_key.empty()) throw std::runtime_error("CURVE needs this side's secret key (a .key_secret file)");
