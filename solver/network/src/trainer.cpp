@@ -39,19 +39,24 @@ struct Trainer::Impl {
     return {c, to_centred(y, c.centre)};
   }
 
+  // Loss of windows [first, first + count) of a batch through `copy`, weighed by its share of
+  // the batch, and its gradients in `copy`'s parameters.
+  StepLoss slice_backward(UsolverNet& copy, const motion::WindowBatch& batch, int first, int count) const {
+    copy->train();
+    const auto [in, target] = tensors(batch, first, count);
+    const Loss loss = usolver_loss(copy->forward(in.input, in.anchor_step), target, options.acc_weight);
+    const double share = static_cast<double>(count) / batch.size;
+    (loss.total * share).backward();
+    return {loss.total.item<double>() * share, loss.l1.item<double>() * share, loss.acc.item<double>() * share};
+  }
+
   // Loss and gradients (in the parameters' .grad) of the whole batch. With replicas, each copy
-  // takes a slice on its own thread, one LibTorch thread each, and weighs its loss by its share,
-  // so the summed gradients are the whole batch's mean loss's.
+  // takes a slice on its own thread, one LibTorch thread each, so the summed gradients are the
+  // whole batch's mean loss's.
   StepLoss backward(const motion::WindowBatch& batch) {
-    net->train();
     adam->zero_grad();
     const int R = std::min<int>(1 + static_cast<int>(copies.size()), batch.size);
-    if (R == 1) {
-      const auto [in, target] = tensors(batch);
-      const Loss loss = usolver_loss(net->forward(in.input, in.anchor_step), target, options.acc_weight);
-      loss.total.backward();
-      return {loss.total.item<double>(), loss.l1.item<double>(), loss.acc.item<double>()};
-    }
+    if (R == 1) return slice_backward(net, batch, 0, batch.size);
     std::vector<StepLoss> parts(static_cast<std::size_t>(R));
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(R));
     std::vector<std::thread> threads;
@@ -64,13 +69,7 @@ struct Trainer::Impl {
           // One LibTorch thread here: the copies, not the intra-op pool, use the cores. (OpenMP's
           // count is per thread; the callers' threads keep theirs.)
           at::set_num_threads(1);
-          copy->train();
-          const auto [in, target] = tensors(batch, first, count);
-          const Loss loss = usolver_loss(copy->forward(in.input, in.anchor_step), target, options.acc_weight);
-          const double share = static_cast<double>(count) / batch.size;
-          (loss.total * share).backward();
-          parts[static_cast<std::size_t>(r)] = {loss.total.item<double>() * share, loss.l1.item<double>() * share,
-                                                loss.acc.item<double>() * share};
+          parts[static_cast<std::size_t>(r)] = slice_backward(copy, batch, first, count);
         } catch (...) {
           errors[static_cast<std::size_t>(r)] = std::current_exception();
         }
