@@ -42,12 +42,16 @@ bool reaches(Publisher& pub, Subscriber& sub, std::chrono::milliseconds duration
   return false;
 }
 
+// The keys, a server's context with its authenticator, and a client's context.
+struct CurveOnLoopback : ::testing::Test {
+  const Keys k;
+  zmq::context_t server_ctx{1}, client_ctx{1};
+  ZapAuthenticator auth{server_ctx, k.clients()};
+};
+
 }  // namespace
 
-TEST(ZapAuthenticator, APublishingServerReachesAdmittedClientsOnly) {
-  const Keys k;
-  zmq::context_t server_ctx(1), client_ctx(1);
-  ZapAuthenticator auth(server_ctx, k.clients());
+TEST_F(CurveOnLoopback, APublishingServerReachesAdmittedClientsOnly) {
   Publisher pub(server_ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(k.server));
   Subscriber admitted(client_ctx, pub.endpoint(), {"pose/"}, SocketSecurity::curve_client(k.client, k.server.public_key));
   EXPECT_TRUE(reaches(pub, admitted, 3000ms));
@@ -63,10 +67,7 @@ TEST(ZapAuthenticator, APublishingServerReachesAdmittedClientsOnly) {
   EXPECT_GE(auth.refused(), 1u);
 }
 
-TEST(ZapAuthenticator, ASubscribingServerTakesNothingFromStrangers) {
-  const Keys k;
-  zmq::context_t server_ctx(1), client_ctx(1);
-  ZapAuthenticator auth(server_ctx, k.clients());
+TEST_F(CurveOnLoopback, ASubscribingServerTakesNothingFromStrangers) {
   Publisher stranger(client_ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_client(k.stranger, k.server.public_key));
   Publisher plain(client_ctx, "tcp://127.0.0.1:*");
   Subscriber from_stranger(server_ctx, stranger.endpoint(), {""}, SocketSecurity::curve_server(k.server));
@@ -79,10 +80,7 @@ TEST(ZapAuthenticator, ASubscribingServerTakesNothingFromStrangers) {
   EXPECT_TRUE(reaches(source, from_source, 3000ms));
 }
 
-TEST(ZapAuthenticator, AKeyAddedLaterIsAdmittedWithoutARestart) {
-  const Keys k;
-  zmq::context_t server_ctx(1), client_ctx(1);
-  ZapAuthenticator auth(server_ctx, k.clients());
+TEST_F(CurveOnLoopback, AKeyAddedLaterIsAdmittedWithoutARestart) {
   Publisher pub(server_ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(k.server));
   {
     Subscriber newcomer(client_ctx, pub.endpoint(), {"pose/"}, SocketSecurity::curve_client(k.stranger, k.server.public_key));
