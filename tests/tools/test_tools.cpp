@@ -488,6 +488,25 @@ TEST(Tools, CalibrateWritesAnActorThatSolveUses) {
   EXPECT_EQ(run(dir, "calibrate", {demo_capture(), "-o", dir / "x.json", "--start", "5", "--end", "9999999"}).rc, 3);
 }
 
+// The actor model on a real capture: with --actor it solves as that actor, without one it
+// calibrates the take first; the two actors give different solves, both where the body is.
+TEST(Tools, TheActorModelSolvesWithAndWithoutAnActorFile) {
+  test::ScratchDir dir;
+  const auto cal = run(dir, "calibrate", {demo_capture(), "-o", dir / "actor.json", "--start", "100", "--end", "700"}, 120s);
+  ASSERT_EQ(cal.rc, 0) << cal.err;
+  const auto with = run(dir, "solve", {demo_capture(), "-o", dir / "a.csv", "--solver", "usolver-actor", "--actor", dir / "actor.json"}, 120s);
+  ASSERT_EQ(with.rc, 0) << with.err;
+  EXPECT_NE(with.err.find("solving with the actor"), std::string::npos) << with.err;
+  EXPECT_LT(check_solved_csv(dir / "a.csv"), 150.0);
+  const auto self = run(dir, "solve", {demo_capture(), "-o", dir / "b.csv", "--solver", "usolver-actor"}, 180s);
+  ASSERT_EQ(self.rc, 0) << self.err;
+  EXPECT_NE(self.err.find("conditioned on the actor and no --actor was given: calibrating the take itself"), std::string::npos) << self.err;
+  EXPECT_LT(check_solved_csv(dir / "b.csv"), 150.0);
+  std::ifstream a(dir / "a.csv"), b(dir / "b.csv");
+  const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_NE(sa, sb);  // a 600-frame calibration and the whole take's are different actors
+}
+
 // Online calibration, replay -> live -> listen: the ik solver publishes from the first frame, the
 // subject's actor is calibrated from its stream after 3 s, its new bones reach the listener as a
 // new skeleton version, and Status says where the calibration stands. An actor given by file is

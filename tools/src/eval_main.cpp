@@ -18,13 +18,31 @@ struct Options {
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
   bool per_joint = false, no_hold_out = false;
+  int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
 };
+
+// What a calibration leaves on synthetic takes (the errors an actor model is trained with).
+int calibration_error(const Options& o, const Evaluation& eval, const ModelInfo& info) {
+  const auto e = eval.calibration_error(info, motion::CorruptionConfig{}, o.max_takes, o.calibration_error);
+  const std::string stretch = o.calibration_error > 0 ? "first " + std::to_string(o.calibration_error) + " s" : "whole take";
+  std::printf("Calibration (usolver-calibrate's, %s) against the drawn actor, %d synthetic test takes at the paper's noise:\n\n", stretch.c_str(), e.takes);
+  std::printf("| stretch | marker offset RMS per axis mm | marker offset mean error mm | bone offset RMS per axis mm |\n|---|---:|---:|---:|\n");
+  std::printf("| %s | %.2f | %.2f | %.2f |\n", stretch.c_str(), e.marker_rms_mm, e.marker_mean_distance_mm, e.bone_rms_mm);
+  if (!o.json.empty()) {
+    std::ofstream out(o.json);
+    if (!out) throw BadInputError(o.json + ": cannot write");
+    out << nlohmann::json{{"stretch_s", o.calibration_error}, {"takes", e.takes}, {"seed", o.seed}, {"marker_rms_mm", e.marker_rms_mm},
+                          {"marker_mean_distance_mm", e.marker_mean_distance_mm}, {"bone_rms_mm", e.bone_rms_mm}}.dump(1) << "\n";
+  }
+  return exit_ok;
+}
 
 int evaluate(const Options& o) {
   configure_torch(o.threads);
   const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
   const Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
+  if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
   for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver),
                  eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{})})
@@ -78,6 +96,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
+  app.add_option("--calibration-error", o.calibration_error,
+                 "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "
+                 "on their first S s (0: the whole take)")->check(CLI::NonNegativeNumber);
   app.add_flag("--no-hold-out", o.no_hold_out, "real takes with the shipped layout model, fitted with their own calibrations too "
                "(default: each with the model fitted without it, a cross-actor figure)");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));

@@ -25,7 +25,7 @@ using namespace usolver::motion;
 using namespace usolver::network;
 
 struct Options {
-  std::string in, out, model, asf, amc, joint = "rwrist";  // model "": the shipped one of the protocol
+  std::string in, out, model, asf, amc, joint = "rwrist", actor;  // model "": the shipped one of the protocol
   std::int64_t truth_start = 0;  // C3D frame number of the AMC's frame 1; 0 = the capture's first
   std::vector<std::int64_t> frames;
   bool live = false;
@@ -72,8 +72,21 @@ int write_report(Options o) {
   std::vector<std::string> missing;
   const auto slotted = to_model_slots(capture, info.markers, &missing);
   if (missing.size() == info.markers.size()) throw BadInputError(o.in + ": none of the model's markers is in the capture");
+  // An actor model solves as --actor's actor, else as the one calibrated on this take.
+  ActorOffsets actor;
+  std::string actor_fact;
+  if (info.config.actor) {
+    const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
+    const fit::Actor a = o.actor.empty() ? calibrate_take(info, layout, slotted) : fit::load_actor(o.actor);
+    const fit::KinematicBody body = fit::body_for(a, info.joints, info.parents, info.markers,
+                                                  fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout), o.actor);
+    actor = {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)};
+    actor_fact = o.actor.empty() ? "calibrated on this take (RMS " + std::to_string(a.rms_mm).substr(0, 4) + " mm)" : o.actor;
+  } else if (!o.actor.empty()) {
+    spdlog::warn("{} is not conditioned on the actor; --actor ignored", o.model);
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  take.solved = solve_take(model, slotted, o.live ? Protocol::live : Protocol::offline, 16, o.threads);
+  take.solved = solve_take(model, slotted, o.live ? Protocol::live : Protocol::offline, 16, o.threads, info.config.actor ? &actor : nullptr);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   take.facts = {{"capture", o.in + " (" + std::to_string(c3d.frame_count) + " frames at " + std::to_string(static_cast<int>(c3d.rate_hz)) + " Hz)"},
@@ -81,6 +94,7 @@ int write_report(Options o) {
                 {"model", o.model + " (T = " + std::to_string(info.config.frames) + ")"},
                 {"protocol", o.live ? "live: each frame from the window that ends at it" : "offline: whole windows"},
                 {"solve time", std::to_string(solve_s).substr(0, 5) + " s on " + std::to_string(o.threads) + " threads"}};
+  if (!actor_fact.empty()) take.facts.push_back({"actor", actor_fact});
   if (!missing.empty()) {
     std::string m;
     for (const auto& s : missing) m += (m.empty() ? "" : " ") + s;
@@ -135,6 +149,8 @@ int main(int argc, char** argv) {
   app.add_option("--truth-start", o.truth_start, "C3D frame number of the AMC's frame 1 (CMU captures: 40; default: the capture's first)");
   app.add_option("--frames", o.frames, "C3D frame numbers for the stick figures (default: four spread over the take)")->delimiter(',');
   app.add_option("--joint", o.joint, "joint whose trajectory is plotted")->capture_default_str();
+  app.add_option("--actor", o.actor, "an actor model's actor (usolver-calibrate's ACTOR.json; default: calibrated on the take)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--live", o.live, "solve each frame from the window that ends at it, as usolver-live does");
   app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 64))->capture_default_str();
   return tool_main(app, argc, argv, [&] { return write_report(o); });

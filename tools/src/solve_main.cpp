@@ -106,6 +106,10 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     throw BadInputError(in + ": none of the model's " + std::to_string(missing.size()) + " markers (e.g. " + missing[0] +
                         ") is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
+  if (actor_path.empty() && !calibrate && solver->conditioned_on_actor()) {
+    spdlog::info("{} is conditioned on the actor and no --actor was given: calibrating the take itself", solver_name);
+    calibrate = true;
+  }
   if (!actor_path.empty() || calibrate) {
     const fit::Actor actor = calibrate ? calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted) : fit::load_actor(actor_path);
     if (calibrate) spdlog::info("calibrated the actor on {} itself: RMS residual {:.1f} mm", in, actor.rms_mm);

@@ -29,6 +29,7 @@ struct Options {
   int batch = 64, threads = 1, data_threads = 1, val_every = 100, val_windows = 128, checkpoint_every = 50;
   NetworkConfig net;
   TrainOptions train;
+  ActorInputConfig actor{kCalibrationMarkerSigmaMm, kCalibrationBoneSigmaMm, 0.2, {}};
 };
 
 std::string machine() {
@@ -81,12 +82,17 @@ int train(const Options& o, const std::string& command) {
   WindowConfig wc;
   wc.frames = o.net.frames;
   wc.seed = o.train.seed;
+  if (o.net.actor) {
+    wc.actor = o.actor;
+    for (const auto& b : lib.reference_take().offsets_mm) wc.actor.template_bones_mm.push_back(b);
+  }
   const WindowGenerator train_gen(lib, Split::train, layout, wc);
   WindowConfig vc = wc;
   vc.seed = o.train.seed + 1000;
   vc.shuffle = false;
   vc.stride = o.net.frames;
   vc.corruption = CorruptionConfig{};  // the paper's noise: sigma_o = sigma_s = 0.1, beta = 0.3 m
+  vc.actor.template_fraction = 0;      // validated as the stage runs it: on a calibrated actor
   const WindowGenerator val_gen(lib, Split::validation, layout, vc);
   spdlog::info("data: {} train windows, {} validation windows, loaded in {:.1f} s", train_gen.size(), val_gen.size(),
                std::chrono::duration<double>(Clock::now() - t_load).count());
@@ -195,6 +201,11 @@ int main(int argc, char** argv) {
   app.add_flag("--causal", o.net.causal, "the streaming variant: causal temporal attention and MAN, per-frame centring");
   app.add_option("--lookback", o.net.lookback, "causal: frames a temporal attention sees")->check(CLI::Range(1, 1000));
   app.add_option("--man-kernel", o.net.man_kernel, "causal: frames the MAN sees")->check(CLI::Range(1, 1000));
+  app.add_flag("--actor", o.net.actor, "conditioned on the calibrated actor (docs/network.md \"The actor input\")");
+  app.add_option("--actor-marker-sigma", o.actor.marker_sigma_mm, "--actor: per-axis error of the marker offsets told, mm (a calibration's)");
+  app.add_option("--actor-bone-sigma", o.actor.bone_sigma_mm, "--actor: per-axis error of the bone offsets told, mm");
+  app.add_option("--actor-template-fraction", o.actor.template_fraction, "--actor: windows told the template actor instead")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--init-from", o.init_from, "start from the tensors of this model file that fit (name and shape)")
       ->check(CLI::ExistingFile);
   app.add_option("--lr", o.train.learning_rate, "Adam learning rate");

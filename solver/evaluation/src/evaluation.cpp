@@ -158,6 +158,32 @@ std::vector<EvalResult> Evaluation::real(TakeSolver& solver, bool live) const {
   return out;
 }
 
+Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info, const CorruptionConfig& noise, int takes,
+                                                          double seconds) const {
+  CalibrationError e;
+  double marker_sq = 0, bone_sq = 0, distance = 0;
+  std::size_t markers = 0, bones = 0;
+  for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
+    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise);
+    const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
+    const int count = seconds > 0 ? std::min(s.frames, static_cast<int>(seconds * test_.takes[k].rate_hz)) : -1;
+    const fit::Actor actor = calibrate_take(info, layout_, slotted, 0, count);
+    for (int m = 0; m < s.markers; ++m) {
+      const Vec3 err = actor.body.marker_mm[m] - Vec3(s.marker_offsets_mm[m * 3], s.marker_offsets_mm[m * 3 + 1], s.marker_offsets_mm[m * 3 + 2]);
+      marker_sq += err.squaredNorm(), distance += err.norm(), ++markers;
+    }
+    for (int j = 1; j < s.joints; ++j) {
+      const Vec3 err = actor.body.bone_mm[j] - Vec3(s.bone_offsets_mm[j * 3], s.bone_offsets_mm[j * 3 + 1], s.bone_offsets_mm[j * 3 + 2]);
+      bone_sq += err.squaredNorm(), ++bones;
+    }
+    ++e.takes;
+  }
+  e.marker_rms_mm = std::sqrt(marker_sq / std::max<std::size_t>(1, 3 * markers));
+  e.bone_rms_mm = std::sqrt(bone_sq / std::max<std::size_t>(1, 3 * bones));
+  e.marker_mean_distance_mm = distance / std::max<std::size_t>(1, markers);
+  return e;
+}
+
 std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
                                                int takes) const {
   check(solver);

@@ -26,4 +26,11 @@ KinematicBody template_body(const std::vector<std::string>& joints, const std::v
   return b;
 }
 
+std::vector<float> flattened(const std::vector<Vec3>& v) {
+  std::vector<float> out;
+  out.reserve(v.size() * 3);
+  for (const auto& x : v) out.insert(out.end(), {static_cast<float>(x.x()), static_cast<float>(x.y()), static_cast<float>(x.z())});
+  return out;
+}
+
 }  // namespace usolver::fit

@@ -18,6 +18,7 @@ void write_model_info(const ModelInfo& info, TensorFile& f) {
   f.metadata["joints"] = nlohmann::json(info.joints).dump();
   f.metadata["parents"] = nlohmann::json(info.parents).dump();
   f.metadata["rest_offsets_mm"] = nlohmann::json(info.rest_offsets_mm).dump();
+  if (info.config.actor) f.metadata["actor_marker_offsets_mm"] = nlohmann::json(info.actor_marker_offsets_mm).dump();
   f.metadata["skeleton_profile"] = info.skeleton_profile;
   f.metadata["layout"] = info.layout;
   f.metadata["rate_hz"] = std::to_string(info.rate_hz);
@@ -45,6 +46,7 @@ ModelInfo read_model_info(const std::string& path, const TensorFile& f) {
     info.parents = nlohmann::json::parse(meta("parents")).get<std::vector<int>>();
     info.rest_offsets_mm = nlohmann::json::parse(meta("rest_offsets_mm")).get<std::vector<float>>();
     info.rate_hz = std::stod(meta("rate_hz"));
+    if (info.config.actor) info.actor_marker_offsets_mm = nlohmann::json::parse(meta("actor_marker_offsets_mm")).get<std::vector<float>>();
   } catch (const BadInputError& e) {
     throw BadInputError(path + ": " + e.what());
   } catch (const std::exception& e) {
@@ -59,6 +61,9 @@ ModelInfo read_model_info(const std::string& path, const TensorFile& f) {
     throw BadInputError(path + ": expected " + std::to_string(c.markers) + " marker names and " + std::to_string(c.joints) +
                         " joints (names, parents, rest offsets) as the config says, got " + std::to_string(info.markers.size()) +
                         " and " + std::to_string(info.joints.size()));
+  if (c.actor && static_cast<int>(info.actor_marker_offsets_mm.size()) != 3 * c.markers)
+    throw BadInputError(path + ": expected " + std::to_string(3 * c.markers) + " actor_marker_offsets_mm (an actor model's template), got " +
+                        std::to_string(info.actor_marker_offsets_mm.size()));
   validate_model_info(path, info);
   return info;
 }
@@ -87,6 +92,8 @@ void validate_model_info(const std::string& path, const ModelInfo& info) {
     bad("expected rate_hz in (0, 10000] frames per second, got " + std::to_string(info.rate_hz));
   for (std::size_t k = 0; k < info.rest_offsets_mm.size(); ++k)
     if (!std::isfinite(info.rest_offsets_mm[k])) bad("expected finite rest_offsets_mm, got " + std::to_string(info.rest_offsets_mm[k]));
+  for (const float v : info.actor_marker_offsets_mm)
+    if (!std::isfinite(v) || std::abs(v) > 1000) bad("expected actor_marker_offsets_mm finite and within 1 m, got " + std::to_string(v));
   if (info.skeleton_profile.empty()) bad("expected a skeleton_profile name, got none");
   if (info.layout.empty()) bad("expected a marker layout name, got none");
   // The names are of profiles this installation has: the tools that calibrate, evaluate and

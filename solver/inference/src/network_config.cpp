@@ -23,6 +23,7 @@ std::string NetworkConfig::to_json() const {
                    {"heads", heads},   {"stages", stages},   {"blocks", blocks}, {"ffn_factor", ffn_factor}};
   if (architecture != "usolver") j["architecture"] = architecture;  // likewise
   if (!ablation.empty()) j["ablation"] = ablation;
+  if (actor) j["actor"] = true;  // only then, as for causal below
   if (causal) {  // only then: the window models' files and checkpoints keep their config text
     j["causal"] = true;
     j["lookback"] = lookback;
@@ -42,6 +43,7 @@ NetworkConfig NetworkConfig::from_json(const std::string& text) {
     c.architecture = j.value("architecture", std::string("usolver"));
     c.ablation = j.value("ablation", std::string());
     c.causal = j.value("causal", false);
+    c.actor = j.value("actor", false);
     if (c.causal) {
       c.lookback = j.at("lookback").get<int>();
       c.man_kernel = j.at("man_kernel").get<int>();
@@ -78,6 +80,7 @@ void NetworkConfig::validate() const {
     throw BadInputError("network config: unknown ablation '" + ablation + "' (" + listed(ablations()) + ")");
   if (!ablation.empty() && (causal || resnet()))
     throw BadInputError("network config: ablation " + ablation + " is of the window U-Solver, not of a causal or resnet model");
+  if (actor && resnet()) throw BadInputError("network config: the resnet baseline takes no actor input");
   if (frames < 3) throw BadInputError("network config: expected frames >= 3 (the acceleration loss), got " + std::to_string(frames));
   if (d_model % heads != 0)
     throw BadInputError("network config: expected d_model a multiple of heads, got " + std::to_string(d_model) + " and " + std::to_string(heads));

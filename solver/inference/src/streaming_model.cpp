@@ -63,6 +63,7 @@ using namespace stream_impl;
 
 struct StreamingModel::Weights {
   Linear embed, step_embed, bottom_tokens, bottom1, bottom2, head;
+  Linear actor_marker1, actor_marker2, actor_bone1, actor_bone2;  // actor models only
   Mat marker_embedding;  // [M, D]
   std::vector<Block> encoder, decoder;
   std::vector<Linear> skips;
@@ -143,7 +144,8 @@ struct StreamState::Buffers {
       : config(m.info().config), enc(config.markers, config), dec(config.joints, config),
         tokens(config.markers, 4), x(config.markers, config.d_model), g(config.joints, config.d_model),
         skip(config.joints, config.d_model), bottom_hidden(config.joints, 2 * config.d_model),
-        out(config.joints, 9), step(1, 3), step_feature(1, config.d_model) {
+        out(config.joints, 9), step(1, 3), step_feature(1, config.d_model),
+        actor_marker_term(Mat::Zero(config.markers, config.d_model)), actor_bone_term(Mat::Zero(config.joints, config.d_model)) {
     for (int i = 0; i < config.stages * config.blocks; ++i) {
       encoder.emplace_back(config.markers, config);
       decoder.emplace_back(config.joints, config);
@@ -156,6 +158,7 @@ struct StreamState::Buffers {
   std::vector<BlockState> encoder, decoder;
   TokenScratch enc, dec;
   Mat tokens, x, g, skip, bottom_hidden, out, step, step_feature;
+  Mat actor_marker_term, actor_bone_term;  // actor models: the actor MLPs' outputs, per marker and per joint
   std::vector<Mat> stage_out;
 };
 
@@ -308,13 +311,39 @@ StreamingModel StreamingModel::load(const std::string& path) {
     w->decoder.push_back(r.block("decoder." + std::to_string(i) + ".", c));
   }
   for (int l = 0; l < c.stages; ++l) w->skips.push_back(r.linear("skips." + std::to_string(l), J, M));
+  if (c.actor) {
+    w->actor_marker1 = r.linear("actor_marker_mlp.0", D, 3);
+    w->actor_marker2 = r.linear("actor_marker_mlp.2", D, D);
+    w->actor_bone1 = r.linear("actor_bone_mlp.0", D, 3);
+    w->actor_bone2 = r.linear("actor_bone_mlp.2", D, D);
+  }
   if (f.tensors.size() != r.used())
     throw BadInputError(path + ": the model file has " + std::to_string(f.tensors.size()) + " tensors, a causal model of this config " +
                         std::to_string(r.used()) + " (a different architecture?)");
   return StreamingModel(std::move(info), std::move(w));
 }
 
-StreamState::StreamState(const StreamingModel& model) : buffers_(std::make_unique<Buffers>(model)) {}
+StreamState::StreamState(const StreamingModel& model) : buffers_(std::make_unique<Buffers>(model)) {
+  if (model.info().config.actor) set_stream_actor(model, *this, template_actor(model.info()));
+}
+
+void set_stream_actor(const StreamingModel& model, StreamState& state, const ActorOffsets& actor) {
+  const auto& info = model.info();
+  const auto& w = *model.weights_;
+  auto& b = *state.buffers_;
+  if (!info.config.actor) throw BadInputError("this model takes no actor input (its config has no \"actor\")");
+  Mat markers(info.config.markers, 3), bones(info.config.joints, 3);
+  actor_features(info, actor, markers.data(), bones.data());
+  auto mlp = [](const Linear& l1, const Linear& l2, const Mat& in, Mat& out) {
+    Mat hidden = in * l1.w.transpose();
+    add_bias(hidden, l1.b);
+    gelu(hidden);
+    out.noalias() = hidden * l2.w.transpose();
+    add_bias(out, l2.b);
+  };
+  mlp(w.actor_marker1, w.actor_marker2, markers, b.actor_marker_term);
+  mlp(w.actor_bone1, w.actor_bone2, bones, b.actor_bone_term);
+}
 StreamState::StreamState(StreamState&&) noexcept = default;
 StreamState& StreamState::operator=(StreamState&&) noexcept = default;
 StreamState::~StreamState() = default;
@@ -361,12 +390,14 @@ void solve_next_frame(const StreamingModel& model, StreamState& state, const flo
   b.step_feature.noalias() = b.step * w.step_embed.w.transpose();
   b.step_feature.row(0) += w.embed.b + w.step_embed.b;
   b.x.rowwise() += b.step_feature.row(0);
+  if (c.actor) b.x += b.actor_marker_term;
 
   for (int l = 0; l < L; ++l) {
     for (int k = 0; k < blocks; ++k) block_step(w.encoder[l * blocks + k], b.encoder[l * blocks + k], b.enc, b.x, frame, c);
     b.stage_out[l] = b.x;
   }
   to_joints(w.bottom_tokens, b.x, b.g);
+  if (c.actor) b.g += b.actor_bone_term;
   b.bottom_hidden.noalias() = b.g * w.bottom1.w.transpose();
   add_bias(b.bottom_hidden, w.bottom1.b);
   gelu(b.bottom_hidden);

@@ -116,4 +116,11 @@ std::vector<float> profile_joint_values(const ProfileTake& take, int first, int 
   return y;
 }
 
+const ProfileTake& MotionLibrary::reference_take() const {
+  if (takes.empty()) throw BadInputError("the motion library has no take");
+  for (const auto& t : takes)
+    if (t.subject == "01") return t;
+  return takes.front();
+}
+
 }  // namespace usolver::motion

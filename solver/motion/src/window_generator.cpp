@@ -79,8 +79,30 @@ void WindowGenerator::generate(std::uint64_t index, WindowSample& out) const {
   }
   for (int m = 0; m < M; ++m)
     for (int k = 0; k < 3; ++k) out.marker_offsets_mm[m * 3 + k] = static_cast<float>(subject.marker_offset_mm[m][k]);
+  out.bone_offsets_mm.assign(static_cast<std::size_t>(J) * 3, 0.0f);
+  for (int j = 1; j < J; ++j)
+    for (int k = 0; k < 3; ++k) out.bone_offsets_mm[j * 3 + k] = static_cast<float>(take.offsets_mm[j][k] * subject.offset_scale[j]);
   out.x = out.clean;
   corrupt_markers(config_.corruption, rng, T, M, neighbour_, out.x.data(), out.observed.data());
+  tell_actor(rng, out);
+}
+
+void WindowGenerator::tell_actor(Rng& rng, WindowSample& out) const {
+  // Drawn after the corruption, so the markers of a seed are the same whatever the actor input.
+  const ActorInputConfig& a = config_.actor;
+  const int M = bound_.size(), J = joints();
+  const bool told_template = !a.template_bones_mm.empty() && rng.uniform(0, 1) < a.template_fraction;
+  out.actor_marker_mm.resize(static_cast<std::size_t>(M) * 3);
+  out.actor_bone_mm.resize(static_cast<std::size_t>(J) * 3);
+  for (int m = 0; m < M; ++m)
+    for (int k = 0; k < 3; ++k)
+      out.actor_marker_mm[m * 3 + k] = told_template ? static_cast<float>(bound_.offset_mm[m][k])
+                                                     : out.marker_offsets_mm[m * 3 + k] + static_cast<float>(a.marker_sigma_mm * rng.normal());
+  for (int j = 0; j < J; ++j)
+    for (int k = 0; k < 3; ++k)
+      out.actor_bone_mm[j * 3 + k] = j == 0 ? 0.0f
+                                     : told_template ? static_cast<float>(a.template_bones_mm[j][k])
+                                                     : out.bone_offsets_mm[j * 3 + k] + static_cast<float>(a.bone_sigma_mm * rng.normal());
 }
 
 WindowSample synthesize_take(const ProfileTake& take, const SkeletonProfile& profile, const MarkerLayout& layout,

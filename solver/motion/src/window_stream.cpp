@@ -25,6 +25,7 @@ void WindowStream::fill(std::uint64_t number, WindowBatch& b) const {
   b.first_index = first_index_ + number * static_cast<std::uint64_t>(batch_size_);
   b.size = batch_size_;
   b.x.clear(), b.y.clear(), b.clean.clear(), b.marker_offsets_mm.clear(), b.observed.clear();
+  b.actor_marker_mm.clear(), b.actor_bone_mm.clear();
   for (int i = 0; i < batch_size_; ++i) {
     generator_.generate(b.first_index + static_cast<std::uint64_t>(i), s);
     b.frames = s.frames, b.markers = s.markers, b.joints = s.joints;
@@ -32,6 +33,8 @@ void WindowStream::fill(std::uint64_t number, WindowBatch& b) const {
     b.y.insert(b.y.end(), s.y.begin(), s.y.end());
     b.clean.insert(b.clean.end(), s.clean.begin(), s.clean.end());
     b.marker_offsets_mm.insert(b.marker_offsets_mm.end(), s.marker_offsets_mm.begin(), s.marker_offsets_mm.end());
+    b.actor_marker_mm.insert(b.actor_marker_mm.end(), s.actor_marker_mm.begin(), s.actor_marker_mm.end());
+    b.actor_bone_mm.insert(b.actor_bone_mm.end(), s.actor_bone_mm.begin(), s.actor_bone_mm.end());
     b.observed.insert(b.observed.end(), s.observed.begin(), s.observed.end());
   }
 }

@@ -30,7 +30,7 @@ motion::MarkerTrajectories to_model_slots(const motion::MarkerTrajectories& capt
   return out;
 }
 
-std::vector<float> solve_stream(const StreamingModel& model, const motion::MarkerTrajectories& s, int threads) {
+std::vector<float> solve_stream(const StreamingModel& model, const motion::MarkerTrajectories& s, int threads, const ActorOffsets* actor) {
   const int M = s.marker_count(), J = model.info().config.joints, F = s.frame_count;
   const int warm_up = model.info().config.receptive_field();
   std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
@@ -44,6 +44,7 @@ std::vector<float> solve_stream(const StreamingModel& model, const motion::Marke
   auto solve_piece = [&](int piece) {
     const int first = boundary(piece), end = boundary(piece + 1);
     StreamState state(model);
+    if (actor && model.info().config.actor) set_stream_actor(model, state, *actor);
     std::vector<float> scratch(static_cast<std::size_t>(J) * 9);
     for (int t = std::max(0, first - warm_up); t < end; ++t)
       solve_next_frame(model, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
@@ -56,8 +57,9 @@ std::vector<float> solve_stream(const StreamingModel& model, const motion::Marke
   return y;
 }
 
-std::vector<float> solve_take(UsolverModel& model, const motion::MarkerTrajectories& s, Protocol protocol, int batch, int threads) {
-  if (const StreamingModel* stream = model.streaming()) return solve_stream(*stream, s, threads);
+std::vector<float> solve_take(UsolverModel& model, const motion::MarkerTrajectories& s, Protocol protocol, int batch, int threads,
+                              const ActorOffsets* actor) {
+  if (const StreamingModel* stream = model.streaming()) return solve_stream(*stream, s, threads, actor);
   const int T = model.frames(), M = s.marker_count(), J = model.info().config.joints, F = s.frame_count;
   std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
   if (F == 0) return y;
@@ -81,7 +83,7 @@ std::vector<float> solve_take(UsolverModel& model, const motion::MarkerTrajector
         std::memcpy(&x[((static_cast<std::size_t>(b) * T + k) * M) * 3], &s.positions_mm[static_cast<std::size_t>(t) * M * 3], M * 3 * sizeof(float));
         std::memcpy(&observed[(static_cast<std::size_t>(b) * T + k) * M], &s.valid[static_cast<std::size_t>(t) * M], M);
       }
-    model.solve(n, x.data(), observed.data(), out.data());
+    model.solve(n, x.data(), observed.data(), out.data(), actor);
     for (int b = 0; b < n; ++b) {
       const int start = starts[first + b];
       auto keep = [&](int k) {

@@ -50,8 +50,9 @@ class NetworkTakeSolver final : public TakeSolver {
  public:
   NetworkTakeSolver(const std::string& path, const std::string& architecture, bool smooth, int batch, int threads,
                     const AblationSolver* ablation = nullptr)
-      : model_(UsolverModel::load(path)), smooth_(smooth), batch_(batch), threads_(threads) {
+      : model_(UsolverModel::load(path)), smooth_(smooth), batch_(batch), threads_(threads), path_(path) {
     const NetworkConfig& c = model_.info().config;
+    if (c.actor) use_layout(motion::load_marker_layout(motion::default_marker_layout_path()));
     if (c.architecture != architecture)
       throw BadInputError(path + ": a " + c.architecture + " model, not the " + architecture + " this solver runs");
     if (ablation && c.ablation != ablation->config_ablation)
@@ -62,18 +63,39 @@ class NetworkTakeSolver final : public TakeSolver {
   std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol protocol, double) override {
     // A per-frame network gives every frame the same output whichever window holds it.
     const bool per_frame = model_.info().config.resnet();
-    std::vector<float> y = solve_take(model_, slotted, per_frame ? Protocol::offline : protocol, batch_, threads_);
+    std::vector<float> y = solve_take(model_, slotted, per_frame ? Protocol::offline : protocol, batch_, threads_,
+                                      model_.info().config.actor ? &actor_ : nullptr);
     if (smooth_)
       motion::savitzky_golay({15, 2, protocol == Protocol::live}, slotted.frame_count, model_.info().config.joints * motion::kJointValues, y);
     return y;
   }
   bool causal() const override { return model_.info().config.causal || (model_.info().config.resnet() && !smooth_); }
   std::int64_t parameter_count() const override { return model_.parameter_count(); }
+  bool conditioned_on_actor() const override { return model_.info().config.actor; }
+  // An actor model solves as the actor given, else as the template of the layout model in use.
+  bool use_actor(const fit::Actor& actor) override {
+    if (!model_.info().config.actor) return false;
+    const ModelInfo& i = model_.info();
+    const fit::KinematicBody body = fit::body_for(actor, i.joints, i.parents, i.markers, template_, "actor " + actor.name);
+    actor_ = {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)};
+    return true;
+  }
+  void use_layout(const motion::MarkerLayout& layout) override {
+    const ModelInfo& i = model_.info();
+    if (!i.config.actor) return;
+    if (layout.names() != i.markers)
+      throw BadInputError(path_ + ": its marker slots are not those of layout " + layout.name + ", its template actor's");
+    template_ = fit::template_body(i.joints, i.parents, i.rest_offsets_mm, layout);
+    actor_ = {fit::flattened(template_.marker_mm), fit::flattened(template_.bone_mm)};
+  }
 
  private:
   UsolverModel model_;
   bool smooth_;
   int batch_, threads_;
+  std::string path_;
+  fit::KinematicBody template_;  // actor models: the layout model's template body
+  ActorOffsets actor_;           // and the actor solved as
 };
 
 class KinematicTakeSolver final : public TakeSolver {
@@ -127,6 +149,8 @@ const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
     std::vector<std::pair<std::string, std::string>> out{
         {"usolver", "U-Solver, the network in --model (default: the shipped usolver-cmu41)"},
         {"usolver-stream", "U-Solver's streaming variant (default model: usolver-cmu41-stream), what usolver-live runs per frame"},
+        {"usolver-actor", "U-Solver's streaming variant conditioned on the calibrated actor (default model: usolver-cmu41-actor); "
+                          "solves as --actor's actor, or the layout model's template without one"},
         {"resnet", "Holden 2018's per-frame ResNet, trained here (default model: resnet-cmu41)"},
         {"resnet-sg", "the ResNet with a Savitzky-Golay post-filter (15 frames, order 2; causal when live)"},
         {"ik", "kinematic fit: per-frame robust Levenberg-Marquardt on the skeleton --model declares and the shipped "
@@ -153,13 +177,17 @@ std::string take_solver_help() {
 
 std::string default_take_solver_model(const std::string& name) {
   if (const auto* ablation = ablation_of(name)) return data_path("models/ablations/" + ablation->name + ".safetensors");
-  const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41" : name == "usolver-stream" ? "usolver-cmu41-stream" : "usolver-cmu41";
+  const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41"
+                           : name == "usolver-stream"  ? "usolver-cmu41-stream"
+                           : name == "usolver-actor"   ? "usolver-cmu41-actor"
+                                                       : "usolver-cmu41";
   return data_path("models/" + file + ".safetensors");
 }
 
 std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {
   const std::string path = model.empty() ? default_take_solver_model(name) : model;
-  if (name == "usolver" || name == "usolver-stream") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+  if (name == "usolver" || name == "usolver-stream" || name == "usolver-actor")
+    return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
   if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
   if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
   if (const auto* ablation = ablation_of(name))

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "model_io.hpp"
+#include "usolver/network/actor_input.hpp"
 #include "usolver/core/errors.hpp"
 
 namespace usolver::network {
@@ -26,25 +27,47 @@ struct Trainer::Impl {
     const double period = static_cast<double>(options.epoch_windows) * options.decay_every_epochs;
     return options.learning_rate * std::pow(options.lr_decay, std::floor(static_cast<double>(windows) / std::max(1.0, period)));
   }
-  // Centred network input and target for windows [first, first + count) of a batch.
-  std::pair<Centred, torch::Tensor> tensors(const motion::WindowBatch& b, int first = 0, int count = -1) const {
+  // Network input and target for windows [first, first + count) of a batch.
+  struct Tensors {
+    Centred in;
+    torch::Tensor target, actor_markers, actor_bones;  // actor_*: actor models only
+    torch::Tensor forward(UsolverNet& net) const { return net->forward(in.input, in.anchor_step, actor_markers, actor_bones); }
+  };
+  Tensors tensors(const motion::WindowBatch& b, int first = 0, int count = -1) const {
     if (count < 0) count = b.size;
     const std::int64_t T = b.frames, M = b.markers, J = b.joints;
     const auto x = torch::from_blob(const_cast<float*>(b.x.data()) + first * T * M * 3, {count, T, M, 3}, torch::kFloat);
     const auto obs = torch::from_blob(const_cast<std::uint8_t*>(b.observed.data()) + first * T * M, {count, T, M}, torch::kUInt8);
-    Centred c = centre_input(info.config, x, obs);
-    for (auto* t : {&c.input, &c.centre, &c.anchor_step})
-      if (t->defined()) *t = t->to(device);
+    Tensors t;
+    t.in = centre_input(info.config, x, obs);
+    for (auto* v : {&t.in.input, &t.in.centre, &t.in.anchor_step})
+      if (v->defined()) *v = v->to(device);
     const auto y = torch::from_blob(const_cast<float*>(b.y.data()) + first * T * J * 9, {count, T, J, 9}, torch::kFloat).to(device);
-    return {c, to_centred(y, c.centre)};
+    t.target = to_centred(y, t.in.centre);
+    if (info.config.actor) {
+      if (b.actor_marker_mm.size() != static_cast<std::size_t>(b.size * M * 3) || b.actor_bone_mm.size() != static_cast<std::size_t>(b.size * J * 3))
+        throw BadInputError("an actor model's batch needs the actor told (WindowConfig::actor)");
+      t.actor_markers = torch::empty({count, M, 3});
+      t.actor_bones = torch::empty({count, J, 3});
+      for (int w = 0; w < count; ++w) {
+        const auto at = [](const std::vector<float>& v, std::size_t from, std::size_t n) {
+          return std::vector<float>(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(from + n));
+        };
+        const ActorOffsets actor{at(b.actor_marker_mm, (first + w) * M * 3, M * 3), at(b.actor_bone_mm, (first + w) * J * 3, J * 3)};
+        actor_features(info, actor, t.actor_markers.data_ptr<float>() + w * M * 3, t.actor_bones.data_ptr<float>() + w * J * 3);
+      }
+      t.actor_markers = t.actor_markers.to(device);
+      t.actor_bones = t.actor_bones.to(device);
+    }
+    return t;
   }
 
   // Loss of windows [first, first + count) of a batch through `copy`, weighed by its share of
   // the batch, and its gradients in `copy`'s parameters.
   StepLoss slice_backward(UsolverNet& copy, const motion::WindowBatch& batch, int first, int count) const {
     copy->train();
-    const auto [in, target] = tensors(batch, first, count);
-    const Loss loss = usolver_loss(copy->forward(in.input, in.anchor_step), target, options.acc_weight);
+    const Tensors t = tensors(batch, first, count);
+    const Loss loss = usolver_loss(t.forward(copy), t.target, options.acc_weight);
     const double share = static_cast<double>(count) / batch.size;
     (loss.total * share).backward();
     return {loss.total.item<double>() * share, loss.l1.item<double>() * share, loss.acc.item<double>() * share};
@@ -115,14 +138,13 @@ ModelInfo training_model_info(const motion::MotionLibrary& lib, const motion::Ma
   info.parents = lib.profile.parents;
   info.skeleton_profile = lib.profile.name;
   info.layout = layout.name;
-  const motion::ProfileTake* reference = &lib.takes.front();
-  for (const auto& t : lib.takes)
-    if (t.subject == "01") {
-      reference = &t;
-      break;
-    }
-  for (const auto& off : reference->offsets_mm)
+  for (const auto& off : lib.reference_take().offsets_mm)
     for (int k = 0; k < 3; ++k) info.rest_offsets_mm.push_back(static_cast<float>(off[k]));
+  if (info.config.actor) {
+    const motion::BoundLayout bound = motion::bind_layout(layout, lib.profile.joints);
+    for (const auto& o : bound.offset_mm)
+      for (int k = 0; k < 3; ++k) info.actor_marker_offsets_mm.push_back(static_cast<float>(o[k]));
+  }
   return info;
 }
 
@@ -184,8 +206,8 @@ void Trainer::predict(const motion::WindowBatch& batch, std::vector<float>& y) {
   auto& m = *impl_;
   torch::NoGradGuard no_grad;
   m.net->eval();
-  const auto [in, target] = m.tensors(batch);
-  const auto out = from_centred(m.net->forward(in.input, in.anchor_step), in.centre).to(torch::kCPU).contiguous();
+  const Impl::Tensors t = m.tensors(batch);
+  const auto out = from_centred(t.forward(m.net), t.in.centre).to(torch::kCPU).contiguous();
   y.assign(out.data_ptr<float>(), out.data_ptr<float>() + out.numel());
 }
 

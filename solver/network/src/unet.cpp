@@ -146,9 +146,23 @@ UsolverNetImpl::UsolverNetImpl(const NetworkConfig& c) : config(c) {
   for (int l = 0; l < c.stages; ++l) skips->push_back(nn::Linear(c.markers, c.joints));
   if (c.causal) step_embed = register_module("step_embed", nn::Linear(3, c.d_model));
   else time_embedding = register_parameter("time_embedding", torch::randn({c.frames, 1, c.d_model}) * 0.02);
+  if (c.actor) {
+    auto mlp = [&](const char* name) {
+      nn::Linear last(c.d_model, c.d_model);
+      {
+        torch::NoGradGuard no_grad;
+        last->weight.zero_();
+        last->bias.zero_();
+      }
+      return register_module(name, nn::Sequential(nn::Linear(3, c.d_model), nn::GELU(), last));
+    };
+    actor_marker_mlp = mlp("actor_marker_mlp");
+    actor_bone_mlp = mlp("actor_bone_mlp");
+  }
 }
 
-torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::Tensor& anchor_step) {
+torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::Tensor& anchor_step,
+                                      const torch::Tensor& actor_markers, const torch::Tensor& actor_bones) {
   if (config.resnet()) {  // every frame on its own: [B, T, M * 4] -> [B, T, J, 9]
     const auto B = input.size(0), T = input.size(1);
     auto h = torch::relu(resnet_in->forward(input.reshape({B, T, -1})));
@@ -159,6 +173,11 @@ torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::T
   // [B, T, M, D]: the token, its slot, and when (window models) or how the frame moved (causal)
   auto h = embed->forward(input) + marker_embedding +
            (config.causal ? step_embed->forward(anchor_step).unsqueeze(2) : time_embedding);
+  const auto B = input.size(0);
+  auto features = [&](const torch::Tensor& given, int count) {
+    return given.defined() ? given : torch::zeros({B, count, 3}, input.options());
+  };
+  if (config.actor) h = h + actor_marker_mlp->forward(features(actor_markers, config.markers)).unsqueeze(1);
   std::vector<torch::Tensor> stage_out;
   for (int l = 0; l < L; ++l) {
     for (int b = 0; b < blocks; ++b) h = encoder[l * blocks + b]->as<DestBlockImpl>()->forward(h);
@@ -167,6 +186,7 @@ torch::Tensor UsolverNetImpl::forward(const torch::Tensor& input, const torch::T
   // Token axis marker -> joint: [B, T, M, D] -> [B, T, D, M] -> Linear -> [B, T, J, D].
   auto to_joints = [](nn::LinearImpl& lin, const torch::Tensor& t) { return lin.forward(t.transpose(2, 3)).transpose(2, 3); };
   auto g = to_joints(*bottom_tokens, h);
+  if (config.actor) g = g + actor_bone_mlp->forward(features(actor_bones, config.joints)).unsqueeze(1);
   g = g + bottom_mlp->forward(g);
   for (int l = L - 1; l >= 0; --l) {
     g = g + to_joints(*skips[l]->as<nn::LinearImpl>(), stage_out[l]);

@@ -66,8 +66,11 @@ TORCH_MODULE(DestBlock);
 struct UsolverNetImpl : torch::nn::Module {
   explicit UsolverNetImpl(const NetworkConfig& c);
   /// input [B, T, M, 4] (centred metres + observed flag) -> [B, T, J, 9] (6D, centred metres);
-  /// anchor_step [B, T, 3] (causal models: Centred::anchor_step, else undefined).
-  torch::Tensor forward(const torch::Tensor& input, const torch::Tensor& anchor_step = {});
+  /// anchor_step [B, T, 3] (causal models: Centred::anchor_step, else undefined); actor models:
+  /// actor_markers [B, M, 3] and actor_bones [B, J, 3], actor_input.hpp's features (undefined:
+  /// the template actor, zeros).
+  torch::Tensor forward(const torch::Tensor& input, const torch::Tensor& anchor_step = {},
+                        const torch::Tensor& actor_markers = {}, const torch::Tensor& actor_bones = {});
   std::vector<torch::Tensor> alphas() const;
   /// Every attention on the fused path (training's fast path) or on the reference one.
   void use_fused_attention(bool on);
@@ -79,6 +82,11 @@ struct UsolverNetImpl : torch::nn::Module {
   torch::nn::Linear bottom_tokens{nullptr};
   torch::nn::Sequential bottom_mlp{nullptr};
   torch::nn::Linear head{nullptr};
+  /// Actor models: MLPs (3 -> d -> d, the last layer starting at zero, so a warm start from an
+  /// unconditioned model starts as that model) from a marker's and a bone's actor features to a
+  /// term added to that marker's tokens (every frame, before the encoder) and that joint's
+  /// tokens (at the bottom of the U, before the decoder).
+  torch::nn::Sequential actor_marker_mlp{nullptr}, actor_bone_mlp{nullptr};
   torch::nn::Linear resnet_in{nullptr};       ///< resnet: M * 4 -> d_model
   torch::nn::ModuleList resnet_blocks{nullptr};  ///< resnet: x + Linear(ReLU(Linear(x)))
 };

@@ -35,13 +35,21 @@ std::int64_t UsolverModel::parameter_count() const {
   return n;
 }
 
-void UsolverModel::solve(int batch, const float* x, const std::uint8_t* observed, float* y) {
+void UsolverModel::solve(int batch, const float* x, const std::uint8_t* observed, float* y, const ActorOffsets* actor) {
   const auto& c = impl_->info.config;
   c10::InferenceMode inference;  // no autograd bookkeeping at all, cheaper than NoGradGuard
   const auto xs = torch::from_blob(const_cast<float*>(x), {batch, c.frames, c.markers, 3}, torch::kFloat);
   const auto obs = torch::from_blob(const_cast<std::uint8_t*>(observed), {batch, c.frames, c.markers}, torch::kUInt8);
   const Centred in = centre_input(c, xs, obs);
-  const auto out = from_centred(impl_->net->forward(in.input, in.anchor_step), in.centre).contiguous();
+  torch::Tensor actor_markers, actor_bones;  // undefined: the template actor
+  if (c.actor && actor) {
+    actor_markers = torch::empty({1, c.markers, 3});
+    actor_bones = torch::empty({1, c.joints, 3});
+    actor_features(impl_->info, *actor, actor_markers.data_ptr<float>(), actor_bones.data_ptr<float>());
+    actor_markers = actor_markers.expand({batch, c.markers, 3});
+    actor_bones = actor_bones.expand({batch, c.joints, 3});
+  }
+  const auto out = from_centred(impl_->net->forward(in.input, in.anchor_step, actor_markers, actor_bones), in.centre).contiguous();
   std::copy(out.data_ptr<float>(), out.data_ptr<float>() + out.numel(), y);
 }
 

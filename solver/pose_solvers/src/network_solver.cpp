@@ -1,6 +1,9 @@
 #include "usolver/solver/network_solver.hpp"
 
 #include "usolver/core/data_dir.hpp"
+#include "usolver/core/errors.hpp"
+#include "usolver/fit/actor.hpp"
+#include "usolver/motion/marker_layout.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/solver/detail/network_pose.hpp"
 #include "usolver/solver/window_solver_module.hpp"
@@ -11,19 +14,42 @@ namespace {
 using detail::observed_fraction;
 using detail::PoseWriter;
 
+// An actor model's template body (the shipped layout's markers and joints, the model's own
+// template offsets): where an actor lacks a marker, its stream keeps the template's placement.
+std::shared_ptr<const fit::KinematicBody> actor_template(const network::ModelInfo& info) {
+  if (!info.config.actor) return nullptr;
+  const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
+  if (layout.names() != info.markers) return nullptr;  // use_actor says so
+  auto body = std::make_shared<fit::KinematicBody>(fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout));
+  for (std::size_t m = 0; m < body->marker_mm.size(); ++m)
+    body->marker_mm[m] = fit::Vec3(info.actor_marker_offsets_mm[m * 3], info.actor_marker_offsets_mm[m * 3 + 1], info.actor_marker_offsets_mm[m * 3 + 2]);
+  return body;
+}
+
 class NetworkStream final : public SolverStream {
  public:
-  NetworkStream(std::shared_ptr<const network::StreamingModel> model, const SkeletonDefinition& skeleton)
-      : model_(std::move(model)), state_(*model_), writer_(skeleton.parents), y_(model_->info().config.joints * 9) {}
+  NetworkStream(std::shared_ptr<const network::StreamingModel> model, std::shared_ptr<const fit::KinematicBody> templ,
+                const SkeletonDefinition& skeleton)
+      : model_(std::move(model)), template_(std::move(templ)), state_(*model_), writer_(skeleton.parents),
+        y_(model_->info().config.joints * 9) {}
   bool push(const float* positions_mm, const std::uint8_t* observed, PoseFrame& out) noexcept override {
     network::solve_next_frame(*model_, state_, positions_mm, observed, y_.data());
     writer_.write(y_.data(), observed_fraction(observed, model_->info().config.markers), out);
     return true;
   }
   void reset() noexcept override { state_.reset(); }
+  bool use_actor(const fit::Actor& actor) override {
+    const auto& info = model_->info();
+    if (!info.config.actor) return false;
+    if (!template_) throw BadInputError("this actor model's markers are not the shipped layout's, so it cannot place an actor's");
+    const fit::KinematicBody body = fit::body_for(actor, info.joints, info.parents, info.markers, *template_, "actor " + actor.name);
+    network::set_stream_actor(*model_, state_, {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)});
+    return true;
+  }
 
  private:
   std::shared_ptr<const network::StreamingModel> model_;
+  std::shared_ptr<const fit::KinematicBody> template_;
   network::StreamState state_;
   PoseWriter writer_;
   std::vector<float> y_;
@@ -37,12 +63,15 @@ class StreamingNetworkSolver final : public PoseSolver {
       : model_(std::make_shared<const network::StreamingModel>(std::move(model))),
         info_{"usolver", path, detail::describe(model_->info().config)},
         skeleton_(detail::skeleton_of(model_->info())),
-        scratch_(model_, skeleton_) {}
+        template_(actor_template(model_->info())),
+        scratch_(model_, template_, skeleton_) {}
   const SolverInfo& info() const override { return info_; }
   const std::vector<std::string>& marker_slots() const override { return model_->info().markers; }
   int window_frames() const override { return model_->info().config.frames; }
   const SkeletonDefinition& skeleton() const override { return skeleton_; }
-  std::unique_ptr<SolverStream> open_stream() const override { return std::make_unique<NetworkStream>(model_, skeleton_); }
+  std::unique_ptr<SolverStream> open_stream() const override {
+    return std::make_unique<NetworkStream>(model_, template_, skeleton_);
+  }
 
   bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
     if (w.markers != static_cast<int>(marker_slots().size()) || target < 0 || target >= w.frames) return false;
@@ -55,6 +84,7 @@ class StreamingNetworkSolver final : public PoseSolver {
   std::shared_ptr<const network::StreamingModel> model_;
   SolverInfo info_;
   SkeletonDefinition skeleton_;
+  std::shared_ptr<const fit::KinematicBody> template_;
   NetworkStream scratch_;
 };
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_paths.hpp"
 #include "usolver/motion/metrics.hpp"
 #include "usolver/motion/window_generator.hpp"
@@ -123,4 +125,51 @@ TEST(WindowGenerator, RandomisationPlacesAndReshapesSubjects) {
   for (std::size_t i = 0; i < head_dx[0].size(); ++i)
     sab += head_dx[0][i] * head_dx[1][i], saa += head_dx[0][i] * head_dx[0][i], sbb += head_dx[1][i] * head_dx[1][i];
   EXPECT_GT(sab / std::sqrt(saa * sbb), 0.5);  // correlated as the group says
+}
+
+// The actor an actor model is told: the drawn subject's own bones and markers (joint positions
+// rebuilt from them match the window's), a calibration's errors around them, or the template.
+TEST(WindowGenerator, TellsTheActorTheTruthWithErrorsOrTheTemplate) {
+  USOLVER_REQUIRE_SHARED();
+  const auto layout = load_marker_layout(default_marker_layout_path());
+  const MotionLibrary& lib = validation_library();
+  const BoundLayout bound = bind_layout(layout, lib.profile.joints);
+  WindowConfig exact;
+  exact.frames = 16;
+  WindowSample s;
+  WindowGenerator(lib, Split::validation, layout, exact).generate(3, s);
+  const int J = s.joints, M = s.markers;
+  ASSERT_EQ(s.bone_offsets_mm.size(), static_cast<std::size_t>(J) * 3);
+  EXPECT_EQ(s.actor_marker_mm, s.marker_offsets_mm);
+  EXPECT_EQ(s.actor_bone_mm, s.bone_offsets_mm);
+  // Forward kinematics of frame 0 with the told bones gives the window's joint positions.
+  const auto& parents = lib.profile.parents;
+  for (int j = 1; j < J; ++j) {
+    const int p = parents[j];
+    const float* yp = &s.y[p * 9];
+    const Vec3 c0(yp[0], yp[1], yp[2]), c1(yp[3], yp[4], yp[5]);
+    Mat3 R;
+    R.col(0) = c0, R.col(1) = c1, R.col(2) = c0.cross(c1);
+    const Vec3 bone(s.bone_offsets_mm[j * 3], s.bone_offsets_mm[j * 3 + 1], s.bone_offsets_mm[j * 3 + 2]);
+    const Vec3 expected = Vec3(yp[6], yp[7], yp[8]) + R * bone;
+    EXPECT_LT((expected - Vec3(s.y[j * 9 + 6], s.y[j * 9 + 7], s.y[j * 9 + 8])).norm(), 0.05) << lib.profile.joints[j];
+  }
+
+  WindowConfig noisy = exact;
+  noisy.actor.marker_sigma_mm = 10;
+  noisy.actor.bone_sigma_mm = 5;
+  WindowSample n;
+  WindowGenerator(lib, Split::validation, layout, noisy).generate(3, n);
+  EXPECT_EQ(n.x, s.x);  // the markers of a seed do not depend on what the actor is told
+  double sq = 0;
+  for (int k = 0; k < M * 3; ++k) sq += std::pow(n.actor_marker_mm[k] - n.marker_offsets_mm[k], 2);
+  EXPECT_NEAR(std::sqrt(sq / (M * 3)), 10.0, 3.0);
+
+  WindowConfig templ = exact;
+  templ.actor.template_fraction = 1;
+  for (int j = 0; j < J; ++j) templ.actor.template_bones_mm.push_back(Vec3(0, 0, 10.0 * j));
+  WindowGenerator(lib, Split::validation, layout, templ).generate(3, n);
+  for (int m = 0; m < M; ++m) EXPECT_FLOAT_EQ(n.actor_marker_mm[m * 3 + 2], static_cast<float>(bound.offset_mm[m].z()));
+  EXPECT_FLOAT_EQ(n.actor_bone_mm[5 * 3 + 2], 50.f);
+  EXPECT_FLOAT_EQ(n.actor_bone_mm[2], 0.f);  // the root has no bone
 }

@@ -10,6 +10,8 @@
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/fit/actor.hpp"
+#include "usolver/motion/marker_layout.hpp"
 
 using namespace usolver;
 
@@ -52,4 +54,47 @@ TEST(NetworkSolver, AWindowModelSolvesWindowsAndACausalOneStreams) {
   PoseFrame from_window;
   ASSERT_TRUE(solver->solve(w, 7, from_window));
   EXPECT_FLOAT_EQ(from_window.joints[1].global_translation.z, pose.joints[1].global_translation.z);
+}
+
+// The shipped actor model's live streams take an actor (what online calibration hands them) and
+// solve differently with it; the unconditioned streaming model's streams decline one.
+TEST(NetworkSolver, AnActorModelsStreamTakesTheActor) {
+  const std::string models = (test::source_dir() / "solver/models").string();
+  const auto solver = make_network_solver(models + "/usolver-cmu41-actor.safetensors");
+  const network::StreamingModel model = network::StreamingModel::load(models + "/usolver-cmu41-actor.safetensors");
+  const auto& info = model.info();
+  const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
+  fit::Actor tall;
+  tall.name = "tall", tall.skeleton = info.skeleton_profile, tall.layout = layout.name, tall.joints = info.joints, tall.markers = info.markers;
+  tall.body = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
+  for (auto& b : tall.body.bone_mm) b *= 1.15;
+  for (auto& m : tall.body.marker_mm) m.x() += 20;
+
+  // A standing body's markers: the template's at rest, 1 m into the volume.
+  const fit::KinematicBody rest = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
+  std::vector<fit::Vec3> joint(rest.joints());
+  for (int j = 0; j < rest.joints(); ++j) joint[j] = (j ? joint[rest.parents[j]] : fit::Vec3(1000, 0, 900)) + rest.bone_mm[j];
+  std::vector<float> x;
+  for (int m = 0; m < rest.markers(); ++m)
+    for (int k = 0; k < 3; ++k) x.push_back(static_cast<float>((joint[rest.marker_joint[m]] + rest.marker_mm[m])[k]));
+  const std::vector<std::uint8_t> observed(rest.markers(), 1);
+
+  auto plain = solver->open_stream(), told = solver->open_stream();
+  EXPECT_TRUE(told->use_actor(tall));
+  PoseFrame a, b;
+  for (int t = 0; t < 10; ++t) {
+    plain->push(x.data(), observed.data(), a);
+    told->push(x.data(), observed.data(), b);
+  }
+  double moved = 0;
+  for (std::size_t j = 0; j < a.joints.size(); ++j) {
+    const auto &p = a.joints[j].global_translation, &q = b.joints[j].global_translation;
+    moved += std::sqrt(std::pow(p.x - q.x, 2) + std::pow(p.y - q.y, 2) + std::pow(p.z - q.z, 2)) / a.joints.size();
+  }
+  EXPECT_GT(moved, 2.0) << "mm per joint between the template and a 15 % taller actor";
+  fit::Actor foreign = tall;
+  foreign.joints.pop_back();
+  EXPECT_THROW(told->use_actor(foreign), BadInputError);
+
+  EXPECT_FALSE(make_network_solver(models + "/usolver-cmu41-stream.safetensors")->open_stream()->use_actor(tall));
 }

@@ -48,6 +48,18 @@ class Evaluation {
   std::vector<EvalResult> calibrated(TakeSolver& solver, const std::string& noise_name, const motion::CorruptionConfig& noise,
                                      int takes = 0) const;
 
+  /// What usolver-calibrate's calibration leaves on synthetic takes, against the drawn actor's
+  /// truth: RMS per axis of every marker offset's error and of every bone offset's (the root's
+  /// excepted), mm, pooled over the first `takes` takes (0 = all) at `noise`, calibrated on the
+  /// first `seconds` s of each (0: the whole take). What an actor model is trained to expect.
+  struct CalibrationError {
+    int takes = 0;
+    double marker_rms_mm = 0, bone_rms_mm = 0;  ///< per axis
+    double marker_mean_distance_mm = 0;         ///< mean over markers of |error|
+  };
+  CalibrationError calibration_error(const ModelInfo& info, const motion::CorruptionConfig& noise, int takes = 0,
+                                     double seconds = 0) const;
+
   int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
   /// "synthetic test (N takes, subjects ...)", N = `takes` when positive and fewer than loaded.
   std::string synthetic_label(int takes = 0) const;

@@ -22,6 +22,9 @@ struct KinematicBody {
   int markers() const { return static_cast<int>(marker_joint.size()); }
 };
 
+/// x, y, z of each vector as floats (a body's offsets as an actor model takes them, in mm).
+std::vector<float> flattened(const std::vector<Vec3>& v);
+
 /// The template body: a reference skeleton (`rest_offsets_mm`, J * 3, parent frame) and a layout
 /// whose markers ride `joints`. Throws BadInputError naming what does not fit together.
 KinematicBody template_body(const std::vector<std::string>& joints, const std::vector<int>& parents,

@@ -26,6 +26,11 @@ struct NetworkConfig {
   /// docs/baselines.md (each frame alone: its markers -> d_model wide ReLU layers with `blocks`
   /// residual blocks -> joints; heads, stages and the causal fields unused).
   std::string architecture = "usolver";
+  /// Conditioned on the calibrated actor (issue 20, docs/network.md "The actor input"): each marker
+  /// token is also given that marker's offset in its joint's frame, each joint token its bone
+  /// offset in its parent's frame, both from an actor file or a calibration (the population-mean
+  /// actor until one exists). The slot says which joint a marker rides (the model's layout).
+  bool actor = false;
 
   /// One of the paper's Table 5 ablations of a window model (docs/baselines.md), or "" for none:
   /// "no-man" (temporal attention alone), "tcn-man" (MAN -> a 1-D convolution over 7 frames),

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "usolver/network/actor_input.hpp"
 #include "usolver/network/model_info.hpp"
 
 namespace usolver::network {
@@ -35,28 +36,37 @@ class StreamingModel {
  private:
   struct Weights;
   friend void solve_next_frame(const StreamingModel&, StreamState&, const float*, const std::uint8_t*, float*);
+  friend void set_stream_actor(const StreamingModel&, StreamState&, const ActorOffsets&);
   StreamingModel(ModelInfo info, std::unique_ptr<Weights> w);
   ModelInfo info_;
   std::unique_ptr<Weights> weights_;
 };
 
 /// One subject's stream: the anchor tracker and every block's last `lookback` keys and values
-/// and last `man_kernel` MAN inputs, plus the scratch of one frame, all allocated up front.
+/// and last `man_kernel` MAN inputs, plus the scratch of one frame, all allocated up front; an
+/// actor model's stream also holds its actor (the template until set_stream_actor).
 class StreamState {
  public:
   explicit StreamState(const StreamingModel& model);
   StreamState(StreamState&&) noexcept;
   StreamState& operator=(StreamState&&) noexcept;
   ~StreamState();
-  /// Forgets the past (a new take, a restarted capture): the next frame is a stream's first.
+  /// Forgets the past (a new take, a restarted capture): the next frame is a stream's first. The
+  /// actor stays.
   void reset();
   std::int64_t frames_seen() const;
 
  private:
   struct Buffers;
   friend void solve_next_frame(const StreamingModel&, StreamState&, const float*, const std::uint8_t*, float*);
+  friend void set_stream_actor(const StreamingModel&, StreamState&, const ActorOffsets&);
   std::unique_ptr<Buffers> buffers_;
 };
+
+/// An actor model's stream solves its following frames as `actor` (its earlier frames' keys and
+/// values stay). Allocates; call it between frames. Throws BadInputError for a model without
+/// actor input or an actor of other sizes.
+void set_stream_actor(const StreamingModel& model, StreamState& state, const ActorOffsets& actor);
 
 /// Solves the stream's next frame. positions_mm: M * 3 marker positions p_WM (mm, world frame W,
 /// the model's slot order); observed: M (0 = missing, position ignored). y: J * 9, the 6D of R_WJ

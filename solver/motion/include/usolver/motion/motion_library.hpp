@@ -46,6 +46,9 @@ struct MotionLibrary {
   /// ASF the manifest names. `data_dir` is ../shared/data. Throws BadInputError naming the file.
   static MotionLibrary load(const std::string& data_dir, const SkeletonProfile& profile, const DataSplit& split,
                             const std::vector<Split>& splits, int threads = 1);
+  /// The reference skeleton's take: CMU subject 01's first, else the first take (a model's
+  /// rest_offsets_mm, the template actor's bones).
+  const ProfileTake& reference_take() const;
 };
 
 }  // namespace usolver::motion

@@ -15,7 +15,7 @@ namespace usolver::motion {
 struct WindowBatch {
   std::uint64_t first_index = 0;
   int size = 0, frames = 0, markers = 0, joints = 0;
-  std::vector<float> x, y, clean, marker_offsets_mm;
+  std::vector<float> x, y, clean, marker_offsets_mm, actor_marker_mm, actor_bone_mm;
   std::vector<std::uint8_t> observed;
 };
 

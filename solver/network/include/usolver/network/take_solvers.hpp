@@ -24,11 +24,16 @@ class TakeSolver {
   /// True when each frame depends on earlier frames only, so offline and live are one solve.
   virtual bool causal() const = 0;
   virtual std::int64_t parameter_count() const = 0;  ///< learnt parameters (0 for a fit)
-  /// Solves every later take with this actor (ik: its body, no calibration of its own). False
-  /// when the solver cannot use an actor (the networks infer the actor from the markers); the
-  /// caller says so. Throws BadInputError when the actor is not in the solver's skeleton.
+  /// Solves every later take with this actor (ik: its body, no calibration of its own; an actor
+  /// model: its actor input). False when the solver cannot use an actor (the other networks infer
+  /// the actor from the markers); the caller says so. Throws BadInputError when the actor is not
+  /// in the solver's skeleton.
   virtual bool use_actor(const fit::Actor&) { return false; }
-  /// The layout model the solver's own calibration starts from (ik); the others ignore it.
+  /// True for a model conditioned on the actor (config.actor): without an actor it solves as
+  /// the template, so a tool with no actor file calibrates the take first.
+  virtual bool conditioned_on_actor() const { return false; }
+  /// The layout model the solver's own calibration starts from (ik), or whose template an actor
+  /// model solves as until it is given an actor; the others ignore it. Forgets the last actor.
   virtual void use_layout(const motion::MarkerLayout&) {}
 };
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "usolver/network/actor_input.hpp"
 #include "usolver/network/model_info.hpp"
 #include "usolver/network/streaming_model.hpp"
 
@@ -25,8 +26,10 @@ class UsolverModel {
   /// Solves `batch` windows. x: batch * T * M * 3 marker positions p_WM (mm, world frame),
   /// observed: batch * T * M (0 = missing; its x is ignored). y: batch * T * J * 9, the 6D of
   /// R_WJ (r00 r10 r20 r01 r11 r21) then p_WJ (mm, world). Windows with no observed marker give
-  /// identity rotations at the origin. Not thread-safe: one model per thread.
-  void solve(int batch, const float* x, const std::uint8_t* observed, float* y);
+  /// identity rotations at the origin. An actor model (config.actor) solves every window as
+  /// `actor` (nullptr: its template actor); the others ignore it. Not thread-safe: one model per
+  /// thread.
+  void solve(int batch, const float* x, const std::uint8_t* observed, float* y, const ActorOffsets* actor = nullptr);
 
   std::int64_t parameter_count() const;
   /// A causal model's frame-by-frame form (the same weights), nullptr for a window model.
