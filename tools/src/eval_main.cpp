@@ -17,7 +17,7 @@ struct Options {
   std::string solver = "usolver", model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
-  bool per_joint = false, no_hold_out = false;
+  bool per_joint = false, no_hold_out = false, refine = false;
   int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
 };
 
@@ -41,6 +41,8 @@ int evaluate(const Options& o) {
   configure_torch(o.threads);
   const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
+  if (o.refine && !solver->refine_with_markers(fit::RefineOptions{}))
+    throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (actor models do)");
   const Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
+  app.add_flag("--refine", o.refine, "actor models: refine each solved frame against the markers with the actor's body");
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "
                  "on their first S s (0: the whole take)")->check(CLI::NonNegativeNumber);

@@ -88,7 +88,7 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
 }
 
 int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
-          int threads, int batch, const std::string& actor_path, bool calibrate) {
+          int threads, int batch, const std::string& actor_path, bool calibrate, bool refine) {
   configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
@@ -118,6 +118,8 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     else
       spdlog::warn("solver {} cannot use an actor (it infers the actor from the markers); solving without it", solver_name);
   }
+  if (refine && !solver->refine_with_markers(fit::RefineOptions{}))
+    throw BadInputError("--refine: the " + solver_name + " solver has no marker refinement (actor models do)");
   const auto t0 = std::chrono::steady_clock::now();
   const auto y = solver->solve(slotted, live ? Protocol::live : Protocol::offline, c3d.rate_hz);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -143,10 +145,12 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
   app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
   std::string actor;
-  bool calibrate = false;
-  auto* actor_opt = app.add_option("--actor", actor, "ACTOR.json from usolver-calibrate: solve with that actor (ik; the networks say they cannot)")
+  bool calibrate = false, refine = false;
+  auto* actor_opt = app.add_option("--actor", actor, "ACTOR.json from usolver-calibrate: solve with that actor (ik, usolver-actor; the other networks say they cannot)")
                         ->check(CLI::ExistingFile);
   app.add_flag("--calibrate", calibrate, "calibrate the actor on the take itself first (usolver-calibrate's calibration), then solve")
       ->excludes(actor_opt);
-  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate); });
+  app.add_flag("--refine", refine, "usolver-actor: refine each solved frame against the markers with the actor's body (a few robust "
+               "Gauss-Newton steps that keep the network's rotations where the markers say nothing)");
+  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine); });
 }

@@ -137,12 +137,35 @@ void KinematicFitter::solve(const float* xyz, int iterations, bool anneal) {
   pose_.forward(body_);
 }
 
-bool KinematicFitter::fit(const float* xyz_mm, const std::uint8_t* observed, float* y) {
+int KinematicFitter::see(const float* xyz_mm, const std::uint8_t* observed) {
   int seen = 0;
   for (int m = 0; m < body_.markers(); ++m) {
     seen_[m] = observed[m] && marker_at(xyz_mm, m).allFinite();
     seen += seen_[m];
   }
+  return seen;
+}
+
+bool KinematicFitter::refine(const float* xyz_mm, const std::uint8_t* observed, float* y, const RefineOptions& options) {
+  if (see(xyz_mm, observed) < options_.min_markers) return false;
+  const detail::BodyPose tracked = pose_;
+  const int J = body_.joints();
+  for (int j = 0; j < J; ++j) {
+    pose_.R[j] = motion::joint_rotation(y + j * motion::kJointValues);
+    if (j == 0) pose_.root = motion::joint_position_mm(y);
+  }
+  for (int j = 0; j < J; ++j) pose_.local[j] = j == 0 ? pose_.R[0] : Mat3(pose_.R[body_.parents[j]].transpose() * pose_.R[j]);
+  pose_.forward(body_);
+  held_ = pose_.local;
+  hold_ = options.hold;
+  solve(xyz_mm, options.iterations, false);
+  for (int j = 0; j < J; ++j) motion::write_joint_values(pose_.R[j], pose_.p[j], y + j * motion::kJointValues);
+  pose_ = tracked;
+  return true;
+}
+
+bool KinematicFitter::fit(const float* xyz_mm, const std::uint8_t* observed, float* y) {
+  const int seen = see(xyz_mm, observed);
   const bool enough = seen >= options_.min_markers;
   if (enough) {
     const bool fresh = !tracking_;
@@ -164,6 +187,15 @@ bool KinematicFitter::fit(const float* xyz_mm, const std::uint8_t* observed, flo
   }
   for (int j = 0; j < body_.joints(); ++j) motion::write_joint_values(pose_.R[j], pose_.p[j], y + j * motion::kJointValues);
   return enough;
+}
+
+void refine_take(const KinematicBody& body, const float* xyz_mm, const std::uint8_t* observed, int frames, float* y,
+                 const RefineOptions& options) {
+  KinematicFitter fitter(body);
+  const int M = body.markers(), J = body.joints();
+  for (int t = 0; t < frames; ++t)
+    fitter.refine(xyz_mm + static_cast<std::size_t>(t) * M * 3, observed + static_cast<std::size_t>(t) * M,
+                  y + static_cast<std::size_t>(t) * J * motion::kJointValues, options);
 }
 
 std::vector<float> fit_take(const KinematicBody& template_body, const float* xyz_mm, const std::uint8_t* observed, int frames,

@@ -1,4 +1,6 @@
 #include "usolver/network/take_solvers.hpp"
+
+#include <optional>
 #include "usolver/core/data_dir.hpp"
 
 #include "usolver/network/model_metadata.hpp"
@@ -67,6 +69,7 @@ class NetworkTakeSolver final : public TakeSolver {
                                       model_.info().config.actor ? &actor_ : nullptr);
     if (smooth_)
       motion::savitzky_golay({15, 2, protocol == Protocol::live}, slotted.frame_count, model_.info().config.joints * motion::kJointValues, y);
+    if (refine_) fit::refine_take(body_, slotted.positions_mm.data(), slotted.valid.data(), slotted.frame_count, y.data(), *refine_);
     return y;
   }
   bool causal() const override { return model_.info().config.causal || (model_.info().config.resnet() && !smooth_); }
@@ -76,8 +79,13 @@ class NetworkTakeSolver final : public TakeSolver {
   bool use_actor(const fit::Actor& actor) override {
     if (!model_.info().config.actor) return false;
     const ModelInfo& i = model_.info();
-    const fit::KinematicBody body = fit::body_for(actor, i.joints, i.parents, i.markers, template_, "actor " + actor.name);
-    actor_ = {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)};
+    body_ = fit::body_for(actor, i.joints, i.parents, i.markers, template_, "actor " + actor.name);
+    actor_ = {fit::flattened(body_.marker_mm), fit::flattened(body_.bone_mm)};
+    return true;
+  }
+  bool refine_with_markers(const fit::RefineOptions& options) override {
+    if (!model_.info().config.actor) return false;
+    refine_ = options;
     return true;
   }
   void use_layout(const motion::MarkerLayout& layout) override {
@@ -85,7 +93,7 @@ class NetworkTakeSolver final : public TakeSolver {
     if (!i.config.actor) return;
     if (layout.names() != i.markers)
       throw BadInputError(path_ + ": its marker slots are not those of layout " + layout.name + ", its template actor's");
-    template_ = fit::template_body(i.joints, i.parents, i.rest_offsets_mm, layout);
+    body_ = template_ = fit::template_body(i.joints, i.parents, i.rest_offsets_mm, layout);
     actor_ = {fit::flattened(template_.marker_mm), fit::flattened(template_.bone_mm)};
   }
 
@@ -94,8 +102,9 @@ class NetworkTakeSolver final : public TakeSolver {
   bool smooth_;
   int batch_, threads_;
   std::string path_;
-  fit::KinematicBody template_;  // actor models: the layout model's template body
-  ActorOffsets actor_;           // and the actor solved as
+  fit::KinematicBody template_, body_;  // actor models: the layout model's template body, the actor's body
+  ActorOffsets actor_;                  // and its offsets, the network's actor input
+  std::optional<fit::RefineOptions> refine_;
 };
 
 class KinematicTakeSolver final : public TakeSolver {

@@ -97,6 +97,36 @@ TEST(KinematicFitter, TooFewMarkersKeepThePreviousPoseAndSaySo) {
   EXPECT_EQ(y, before);
 }
 
+// Another solver's pose off by a few degrees everywhere (a network's): refined, it meets the
+// markers, and a joint whose markers are all hidden keeps the rotation it was given.
+TEST(KinematicFitter, RefineMovesAGivenPoseOntoTheMarkersAndKeepsWhatTheyDoNotShow) {
+  const KinematicBody body = toy::body();
+  KinematicFitter fitter(body);
+  const toy::Pose truth = toy::pose(body, 7);
+  const std::vector<float> x = toy::markers(body, truth);
+  std::vector<std::uint8_t> seen(body.markers(), 1);
+  for (int m = 24; m < 28; ++m) seen[m] = 0;  // the elbow's four markers
+  std::vector<float> given(body.joints() * motion::kJointValues);
+  const Mat3 off = Eigen::AngleAxisd(0.08, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  for (int j = 0; j < body.joints(); ++j) motion::write_joint_values(off * truth.R_WJ[j], truth.p_WJ[j] + Vec3(15, -10, 5), &given[j * motion::kJointValues]);
+  std::vector<float> y = given;
+  ASSERT_TRUE(fitter.refine(x.data(), seen.data(), y.data()));
+  const auto [dp_given, dr_given] = worst_error(given, truth);
+  const auto [dp, dr] = worst_error(y, truth);
+  EXPECT_GT(dp_given, 15.0);
+  EXPECT_GT(dr_given, 4.0);
+  EXPECT_LT(dp, 2.0);
+  EXPECT_LT(dr, 1.0);
+  // The hidden elbow's local rotation is the given one.
+  const Mat3 given_local = motion::joint_rotation(&given[5 * 9]).transpose() * motion::joint_rotation(&given[6 * 9]);
+  const Mat3 refined_local = motion::joint_rotation(&y[5 * 9]).transpose() * motion::joint_rotation(&y[6 * 9]);
+  EXPECT_LT(motion::geodesic_angle(given_local, refined_local) * 180 / M_PI, 1.0);
+  std::fill(seen.begin() + 3, seen.end(), 0);  // three markers left: nothing to refine with
+  std::vector<float> untouched = given;
+  EXPECT_FALSE(fitter.refine(x.data(), seen.data(), untouched.data()));
+  EXPECT_EQ(untouched, given);
+}
+
 TEST(KinematicFitter, AFrameAllocatesNothing) {
   const KinematicBody body = toy::body();
   KinematicFitter fitter(body);

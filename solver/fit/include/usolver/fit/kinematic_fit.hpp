@@ -20,6 +20,12 @@ struct FitOptions {
   int min_markers = 4;         ///< fewer observed markers: the frame keeps the previous pose
 };
 
+/// refine_pose's settings: a few iterations from another solver's pose, each joint held to it.
+struct RefineOptions {
+  int iterations = 4;
+  double hold = 1e4;           ///< mm^2 per rad^2 to the given rotation: 0.1 rad costs what a 10 mm marker residual does
+};
+
 /// Fits one frame after another. Holds the pose and a preallocated workspace; no allocation per frame.
 class KinematicFitter {
  public:
@@ -29,6 +35,13 @@ class KinematicFitter {
   /// counts as unobserved) and writes y (joints * 9, the window Y layout: 6D of R_WJ, p_WJ mm).
   /// Returns false when too few markers were seen; y then holds the previous pose.
   bool fit(const float* xyz_mm, const std::uint8_t* observed, float* y);
+  /// Marker consistency for another solver's pose y (joints * 9, the window Y layout, e.g. the
+  /// network's): starting from its rotations and root, a few robust LM iterations move the
+  /// body (this fitter's bones and markers) onto the observed markers while each joint is held
+  /// to y's rotation, so what the markers do not show (a twist) stays as given. y is
+  /// overwritten with the refined pose (positions from the body's bones); false, y untouched,
+  /// when too few markers were seen. The fitter's tracking state is not used or changed.
+  bool refine(const float* xyz_mm, const std::uint8_t* observed, float* y, const RefineOptions& options = {});
   /// Forget the pose: the next frame starts from the rest pose aligned to its markers.
   void reset() { tracking_ = false; }
 
@@ -44,6 +57,7 @@ class KinematicFitter {
   double cost(const float* xyz, double c) const;
   void step(const float* xyz, double c, double lambda);
   void solve(const float* xyz, int iterations, bool anneal);
+  int see(const float* xyz_mm, const std::uint8_t* observed);
 
   KinematicBody body_;
   FitOptions options_;
@@ -58,6 +72,10 @@ class KinematicFitter {
   double hold_ = 0;
   double rms_mm_ = 0;
 };
+
+/// refine() over a whole take: y (frames * J * 9) in place.
+void refine_take(const KinematicBody& body, const float* xyz_mm, const std::uint8_t* observed, int frames, float* y,
+                 const RefineOptions& options = {});
 
 /// Solves a whole take (markers in the body's slot order): calibrates the body on its first
 /// `calibration_s` seconds (calibrate_body; 0: the template as it is), then fits every frame in

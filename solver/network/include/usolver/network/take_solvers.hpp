@@ -9,6 +9,7 @@
 
 #include "usolver/fit/actor.hpp"
 #include "usolver/fit/body_calibration.hpp"
+#include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/network/take_solver.hpp"
 
 namespace usolver::network {
@@ -29,6 +30,10 @@ class TakeSolver {
   /// the actor from the markers); the caller says so. Throws BadInputError when the actor is not
   /// in the solver's skeleton.
   virtual bool use_actor(const fit::Actor&) { return false; }
+  /// Refines every solved frame against the markers with the actor's body (fit::refine_take):
+  /// actor models only (false: the others). The network's rotations are held, so what the
+  /// markers do not show stays the network's.
+  virtual bool refine_with_markers(const fit::RefineOptions&) { return false; }
   /// True for a model conditioned on the actor (config.actor): without an actor it solves as
   /// the template, so a tool with no actor file calibrates the take first.
   virtual bool conditioned_on_actor() const { return false; }
