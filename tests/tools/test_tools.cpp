@@ -505,6 +505,14 @@ TEST(Tools, TheActorModelSolvesWithAndWithoutAnActorFile) {
   std::ifstream a(dir / "a.csv"), b(dir / "b.csv");
   const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
   EXPECT_NE(sa, sb);  // a 600-frame calibration and the whole take's are different actors
+
+  // --refine moves each frame onto the markers with the actor's body; only actor models have it.
+  const auto refined = run(dir, "solve", {demo_capture(), "-o", dir / "r.csv", "--solver", "usolver-actor", "--actor", dir / "actor.json", "--refine"}, 180s);
+  ASSERT_EQ(refined.rc, 0) << refined.err;
+  EXPECT_LT(check_solved_csv(dir / "r.csv"), 150.0);
+  const auto plain = run(dir, "solve", {demo_capture(), "-o", dir / "p.csv", "--solver", "usolver-stream", "--refine"}, 120s);
+  EXPECT_EQ(plain.rc, 3);
+  EXPECT_NE(plain.err.find("--refine: the usolver-stream solver has no marker refinement"), std::string::npos) << plain.err;
 }
 
 // Online calibration, replay -> live -> listen: the ik solver publishes from the first frame, the

@@ -18,7 +18,8 @@ struct Options {
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
   bool per_joint = false, no_hold_out = false, refine = false;
-  int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
+  int calibration_error = -1;
+  double limb_rotation = 0;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
 };
 
 // What a calibration leaves on synthetic takes (the errors an actor model is trained with).
@@ -28,11 +29,15 @@ int calibration_error(const Options& o, const Evaluation& eval, const ModelInfo&
   std::printf("Calibration (usolver-calibrate's, %s) against the drawn actor, %d synthetic test takes at the paper's noise:\n\n", stretch.c_str(), e.takes);
   std::printf("| stretch | marker offset RMS per axis mm | marker offset mean error mm | bone offset RMS per axis mm |\n|---|---:|---:|---:|\n");
   std::printf("| %s | %.2f | %.2f | %.2f |\n", stretch.c_str(), e.marker_rms_mm, e.marker_mean_distance_mm, e.bone_rms_mm);
+  std::printf("| the template (no calibration) | %.2f | %.2f | %.2f |\n", e.template_marker_rms_mm, e.template_marker_mean_distance_mm,
+              e.template_bone_rms_mm);
   if (!o.json.empty()) {
     std::ofstream out(o.json);
     if (!out) throw BadInputError(o.json + ": cannot write");
     out << nlohmann::json{{"stretch_s", o.calibration_error}, {"takes", e.takes}, {"seed", o.seed}, {"marker_rms_mm", e.marker_rms_mm},
-                          {"marker_mean_distance_mm", e.marker_mean_distance_mm}, {"bone_rms_mm", e.bone_rms_mm}}.dump(1) << "\n";
+                          {"marker_mean_distance_mm", e.marker_mean_distance_mm}, {"bone_rms_mm", e.bone_rms_mm},
+                          {"template_marker_rms_mm", e.template_marker_rms_mm}, {"template_marker_mean_distance_mm", e.template_marker_mean_distance_mm},
+                          {"template_bone_rms_mm", e.template_bone_rms_mm}}.dump(1) << "\n";
   }
   return exit_ok;
 }
@@ -43,7 +48,8 @@ int evaluate(const Options& o) {
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
   if (o.refine && !solver->refine_with_markers(fit::RefineOptions{}))
     throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (actor models do)");
-  const Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
+  Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
+  eval.turn_limbs(o.limb_rotation);
   if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
   for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver),
@@ -98,6 +104,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
+  app.add_option("--limb-rotation", o.limb_rotation, "poses no training take holds: turn each synthetic take's shoulders by a random "
+                 "rotation of up to DEG degrees and its hips by half of it")->check(CLI::Range(0.0, 180.0));
   app.add_flag("--refine", o.refine, "actor models: refine each solved frame against the markers with the actor's body");
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "

@@ -29,6 +29,7 @@ struct Options {
   int batch = 64, threads = 1, data_threads = 1, val_every = 100, val_windows = 128, checkpoint_every = 50;
   NetworkConfig net;
   TrainOptions train;
+  double limb_rotation = 0;
   ActorInputConfig actor{kCalibrationMarkerSigmaMm, kCalibrationBoneSigmaMm, 0.2, {}};
 };
 
@@ -82,6 +83,7 @@ int train(const Options& o, const std::string& command) {
   WindowConfig wc;
   wc.frames = o.net.frames;
   wc.seed = o.train.seed;
+  wc.randomization.limb_rotation_deg = o.limb_rotation;
   if (o.net.actor) {
     wc.actor = o.actor;
     for (const auto& b : lib.reference_take().offsets_mm) wc.actor.template_bones_mm.push_back(b);
@@ -93,6 +95,7 @@ int train(const Options& o, const std::string& command) {
   vc.stride = o.net.frames;
   vc.corruption = CorruptionConfig{};  // the paper's noise: sigma_o = sigma_s = 0.1, beta = 0.3 m
   vc.actor.template_fraction = 0;      // validated as the stage runs it: on a calibrated actor
+  vc.randomization.limb_rotation_deg = 0;  // and on the motion as captured
   const WindowGenerator val_gen(lib, Split::validation, layout, vc);
   spdlog::info("data: {} train windows, {} validation windows, loaded in {:.1f} s", train_gen.size(), val_gen.size(),
                std::chrono::duration<double>(Clock::now() - t_load).count());
@@ -206,6 +209,8 @@ int main(int argc, char** argv) {
   app.add_option("--actor-bone-sigma", o.actor.bone_sigma_mm, "--actor: per-axis error of the bone offsets told, mm");
   app.add_option("--actor-template-fraction", o.actor.template_fraction, "--actor: windows told the template actor instead")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--limb-rotation", o.limb_rotation, "pose augmentation: each window's shoulders turned by up to DEG degrees, "
+                 "hips by half (0: off)")->check(CLI::Range(0.0, 180.0));
   app.add_option("--init-from", o.init_from, "start from the tensors of this model file that fit (name and shape)")
       ->check(CLI::ExistingFile);
   app.add_option("--lr", o.train.learning_rate, "Adam learning rate");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -121,7 +122,9 @@ std::size_t take_count(std::size_t loaded, int takes) { return takes > 0 ? std::
 }  // namespace
 
 std::string Evaluation::synthetic_label(int takes) const {
-  return "synthetic test (" + std::to_string(take_count(test_.takes.size(), takes)) + " takes, subjects 13 14 hdm05-mm)";
+  char turned[64] = "";
+  if (limb_rotation_deg_ > 0) std::snprintf(turned, sizeof turned, ", limbs turned up to %.0f deg", limb_rotation_deg_);
+  return "synthetic test (" + std::to_string(take_count(test_.takes.size(), takes)) + " takes, subjects 13 14 hdm05-mm" + turned + ")";
 }
 
 std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
@@ -130,7 +133,7 @@ std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::str
   const int J = test_.profile.size();
   Score scores[2];
   for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
-    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise);
+    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     both_protocols(solver, slotted, test_.takes[k].rate_hz, scores, [&](Score& sc, const std::vector<float>& y) {
       sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
@@ -160,27 +163,35 @@ std::vector<EvalResult> Evaluation::real(TakeSolver& solver, bool live) const {
 
 Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info, const CorruptionConfig& noise, int takes,
                                                           double seconds) const {
+  // Sums of squared marker and bone errors, of marker distances, and their counts.
+  struct Sums {
+    double marker_sq = 0, bone_sq = 0, distance = 0;
+    std::size_t markers = 0, bones = 0;
+    void add(const fit::KinematicBody& body, const WindowSample& s) {
+      for (int m = 0; m < s.markers; ++m) {
+        const Vec3 err = body.marker_mm[m] - Vec3(s.marker_offsets_mm[m * 3], s.marker_offsets_mm[m * 3 + 1], s.marker_offsets_mm[m * 3 + 2]);
+        marker_sq += err.squaredNorm(), distance += err.norm(), ++markers;
+      }
+      for (int j = 1; j < s.joints; ++j)
+        bone_sq += (body.bone_mm[j] - Vec3(s.bone_offsets_mm[j * 3], s.bone_offsets_mm[j * 3 + 1], s.bone_offsets_mm[j * 3 + 2])).squaredNorm(), ++bones;
+    }
+    double marker_rms() const { return std::sqrt(marker_sq / std::max<std::size_t>(1, 3 * markers)); }
+    double bone_rms() const { return std::sqrt(bone_sq / std::max<std::size_t>(1, 3 * bones)); }
+    double mean_distance() const { return distance / std::max<std::size_t>(1, markers); }
+  } calibrated, templ;
+  const fit::KinematicBody template_body = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout_);
   CalibrationError e;
-  double marker_sq = 0, bone_sq = 0, distance = 0;
-  std::size_t markers = 0, bones = 0;
   for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
-    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise);
+    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     const int count = seconds > 0 ? std::min(s.frames, static_cast<int>(seconds * test_.takes[k].rate_hz)) : -1;
-    const fit::Actor actor = calibrate_take(info, layout_, slotted, 0, count);
-    for (int m = 0; m < s.markers; ++m) {
-      const Vec3 err = actor.body.marker_mm[m] - Vec3(s.marker_offsets_mm[m * 3], s.marker_offsets_mm[m * 3 + 1], s.marker_offsets_mm[m * 3 + 2]);
-      marker_sq += err.squaredNorm(), distance += err.norm(), ++markers;
-    }
-    for (int j = 1; j < s.joints; ++j) {
-      const Vec3 err = actor.body.bone_mm[j] - Vec3(s.bone_offsets_mm[j * 3], s.bone_offsets_mm[j * 3 + 1], s.bone_offsets_mm[j * 3 + 2]);
-      bone_sq += err.squaredNorm(), ++bones;
-    }
+    calibrated.add(calibrate_take(info, layout_, slotted, 0, count).body, s);
+    templ.add(template_body, s);
     ++e.takes;
   }
-  e.marker_rms_mm = std::sqrt(marker_sq / std::max<std::size_t>(1, 3 * markers));
-  e.bone_rms_mm = std::sqrt(bone_sq / std::max<std::size_t>(1, 3 * bones));
-  e.marker_mean_distance_mm = distance / std::max<std::size_t>(1, markers);
+  e.marker_rms_mm = calibrated.marker_rms(), e.bone_rms_mm = calibrated.bone_rms(), e.marker_mean_distance_mm = calibrated.mean_distance();
+  e.template_marker_rms_mm = templ.marker_rms(), e.template_bone_rms_mm = templ.bone_rms();
+  e.template_marker_mean_distance_mm = templ.mean_distance();
   return e;
 }
 
@@ -202,7 +213,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   std::vector<EvalResult> out;
   Score synthetic;
   for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
-    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise);
+    const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     if (!solve(layout_, slotted, test_.takes[k].rate_hz, synthetic, [&](Score& sc, const std::vector<float>& y) {
           sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());

@@ -60,10 +60,33 @@ void WindowGenerator::generate(std::uint64_t index, WindowSample& out) const {
     if (r.random_heading) Rz = Eigen::AngleAxisd(rng.uniform(0, 2 * M_PI), Vec3::UnitZ()).toRotationMatrix();
     shift = Vec3(rng.uniform(-r.volume_half_mm, r.volume_half_mm), rng.uniform(-r.volume_half_mm, r.volume_half_mm), 0) - centre;
   }
-  std::vector<Mat3> R;
+  // Limbs turned into poses no take holds: per joint a local rotation (identity for most).
+  // Drawn from a stream of their own, so the rest of a seed's window stays as it was.
+  std::vector<Mat3> turn;
+  if (config_.randomize && config_.randomization.limb_rotation_deg > 0) {
+    Rng limb_rng(config_.seed ^ 0x6c696d6273ull, index);
+    turn.assign(J, Mat3::Identity());
+    for (int j = 0; j < J; ++j) {
+      const std::string& name = library_.profile.joints[j];
+      const double most = name.find("humerus") != std::string::npos ? 1.0 : name.find("femur") != std::string::npos ? 0.5 : 0.0;
+      if (most == 0) continue;
+      const Vec3 axis = Vec3(limb_rng.normal(), limb_rng.normal(), limb_rng.normal()).normalized();
+      turn[j] = Eigen::AngleAxisd(limb_rng.uniform(0, most * config_.randomization.limb_rotation_deg * M_PI / 180), axis).toRotationMatrix();
+    }
+  }
+  std::vector<Mat3> R, local;
   std::vector<Vec3> p;
   for (int t = 0; t < T; ++t) {
     profile_pose(take, start + t, subject.offset_scale.data(), subject.root_scale, R, p);
+    if (!turn.empty()) {  // forward kinematics again with the turned local rotations
+      local.resize(J);
+      for (int j = 0; j < J; ++j) local[j] = j == 0 ? R[0] : Mat3(R[take.parents[j]].transpose() * R[j]);
+      for (int j = 1; j < J; ++j) {
+        const int parent = take.parents[j];
+        R[j] = R[parent] * local[j] * turn[j];
+        p[j] = p[parent] + R[parent] * (take.offsets_mm[j] * subject.offset_scale[j]);
+      }
+    }
     float* y = out.y.data() + static_cast<std::size_t>(t) * J * 9;
     for (int j = 0; j < J; ++j) {
       R[j] = Rz * R[j];
@@ -106,7 +129,7 @@ void WindowGenerator::tell_actor(Rng& rng, WindowSample& out) const {
 }
 
 WindowSample synthesize_take(const ProfileTake& take, const SkeletonProfile& profile, const MarkerLayout& layout,
-                             std::uint64_t seed, bool randomize, const CorruptionConfig& corruption) {
+                             std::uint64_t seed, bool randomize, const CorruptionConfig& corruption, double limb_rotation_deg) {
   MotionLibrary one;
   one.profile = profile;
   one.takes = {take};
@@ -117,6 +140,7 @@ WindowSample synthesize_take(const ProfileTake& take, const SkeletonProfile& pro
   config.shuffle = false;
   config.randomize = randomize;
   config.corruption = corruption;
+  config.randomization.limb_rotation_deg = limb_rotation_deg;
   WindowSample s;
   WindowGenerator(one, Split::train, layout, config).generate(0, s);
   return s;

@@ -1,6 +1,7 @@
 #include "usolver/network/take_solvers.hpp"
 
 #include <optional>
+
 #include "usolver/core/data_dir.hpp"
 
 #include "usolver/network/model_metadata.hpp"
@@ -195,8 +196,13 @@ std::string default_take_solver_model(const std::string& name) {
 
 std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {
   const std::string path = model.empty() ? default_take_solver_model(name) : model;
-  if (name == "usolver" || name == "usolver-stream" || name == "usolver-actor")
-    return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+  if (name == "usolver" || name == "usolver-stream") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+  if (name == "usolver-actor") {
+    auto solver = std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);
+    if (!solver->conditioned_on_actor())
+      throw BadInputError(path + ": not conditioned on the actor (usolver-train --actor), which the usolver-actor solver runs");
+    return solver;
+  }
   if (name == "resnet" || name == "resnet-sg") return std::make_unique<NetworkTakeSolver>(path, "resnet", name == "resnet-sg", batch, threads);
   if (name == "ik") return std::make_unique<KinematicTakeSolver>(path);
   if (const auto* ablation = ablation_of(name))

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_paths.hpp"
@@ -172,4 +173,42 @@ TEST(WindowGenerator, TellsTheActorTheTruthWithErrorsOrTheTemplate) {
   for (int m = 0; m < M; ++m) EXPECT_FLOAT_EQ(n.actor_marker_mm[m * 3 + 2], static_cast<float>(bound.offset_mm[m].z()));
   EXPECT_FLOAT_EQ(n.actor_bone_mm[5 * 3 + 2], 50.f);
   EXPECT_FLOAT_EQ(n.actor_bone_mm[2], 0.f);  // the root has no bone
+}
+
+// Limbs turned into poses no take holds: the arms' and legs' joints move, everything else of the
+// seed's window stays, and the markers still ride the turned bones.
+TEST(WindowGenerator, LimbRotationTurnsShouldersAndHipsOnly) {
+  USOLVER_REQUIRE_SHARED();
+  const auto layout = load_marker_layout(default_marker_layout_path());
+  const MotionLibrary& lib = validation_library();
+  WindowConfig plain;
+  plain.frames = 16;
+  plain.corruption = CorruptionConfig{0, 0, 0};
+  WindowConfig turned = plain;
+  turned.randomization.limb_rotation_deg = 90;
+  WindowSample a, b;
+  WindowGenerator(lib, Split::validation, layout, plain).generate(4, a);
+  WindowGenerator(lib, Split::validation, layout, turned).generate(4, b);
+  const auto& joints = lib.profile.joints;
+  auto moved_mm = [&](const std::string& name) {
+    const int j = static_cast<int>(std::find(joints.begin(), joints.end(), name) - joints.begin());
+    double d = 0;
+    for (int t = 0; t < a.frames; ++t)
+      for (int k = 6; k < 9; ++k) d = std::max(d, static_cast<double>(std::abs(a.y[(t * a.joints + j) * 9 + k] - b.y[(t * a.joints + j) * 9 + k])));
+    return d;
+  };
+  for (const char* still : {"root", "lfemur", "rfemur", "thorax", "head", "lhumerus", "rhumerus"}) EXPECT_LT(moved_mm(still), 1e-3) << still;
+  for (const char* reach : {"lradius", "rradius", "lwrist", "ltibia"}) EXPECT_GT(moved_mm(reach), 5.0) << reach;
+  EXPECT_EQ(a.marker_offsets_mm, b.marker_offsets_mm);
+  const BoundLayout bound = bind_layout(layout, joints);
+  for (int m = 0; m < b.markers; ++m) {  // frame 0's markers where the turned joints put them
+    const float* y = &b.y[bound.joint[m] * 9];
+    const Vec3 c0(y[0], y[1], y[2]), c1(y[3], y[4], y[5]);
+    Mat3 R;
+    R.col(0) = c0, R.col(1) = c1, R.col(2) = c0.cross(c1);
+    const Vec3 o(b.marker_offsets_mm[m * 3], b.marker_offsets_mm[m * 3 + 1], b.marker_offsets_mm[m * 3 + 2]);
+    const Vec3 expected = Vec3(y[6], y[7], y[8]) + R * o;
+    EXPECT_LT((expected - Vec3(b.clean[m * 3], b.clean[m * 3 + 1], b.clean[m * 3 + 2])).norm(), 0.05) << layout.names()[m];
+  }
+  EXPECT_NE(a.clean, b.clean);
 }

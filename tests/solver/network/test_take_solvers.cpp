@@ -40,11 +40,17 @@ TEST(TakeSolvers, AnUnknownNameOrAnotherArchitecturesFileIsBadInput) {
     make_take_solver("holden");
     FAIL() << "no error";
   } catch (const BadInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no solver named 'holden' (known: usolver, usolver-stream, resnet"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no solver named 'holden' (known: usolver, usolver-stream, usolver-actor, resnet"), std::string::npos) << e.what();
   }
   EXPECT_THROW(make_take_solver("usolver", shipped("resnet-cmu41.safetensors")), BadInputError);
   EXPECT_THROW(make_take_solver("resnet", shipped("usolver-cmu41.safetensors")), BadInputError);
   EXPECT_THROW(make_take_solver("ik", shipped("usolver-cmu41.md")), BadInputError);
+  try {  // usolver-actor runs actor models only
+    make_take_solver("usolver-actor", shipped("usolver-cmu41-stream.safetensors"));
+    FAIL() << "no error";
+  } catch (const BadInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not conditioned on the actor"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TakeSolvers, EveryAblationHasANameThatChecksItsFile) {

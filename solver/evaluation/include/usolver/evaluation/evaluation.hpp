@@ -56,9 +56,16 @@ class Evaluation {
     int takes = 0;
     double marker_rms_mm = 0, bone_rms_mm = 0;  ///< per axis
     double marker_mean_distance_mm = 0;         ///< mean over markers of |error|
+    /// The same of the template actor (the layout model's mean, the reference skeleton): what
+    /// the calibration starts from, and what an uncalibrated solve assumes.
+    double template_marker_rms_mm = 0, template_bone_rms_mm = 0, template_marker_mean_distance_mm = 0;
   };
   CalibrationError calibration_error(const ModelInfo& info, const motion::CorruptionConfig& noise, int takes = 0,
                                      double seconds = 0) const;
+
+  /// Poses no training take holds: the synthetic takes' shoulders turned by up to `deg` and their
+  /// hips by half of it (RandomizationConfig::limb_rotation_deg); 0, the default: as captured.
+  void turn_limbs(double deg) { limb_rotation_deg_ = deg; }
 
   int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
   /// "synthetic test (N takes, subjects ...)", N = `takes` when positive and fewer than loaded.
@@ -79,6 +86,7 @@ class Evaluation {
   };
 
   std::uint64_t seed_;
+  double limb_rotation_deg_ = 0;
   motion::MarkerLayout layout_;
   motion::BoundLayout bound_;
   motion::MotionLibrary test_;

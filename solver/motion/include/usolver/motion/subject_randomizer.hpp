@@ -14,6 +14,10 @@ struct RandomizationConfig {
   double marker_spread = 1.0;       ///< multiplies every marker's sigma_mm
   double volume_half_mm = 2000.0;   ///< root placed uniformly in +-this on X and Y (capture volume)
   bool random_heading = true;       ///< subject turned about Z by a uniform angle
+  /// Poses no take holds (0: off): each window's shoulders (humerus) turned by a random rotation
+  /// of up to this many degrees in their own frames, its hips (femur) by up to half of it, held
+  /// over the window, so the arms and legs reach where the training motion never went.
+  double limb_rotation_deg = 0;
 };
 
 struct SubjectSample {

@@ -78,8 +78,9 @@ class WindowGenerator {
 };
 
 /// A whole take as one window (T = its length, the reference placement unless `randomize`),
-/// through the same code as training windows: usolver-data synth's C3D, usolver-eval's test streams.
+/// through the same code as training windows: usolver-data synth's C3D, usolver-eval's test
+/// streams; `limb_rotation_deg` (randomize only): RandomizationConfig's, poses no take holds.
 WindowSample synthesize_take(const ProfileTake& take, const SkeletonProfile& profile, const MarkerLayout& layout,
-                             std::uint64_t seed, bool randomize, const CorruptionConfig& corruption);
+                             std::uint64_t seed, bool randomize, const CorruptionConfig& corruption, double limb_rotation_deg = 0);
 
 }  // namespace usolver::motion
