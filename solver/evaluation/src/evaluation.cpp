@@ -199,8 +199,11 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
                                                int takes) const {
   check(solver);
   const int J = test_.profile.size();
-  // Calibrates on the take's own markers, then solves it with that actor.
-  auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, double rate_hz, Score& score,
+  // Calibrates on the take's own markers, then solves it with that actor; a solver that streams
+  // an actor (an actor model) also as usolver-live would: the template, then the actor
+  // calibrated on the stream so far after 3 s and every 10 s (OnlineCalibrationOptions' defaults).
+  bool scheduled = false;
+  auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, double rate_hz, Score& score, Score& live,
                    const std::function<void(Score&, const std::vector<float>&)>& add) {
     const fit::Actor actor = calibrate_take(solver.info(), prior, slotted);
     if (!solver.use_actor(actor)) return false;
@@ -208,26 +211,38 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     const std::vector<float> y = solver.solve(slotted, Protocol::offline, rate_hz);
     score.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     add(score, y);
+    if (!solver.conditioned_on_actor()) return true;
+    std::vector<std::pair<int, fit::Actor>> schedule;
+    for (double at_s = 3; at_s * rate_hz < slotted.frame_count; at_s += 10) {
+      const int frame = static_cast<int>(at_s * rate_hz);
+      schedule.emplace_back(frame, calibrate_take(solver.info(), prior, slotted, 0, frame));
+    }
+    solver.use_layout(prior);  // the template again, as a stream starts
+    const std::vector<float> streamed = solver.solve_with_actor_schedule(slotted, schedule);
+    if (!streamed.empty()) add(live, streamed), scheduled = true;
     return true;
   };
   std::vector<EvalResult> out;
-  Score synthetic;
+  Score synthetic, synthetic_live;
   for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
-    if (!solve(layout_, slotted, test_.takes[k].rate_hz, synthetic, [&](Score& sc, const std::vector<float>& y) {
+    if (!solve(layout_, slotted, test_.takes[k].rate_hz, synthetic, synthetic_live, [&](Score& sc, const std::vector<float>& y) {
           sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
         }))
       return {};
   }
+  const char* live_protocol = "calibrated live (template, then online estimates)";
   out.push_back(synthetic.result(synthetic_label(takes), noise_name, "calibrated"));
+  if (scheduled) out.push_back(synthetic_live.result(synthetic_label(takes), noise_name, live_protocol));
   const std::vector<float> offsets = flat_offsets_mm(bound_);
   for (const RealTake& r : real_) {
-    Score score;
-    solve(r.held_out, r.slotted, r.rate_hz, score, [&](Score& sc, const std::vector<float>& y) {
+    Score score, live;
+    solve(r.held_out, r.slotted, r.rate_hz, score, live, [&](Score& sc, const std::vector<float>& y) {
       sc.add(y, r.paired.truth, r.paired.frames(), J, bound_, offsets.data());
     });
     out.push_back(score.result(r.label(), "real", "calibrated"));
+    if (scheduled) out.push_back(live.result(r.label(), "real", live_protocol));
   }
   solver.use_layout(layout_);  // forget the last actor
   return out;

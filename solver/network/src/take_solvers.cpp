@@ -84,6 +84,36 @@ class NetworkTakeSolver final : public TakeSolver {
     actor_ = {fit::flattened(body_.marker_mm), fit::flattened(body_.bone_mm)};
     return true;
   }
+  std::vector<float> solve_with_actor_schedule(const motion::MarkerTrajectories& s,
+                                               const std::vector<std::pair<int, fit::Actor>>& schedule) override {
+    const StreamingModel* stream = model_.streaming();
+    if (!model_.info().config.actor || !stream) return {};
+    const ModelInfo& i = model_.info();
+    const int M = s.marker_count(), J = i.config.joints, F = s.frame_count;
+    std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
+    StreamState state(*stream);
+    fit::KinematicBody body = template_;
+    std::size_t next = 0;
+    int stretch = 0;  // first frame solved with `body`
+    auto finish_stretch = [&](int end) {
+      if (refine_ && end > stretch)
+        fit::refine_take(body, &s.positions_mm[static_cast<std::size_t>(stretch) * M * 3], &s.valid[static_cast<std::size_t>(stretch) * M],
+                         end - stretch, &y[static_cast<std::size_t>(stretch) * J * 9], *refine_);
+      stretch = end;
+    };
+    set_stream_actor(*stream, state, {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)});
+    for (int t = 0; t < F; ++t) {
+      for (; next < schedule.size() && schedule[next].first <= t; ++next) {
+        finish_stretch(t);
+        body = fit::body_for(schedule[next].second, i.joints, i.parents, i.markers, template_, "actor " + schedule[next].second.name);
+        set_stream_actor(*stream, state, {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)});
+      }
+      solve_next_frame(*stream, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
+                       &y[static_cast<std::size_t>(t) * J * 9]);
+    }
+    finish_stretch(F);
+    return y;
+  }
   bool refine_with_markers(const fit::RefineOptions& options) override {
     if (!model_.info().config.actor) return false;
     refine_ = options;

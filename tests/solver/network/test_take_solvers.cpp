@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "test_paths.hpp"
+#include "usolver/motion/marker_layout.hpp"
 #include "usolver/network/network_config.hpp"
 #include "usolver/core/errors.hpp"
 
@@ -70,4 +72,36 @@ TEST(TakeSolvers, EveryAblationHasANameThatChecksItsFile) {
     EXPECT_NE(std::string(e.what()).find("no ablation, not the no-man this solver runs"), std::string::npos) << e.what();
   }
   EXPECT_THROW(make_take_solver("usolver-no-spatial", shipped("ablations/no-temporal.safetensors")), BadInputError);
+}
+
+// The live form of an actor model's solve: an actor scheduled from frame 0 is that actor's
+// whole-take solve, an empty schedule the template's, and switching halfway gives each half its
+// own actor (the stream's history carries over). Solvers without actor input decline.
+TEST(TakeSolvers, AnActorScheduleSolvesAsUsolverLiveWould) {
+  const auto solver = make_take_solver("usolver-actor", {}, 16, 1);
+  const ModelInfo& info = solver->info();
+  const int M = 41, F = 40;
+  motion::MarkerTrajectories take{info.markers, F, std::vector<float>(static_cast<std::size_t>(F) * M * 3),
+                                  std::vector<std::uint8_t>(static_cast<std::size_t>(F) * M, 1)};
+  for (int t = 0; t < F; ++t)
+    for (int m = 0; m < M; ++m)
+      for (int k = 0; k < 3; ++k)
+        take.positions_mm[(t * M + m) * 3 + k] = static_cast<float>((k == 2 ? 1000 : 0) + 300 * std::sin(0.7 * m + 1.3 * k) + (k == 0 ? 8.0 * t : 0.0));
+  const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
+  fit::Actor tall;
+  tall.name = "tall", tall.skeleton = info.skeleton_profile, tall.layout = layout.name, tall.joints = info.joints, tall.markers = info.markers;
+  tall.body = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
+  for (auto& b : tall.body.bone_mm) b *= 1.2;
+
+  const std::vector<float> templ = solver->solve(take, Protocol::live, 120);
+  EXPECT_EQ(solver->solve_with_actor_schedule(take, {}), templ);
+  ASSERT_TRUE(solver->use_actor(tall));
+  const std::vector<float> told = solver->solve(take, Protocol::live, 120);
+  EXPECT_NE(told, templ);
+  EXPECT_EQ(solver->solve_with_actor_schedule(take, {{0, tall}}), told);
+  const auto switched = solver->solve_with_actor_schedule(take, {{20, tall}});
+  const std::size_t half = static_cast<std::size_t>(20) * 23 * 9;
+  EXPECT_TRUE(std::equal(switched.begin(), switched.begin() + half, templ.begin()));
+  EXPECT_FALSE(std::equal(switched.begin() + half, switched.end(), templ.begin() + half));
+  EXPECT_TRUE(make_take_solver("usolver-stream")->solve_with_actor_schedule(take, {{0, tall}}).empty());
 }

@@ -34,6 +34,14 @@ class TakeSolver {
   /// actor models only (false: the others). The network's rotations are held, so what the
   /// markers do not show stays the network's.
   virtual bool refine_with_markers(const fit::RefineOptions&) { return false; }
+  /// As usolver-live solves an actor model's stream: the template until schedule[0]'s frame,
+  /// then each actor from its frame on (the online calibration's estimates as they arrive), in one
+  /// stream; refined per stretch with that stretch's body when refine_with_markers is on. Empty
+  /// for the solvers that cannot (everything but a causal actor model).
+  virtual std::vector<float> solve_with_actor_schedule(const motion::MarkerTrajectories&,
+                                                       const std::vector<std::pair<int, fit::Actor>>&) {
+    return {};
+  }
   /// True for a model conditioned on the actor (config.actor): without an actor it solves as
   /// the template, so a tool with no actor file calibrates the take first.
   virtual bool conditioned_on_actor() const { return false; }
