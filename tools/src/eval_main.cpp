@@ -18,8 +18,8 @@ struct Options {
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
   bool per_joint = false, no_hold_out = false, refine = false;
-  int calibration_error = -1;
-  double limb_rotation = 0;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
+  int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
+  double limb_rotation = 0;    // degrees, RandomizationConfig::limb_rotation_deg
 };
 
 // What a calibration leaves on synthetic takes (the errors an actor model is trained with).
