@@ -2,8 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include <pthread.h>
-#include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -13,13 +13,12 @@
 namespace usolver {
 namespace {
 
-// A calibration is background work: at SCHED_IDLE it runs only when nothing else wants a core,
-// so on a loaded machine (many subjects, few cores) every frame is still solved on time and the
-// calibrations wait.
-void background(bool idle) {
-  sched_param none{};
-  pthread_setschedparam(pthread_self(), idle ? SCHED_IDLE : SCHED_OTHER, &none);
-}
+// A calibration is background work: at nice 19 it takes about 1.5 % of a core that solve threads
+// want, so every frame is still solved on time and a saturated machine still calibrates, slowly
+// (SCHED_IDLE's share is a fifth of that: beside two training runs no calibration ever ended).
+// The worker stays there for its whole life: the solve thread never waits on its lock (offer and
+// take only try it), so nothing inverts, and an unprivileged thread could not return to nice 0.
+void lower_this_threads_priority() { setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19); }
 
 }  // namespace
 
@@ -43,7 +42,8 @@ OnlineCalibration::~OnlineCalibration() {
 
 void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const float* xyz, const std::uint8_t* observed) {
   const std::size_t M = static_cast<std::size_t>(template_.markers());
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  if (!lock) return;  // the worker is copying a ring: this sample is skipped, the next one kept
   Subject& s = subjects_[name];
   using State = SubjectCalibration::State;
   if (s.status.state == State::given || s.status.state == State::frozen) return;
@@ -68,7 +68,8 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
 }
 
 std::optional<fit::Actor> OnlineCalibration::take(const std::string& name) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  if (!lock) return std::nullopt;  // the worker holds it: the next frame takes the actor
   auto it = subjects_.find(name);
   if (it == subjects_.end() || !it->second.result) return std::nullopt;
   std::optional<fit::Actor> out = std::move(it->second.result);
@@ -109,6 +110,7 @@ SubjectCalibration OnlineCalibration::state(const std::string& name) const {
 }
 
 void OnlineCalibration::work() {
+  lower_this_threads_priority();
   const int M = template_.markers();
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stopping_) {
@@ -134,7 +136,6 @@ void OnlineCalibration::work() {
     const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
     const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;
     lock.unlock();
-    background(true);
     fit::CalibrationOptions options;
     options.max_frames = options_.picks;
     fit::BodyCalibration report;
@@ -142,7 +143,6 @@ void OnlineCalibration::work() {
                                             static_cast<int>(seen.size() / static_cast<std::size_t>(M)), options, &report);
     actor.name = name;
     actor.source = "online calibration of subject '" + printable(name) + "' on " + std::to_string(static_cast<int>(seconds)) + " s of its stream";
-    background(false);  // never hold the solve thread's lock at idle priority (priority inversion)
     lock.lock();
     s.busy = false;  // std::map never moves its nodes: `s` is still this subject
     if (stopping_) break;

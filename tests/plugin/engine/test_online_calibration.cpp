@@ -1,7 +1,17 @@
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "toy_body.hpp"
 #include "usolver/plugin/online_calibration.hpp"
@@ -37,7 +47,37 @@ std::optional<fit::Actor> wait_for(OnlineCalibration& c, const std::string& subj
   return std::nullopt;
 }
 
+// Each thread of this process by id: its nice value and scheduling policy (/proc/self/task/*/stat,
+// fields 19 and 41).
+std::map<std::string, std::pair<int, int>> nice_and_policy_of_threads() {
+  std::map<std::string, std::pair<int, int>> out;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // from field 3, the state
+    const std::vector<std::string> f((std::istream_iterator<std::string>(fields)), std::istream_iterator<std::string>());
+    if (f.size() > 38) out[task.path().filename().string()] = {std::stoi(f[16]), std::stoi(f[38])};
+  }
+  return out;
+}
+
 }  // namespace
+
+// Background work that still gets a share of a saturated machine: nice 19 under the ordinary
+// policy (SCHED_IDLE's share of a busy core is a fifth of nice 19's).
+TEST(OnlineCalibration, TheWorkerRunsAtNice19UnderTheOrdinaryPolicy) {
+  const Toy toy;
+  const auto before = nice_and_policy_of_threads();
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, {});
+  std::pair<int, int> worker{-100, -1};
+  for (int i = 0; i < 100 && worker.first != 19; ++i) {  // the worker lowers itself as it starts
+    for (const auto& [tid, t] : nice_and_policy_of_threads())
+      if (!before.count(tid)) worker = t;
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(worker.first, 19);
+  EXPECT_EQ(worker.second, SCHED_OTHER);
+}
 
 TEST(OnlineCalibration, AFirstEstimateAfterTheFirstSecondsThenRefinements) {
   const Toy toy;

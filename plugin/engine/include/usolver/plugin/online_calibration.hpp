@@ -1,7 +1,7 @@
 #pragma once
 // Calibrates each subject's actor from its own stream while it is solved: a first estimate after
 // a few seconds of motion, refined while it runs, until frozen. The bundle adjustment runs on a
-// worker thread of its own, never on the solve thread.
+// worker thread of its own at nice 19, never on the solve thread, which never waits for it.
 #include <condition_variable>
 #include <cstdint>
 #include <map>
@@ -35,9 +35,11 @@ class OnlineCalibration {
   OnlineCalibration& operator=(const OnlineCalibration&) = delete;
 
   /// The solve thread's frame of `subject` (markers in the layout's slots, mm world) at stream
-  /// time t_ns. Keeps a copy sample_hz times a second and wakes the worker when one is due.
+  /// time t_ns. Keeps a copy sample_hz times a second and wakes the worker when one is due; a
+  /// frame that would wait for the worker's lock is not kept (the next one is).
   void offer(const std::string& subject, std::uint64_t t_ns, const float* positions_mm, const std::uint8_t* observed);
-  /// The actor calibrated for `subject` since the last call, if any (the solve thread).
+  /// The actor calibrated for `subject` since the last call, if any (the solve thread; never
+  /// waits: while the worker holds its lock, the actor waits for the next call).
   std::optional<fit::Actor> take(const std::string& subject);
   /// `subject` is given this actor: nothing is calibrated for it.
   void give(const std::string& subject);
