@@ -16,6 +16,10 @@ namespace usolver::network {
 
 namespace {
 
+// A body as an actor model's input: its marker offsets (mm, in each joint's frame) and bone
+// offsets (mm, in each parent's frame), flattened.
+ActorOffsets offsets_of(const fit::KinematicBody& body) { return {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)}; }
+
 // The Table 5 ablations (docs/baselines.md), each run as "usolver-" + its name, and the
 // NetworkConfig::ablation its file must have: "no-acc" is U-Solver trained without L_acc, a
 // training option rather than a network config.
@@ -81,7 +85,7 @@ class NetworkTakeSolver final : public TakeSolver {
     if (!model_.info().config.actor) return false;
     const ModelInfo& i = model_.info();
     body_ = fit::body_for(actor, i.joints, i.parents, i.markers, template_, "actor " + actor.name);
-    actor_ = {fit::flattened(body_.marker_mm), fit::flattened(body_.bone_mm)};
+    actor_ = offsets_of(body_);
     return true;
   }
   std::vector<float> solve_with_actor_schedule(const motion::MarkerTrajectories& s,
@@ -101,12 +105,12 @@ class NetworkTakeSolver final : public TakeSolver {
                          end - stretch, &y[static_cast<std::size_t>(stretch) * J * 9], *refine_);
       stretch = end;
     };
-    set_stream_actor(*stream, state, {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)});
+    set_stream_actor(*stream, state, offsets_of(body));
     for (int t = 0; t < F; ++t) {
       for (; next < schedule.size() && schedule[next].first <= t; ++next) {
         finish_stretch(t);
         body = fit::body_for(schedule[next].second, i.joints, i.parents, i.markers, template_, "actor " + schedule[next].second.name);
-        set_stream_actor(*stream, state, {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)});
+        set_stream_actor(*stream, state, offsets_of(body));
       }
       solve_next_frame(*stream, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
                        &y[static_cast<std::size_t>(t) * J * 9]);
@@ -125,7 +129,7 @@ class NetworkTakeSolver final : public TakeSolver {
     if (layout.names() != i.markers)
       throw BadInputError(path_ + ": its marker slots are not those of layout " + layout.name + ", its template actor's");
     body_ = template_ = fit::template_body(i.joints, i.parents, i.rest_offsets_mm, layout);
-    actor_ = {fit::flattened(template_.marker_mm), fit::flattened(template_.bone_mm)};
+    actor_ = offsets_of(template_);
   }
 
  private:
