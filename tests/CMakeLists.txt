@@ -49,6 +49,7 @@ usolver_test(transport/wire/test_output_profile usolver::wire)
 usolver_test(transport/sockets/test_publisher_subscriber usolver::transport)
 usolver_test(transport/sockets/test_curve_keys usolver::transport)
 usolver_test(transport/sockets/test_zap_authenticator usolver::transport)
+usolver_test(transport/sockets/test_message_limits usolver::transport)
 usolver_test(transport/receiver/test_receiver usolver::receiver usolver::transport)
 
 # replay/

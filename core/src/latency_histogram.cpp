@@ -8,8 +8,11 @@ namespace usolver {
 LatencyHistogram::LatencyHistogram() : counts_(buckets_ + 1, 0) {}
 
 void LatencyHistogram::add(double us) noexcept {
-  const double clamped = std::max(us, 0.0);
-  const auto k = clamped >= static_cast<double>(buckets_) ? buckets_ : static_cast<std::size_t>(clamped);
+  const double clamped = std::max(us, 0.0);  // a clock step backwards counts as 0
+  std::size_t k = buckets_;
+  if (clamped < static_cast<double>(fine_)) k = static_cast<std::size_t>(clamped);
+  else if (clamped < static_cast<double>(fine_) + 1000.0 * static_cast<double>(coarse_))
+    k = fine_ + static_cast<std::size_t>((clamped - static_cast<double>(fine_)) / 1000.0);
   ++counts_[k];
   ++total_;
   max_ = std::max(max_, clamped);
@@ -25,7 +28,10 @@ LatencySummary LatencyHistogram::summary() const {
     std::uint64_t seen = 0;
     for (std::size_t k = 0; k <= buckets_; ++k) {
       seen += counts_[k];
-      if (seen >= wanted) return k == buckets_ ? max_ : std::min(static_cast<double>(k + 1), max_);
+      if (seen < wanted) continue;
+      if (k == buckets_) return max_;
+      const double upper = k < fine_ ? static_cast<double>(k + 1) : static_cast<double>(fine_) + 1000.0 * static_cast<double>(k - fine_ + 1);
+      return std::min(upper, max_);
     }
     return max_;
   };

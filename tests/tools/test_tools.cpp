@@ -713,6 +713,48 @@ TEST(Tools, CurveAdmitsKeyedSourcesAndReceiversOnly) {
   EXPECT_NE(wrong.err.find("expected this side's secret key"), std::string::npos) << wrong.err;
 }
 
+// Issue 30, finding 2, end to end: a receiver whose key file is removed while it listens is cut
+// off within about 2 s and stays refused; a receiver still admitted keeps getting poses.
+TEST(Tools, ARevokedReceiverIsCutOffWhileAnAdmittedOneStays) {
+  test::ScratchDir dir;
+  fs::create_directories(dir / "clients");
+  const std::string clients = dir / "clients", keys = dir.path().string();
+  for (const auto& [name, where] : std::vector<std::pair<std::string, std::string>>{
+           {"live", keys}, {"source", clients}, {"revoked", clients}, {"kept", clients}})
+    ASSERT_EQ(run(dir, "keygen", {name, "-o", where}).rc, 0);
+  for (const char* who : {"source", "revoked", "kept"})
+    fs::rename(fs::path(clients) / (std::string(who) + ".key_secret"), fs::path(keys) / (std::string(who) + ".key_secret"));
+  const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc"), server = dir / "live.key";
+  auto as = [&](const std::string& who) { return std::vector<std::string>{"--curve-key", dir / (who + ".key_secret"), "--curve-server", server}; };
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster", "--curve-key", dir / "live.key_secret",
+                                    "--curve-clients", clients}, dir / "live.out", dir / "live.err");
+  auto listener = [&](const std::string& name) {
+    std::vector<std::string> args{"--from", out, "--json", "--duration", "10"};
+    const auto key = as(name);
+    args.insert(args.end(), key.begin(), key.end());
+    return std::make_unique<test::Process>(tool("listen"), args, dir / (name + ".out"), dir / (name + ".err"));
+  };
+  auto revoked = listener("revoked"), kept = listener("kept");
+  std::vector<std::string> replay_args{demo_capture(), "--to", in, "--rate", "1", "--loop", "--wait", "1"};
+  const auto source = as("source");
+  replay_args.insert(replay_args.end(), source.begin(), source.end());
+  test::Process replay(tool("replay"), replay_args, dir / "replay.out", dir / "replay.err");
+  std::this_thread::sleep_for(3s);
+  fs::remove(fs::path(clients) / "revoked.key");
+  EXPECT_EQ(revoked->wait(30s), 0) << revoked->err();
+  EXPECT_EQ(kept->wait(30s), 0) << kept->err();
+  replay.signal(SIGINT);
+  EXPECT_EQ(replay.wait(10s), 0) << replay.err();
+  live.signal(SIGINT);
+  ASSERT_EQ(live.wait(10s), 0) << live.err();
+  const int revoked_frames = nlohmann::json::parse(revoked->out())["frames"], kept_frames = nlohmann::json::parse(kept->out())["frames"];
+  EXPECT_GT(kept_frames, 600) << "the admitted receiver lost its poses";  // ~1,000 in 10 s at 120 Hz, less the start
+  // Revoked 3 s into the 10: it had at most about 5 s of them.
+  EXPECT_LT(revoked_frames, kept_frames * 65 / 100) << revoked_frames << " against " << kept_frames;
+  EXPECT_NE(live.err().find("revoked"), std::string::npos) << live.err();
+  EXPECT_NE(live.err().find("refused a CURVE client"), std::string::npos) << "the revoked key was not refused again";
+}
+
 // Issue 21 item 6: two subjects, two workers (sharded by subject name) behind usolver-proxy, one
 // listener on the proxy: every frame of both, each solved by its own worker.
 TEST(Tools, ShardedWorkersBehindOneProxyDeliverEveryFrame) {

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "usolver/core/errors.hpp"
 #include "usolver/tools/tool_main.hpp"
 #include "usolver/transport/curve_keys.hpp"
 
@@ -23,11 +22,8 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force, "overwrite an existing key of that name");
   return tool_main(app, argc, argv, [&] {
     const auto base = std::filesystem::path(dir) / name;
-    for (const char* ext : {".key", ".key_secret"})
-      if (!force && std::filesystem::exists(base.string() + ext))
-        throw BadInputError(base.string() + ext + ": exists; --force replaces it (and every peer must get the new public key)");
     const auto keys = generate_curve_key_pair();
-    save_curve_key_files(dir, name, keys);
+    save_curve_key_files(dir, name, keys, force);  // refuses links; the secret is 0600 from its first byte
     spdlog::info("wrote {0}.key (public) and {0}.key_secret (secret, owner-only)", base.string());
     std::printf("%s\n", keys.public_key.c_str());
     return exit_ok;

@@ -28,7 +28,7 @@ LatencySummary recent(const std::vector<double>& samples, std::size_t n) {
 
 // Every publisher's newest Status summed: one usolver-live, or its sharded workers behind a proxy.
 struct PublisherTotals {
-  std::uint64_t frames_in = 0, skipped = 0, refused = 0;
+  std::uint64_t frames_in = 0, skipped = 0, refused = 0, subjects_dropped = 0;
   std::vector<usolver::CalibrationReport> calibrations;
   std::vector<std::string> names;
   std::string solver;
@@ -40,6 +40,7 @@ PublisherTotals publisher_totals(const usolver::Receiver& receiver) {
     t.frames_in += s.frames_in;
     t.skipped += s.skipped;
     t.refused += s.refused;
+    t.subjects_dropped += s.subjects_dropped;
     t.calibrations.insert(t.calibrations.end(), s.calibrations.begin(), s.calibrations.end());
     t.names.push_back(name);
     t.solver = s.solver;
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
         {"out_of_order", c.repeated},
         {"source_restarts", c.source_restarts},
         {"implausible_times", c.implausible_times},
+        {"stale", c.stale},  // poses over a second old on arrival, not counted as frames
         {"rejected", c.rejected},
         {"skeleton_updates", c.skeleton_updates},
         {"poses_without_skeleton", c.poses_without_skeleton},
@@ -165,6 +167,7 @@ int main(int argc, char** argv) {
         {"refused_handshakes", c.refused_handshakes},
         {"publisher_skipped", status.skipped},  // frames the solvers could not keep up with
         {"publisher_refused", status.refused},  // frames past the publishers' limits
+        {"publisher_subjects_dropped", status.subjects_dropped},  // subjects silent past the timeout
         {"publishers", status.names},           // "live", or one "live-I" per sharded worker
         {"subjects", receiver.subjects()},
         {"skeletons", skeletons},

@@ -103,6 +103,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 63))->capture_default_str();
   app.add_option("--max-subjects", engine.max_subjects, "subjects solved at once; frames of further subjects are refused and counted")
       ->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--subject-timeout", engine.subject_timeout_s, "seconds without a frame after which a subject is dropped: "
+                 "its slot is free for another name, its skeleton no longer sent, its counters kept in the totals (0 = never)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   std::string shard = "0/1";
   app.add_option("--shard", shard, "I/N: this worker of N solves the subjects whose name hashes to I (FNV-1a mod N); "
                  "frames of the others are left to their workers. Its Status is 'status/live-I'")
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
     if (options.shards > 1) options.status_name = "live-" + std::to_string(options.shard);
     options.security = curve.security();
     options.curve_clients_dir = curve.clients_dir;
+    options.subject_timeout_ns = static_cast<std::uint64_t>(engine.subject_timeout_s * 1e9);
     for (const auto& a : actors) engine.actors.emplace_back(a.substr(0, a.find('=')), a.substr(a.find('=') + 1));
     auto solver = std::make_unique<PluginEngine>(engine);
     const auto info = solver->info();
@@ -148,15 +152,16 @@ int main(int argc, char** argv) {
     const auto c = pipeline.counters();
     const auto l = pipeline.latency_us();
     spdlog::info("frames in {}, poses out {}, dropped {}, skipped {}, rejected {}, duplicates {}, source restarts {}, "
-                 "subjects refused {}, solve failures {}, unknown labels {}, NaN markers {}; receive->publish p50 {:.0f} us, "
+                 "subjects refused {}, subjects dropped {}, solve failures {}, unknown labels {}, NaN markers {}; receive->publish p50 {:.0f} us, "
                  "p99 {:.0f} us, p99.9 {:.0f} us, max {:.0f} us",
                  c.frames_in, c.frames_out, c.dropped, c.skipped, c.rejected, c.duplicates, c.source_restarts,
-                 c.subjects_refused, c.solve_failures, c.unknown_labels, c.non_finite, l.p50, l.p99, l.p999, l.max);
+                 c.subjects_refused, c.subjects_dropped, c.solve_failures, c.unknown_labels, c.non_finite, l.p50, l.p99, l.p999, l.max);
     if (json) {
       const nlohmann::json summary = {
           {"solver", info.solver}, {"model", info.model},
           {"frames_in", c.frames_in}, {"poses_out", c.frames_out}, {"skipped", c.skipped}, {"dropped", c.dropped},
           {"rejected", c.rejected}, {"duplicates", c.duplicates}, {"source_restarts", c.source_restarts}, {"subjects_refused", c.subjects_refused},
+          {"subjects_dropped", c.subjects_dropped},
           {"solve_failures", c.solve_failures}, {"publish_failures", c.publish_failures},
           {"unknown_labels", c.unknown_labels}, {"duplicate_labels", c.duplicate_labels}, {"non_finite", c.non_finite},
           {"shard", options.shard}, {"shards", options.shards}, {"other_shards", c.other_shards},

@@ -14,6 +14,8 @@
 #include "usolver/core/errors.hpp"
 #include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
+#include "usolver/transport/message_limits.hpp"
+#include "usolver/transport/socket_security.hpp"
 #include "usolver/transport/zap_authenticator.hpp"
 
 namespace {
@@ -22,9 +24,12 @@ using namespace usolver;
 
 constexpr const char* control_endpoint = "inproc://usolver-proxy-control";
 
-zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::string& endpoint) {
+// Options are set before binding: a listener hands its accepted connections the options it had then.
+zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::string& endpoint, int receive_hwm = 1000) {
   zmq::socket_t s(context, type);
   s.set(zmq::sockopt::linger, 0);
+  s.set(zmq::sockopt::rcvhwm, receive_hwm);
+  s.set(zmq::sockopt::maxmsgsize, max_data_message_bytes);
   try {
     s.bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -33,25 +38,56 @@ zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::s
   return s;
 }
 
-// Until a signal or the duration, then asks the proxy for its statistics and ends it. Owns its
-// end of the control pair. The 8 statistics are ZeroMQ's: messages and bytes in and out of the
-// workers' side, then of the receivers' side.
-void steer(zmq::context_t& context, double duration_s, std::vector<std::uint64_t>& statistics, const sigset_t& signals) {
-  pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // the one thread that takes SIGINT / SIGTERM
+// Until a signal, the duration or a revoked receiver key, then asks the proxy for its
+// statistics and ends it; true when it ended for a revocation (the proxy runs again on a remade
+// receivers' socket). Owns its end of the control pair. The 8 statistics are ZeroMQ's: messages
+// and bytes in and out of the workers' side, then of the receivers' side; added to `statistics`.
+bool steer(zmq::context_t& context, std::uint64_t start_ns, double duration_s, const ZapAuthenticator* authenticator,
+           std::vector<std::uint64_t>& statistics) {
   zmq::socket_t control(context, zmq::socket_type::pair);
   control.set(zmq::sockopt::linger, 0);
   control.set(zmq::sockopt::rcvtimeo, 1000);
   control.connect(control_endpoint);
-  const auto start = monotonic_ns();
-  while (!stop_requested() && (duration_s <= 0 || static_cast<double>(monotonic_ns() - start) / 1e9 < duration_s))
+  const auto revocations = [&] { return authenticator ? authenticator->revocations() : 0; };
+  const std::uint64_t revoked_before = revocations();
+  while (!stop_requested() && (duration_s <= 0 || static_cast<double>(monotonic_ns() - start_ns) / 1e9 < duration_s) &&
+         revocations() == revoked_before)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const bool revoked = revocations() != revoked_before && !stop_requested();
   control.send(zmq::str_buffer("STATISTICS"), zmq::send_flags::dontwait);
   zmq::message_t part;
+  std::size_t i = 0;
   do {
     if (!control.recv(part)) break;  // the proxy already ended (a signal interrupted it)
-    if (part.size() == sizeof(std::uint64_t)) statistics.push_back(*part.data<std::uint64_t>());
+    if (part.size() == sizeof(std::uint64_t)) {
+      if (statistics.size() <= i) statistics.push_back(0);
+      statistics[i++] += *part.data<std::uint64_t>();
+    }
   } while (part.more());
   control.send(zmq::str_buffer("TERMINATE"), zmq::send_flags::dontwait);
+  return revoked;
+}
+
+// The receivers' side: an XPUB that reads only subscriptions (capped in size), a CURVE server
+// when asked.
+zmq::socket_t receivers_socket(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security) {
+  zmq::socket_t s(context, zmq::socket_type::xpub);
+  s.set(zmq::sockopt::linger, 0);
+  s.set(zmq::sockopt::sndhwm, 4096);  // per receiver, as usolver-live's own publisher
+  s.set(zmq::sockopt::xpub_verbose, 1);  // every joiner reaches the workers, which greet it with skeletons
+  s.set(zmq::sockopt::maxmsgsize, max_subscription_bytes);
+  apply_security(s, security);
+  // ZeroMQ releases a closed listener on its I/O thread: a remade one may wait a moment for its port.
+  const auto deadline = monotonic_ns() + 2'000'000'000ull;
+  for (;;) {
+    try {
+      s.bind(endpoint);
+      return s;
+    } catch (const zmq::error_t& e) {
+      if (monotonic_ns() >= deadline) throw BindError("cannot bind " + endpoint + ": " + e.what());
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
 }
 
 }  // namespace
@@ -84,27 +120,29 @@ int main(int argc, char** argv) {
     std::unique_ptr<ZapAuthenticator> authenticator;
     if (security.role == SocketSecurity::Role::curve_server)
       authenticator = std::make_unique<ZapAuthenticator>(context, curve.clients_dir);
-    auto from_workers = bound(context, zmq::socket_type::xsub, workers);
-    from_workers.set(zmq::sockopt::rcvhwm, 100000);
-    zmq::socket_t to_receivers(context, zmq::socket_type::xpub);
-    to_receivers.set(zmq::sockopt::linger, 0);
-    to_receivers.set(zmq::sockopt::sndhwm, 4096);  // per receiver, as usolver-live's own publisher
-    to_receivers.set(zmq::sockopt::xpub_verbose, 1);  // every joiner reaches the workers, which greet it with skeletons
-    apply_security(to_receivers, security);
-    try {
-      to_receivers.bind(out);
-    } catch (const zmq::error_t& e) {
-      throw BindError("cannot bind " + out + ": " + e.what());
-    }
+    auto from_workers = bound(context, zmq::socket_type::xsub, workers, 100000);
+    auto to_receivers = receivers_socket(context, out, security);
+    const std::string bound_out = to_receivers.get(zmq::sockopt::last_endpoint);  // a "*" port stays the same when remade
     auto control = bound(context, zmq::socket_type::pair, control_endpoint);
     spdlog::info("workers -> {} -> receivers on {}{}", workers, out, curve.key_file.empty() ? "" : " (CURVE)");
     std::vector<std::uint64_t> statistics;
-    std::thread steering([&] { steer(context, duration_s, statistics, signals); });
-    const int rc = zmq_proxy_steerable(from_workers.handle(), to_receivers.handle(), nullptr, control.handle());
-    const int error = rc != 0 ? zmq_errno() : 0;
-    request_stop();  // the proxy ended (terminated, or failed): so does the steering
-    steering.join();
-    if (rc != 0) throw std::runtime_error(std::string("the proxy stopped: ") + zmq_strerror(error));
+    const auto start_ns = monotonic_ns();
+    for (;;) {
+      bool revoked = false;
+      std::thread steering([&] {
+        pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // the one thread that takes SIGINT / SIGTERM
+        revoked = steer(context, start_ns, duration_s, authenticator.get(), statistics);
+      });
+      const int rc = zmq_proxy_steerable(from_workers.handle(), to_receivers.handle(), nullptr, control.handle());
+      const int error = rc != 0 ? zmq_errno() : 0;
+      if (rc != 0) request_stop();  // the proxy failed: so does the steering
+      steering.join();
+      if (rc != 0) throw std::runtime_error(std::string("the proxy stopped: ") + zmq_strerror(error));
+      if (!revoked) break;
+      // A receiver's key was revoked: every receiver's session ends, the admitted ones reconnect.
+      to_receivers.close();
+      to_receivers = receivers_socket(context, bound_out, security);
+    }
     if (statistics.size() == 8)
       spdlog::info("forwarded {} messages ({} bytes) from the workers, {} subscriptions from receivers", statistics[0],
                    statistics[1], statistics[4]);

@@ -4,4 +4,4 @@ add_library(usolver_transport src/publisher.cpp src/subscriber.cpp src/curve_key
   src/zap_authenticator.cpp)
 add_library(usolver::transport ALIAS usolver_transport)
 target_include_directories(usolver_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(usolver_transport PUBLIC usolver::wire cppzmq PRIVATE usolver::core)
+target_link_libraries(usolver_transport PUBLIC usolver::wire cppzmq PRIVATE usolver::core spdlog::spdlog)

@@ -77,6 +77,8 @@ typedef struct usolver_options {
                                     version); 0: off */
   float calibration_freeze_s;    /* > 0: a subject's calibration stops refining after this many seconds
                                     of its stream (frozen); default 0: refined while it runs */
+  float subject_timeout_s;       /* a subject with no frame for this many seconds is dropped and its slot
+                                    given back (counted in subjects_dropped); default 5; 0 = never */
 } usolver_options;
 
 /* SMPTE timecode of a frame; rate_num / rate_den frames per second (e.g. 30000/1001); subframe
@@ -151,6 +153,9 @@ typedef struct usolver_counters {
   uint64_t source_restarts;      /* a subject's frame numbers jumped a window (T frames) or more,
                                     ahead or back: a new take, a replay loop, a corrupt number */
   uint64_t subjects_refused;     /* frames of subjects beyond options.max_subjects */
+  /* ABI 3, filled when struct_size holds it */
+  uint64_t subjects_dropped;     /* subjects silent for options.subject_timeout_s, dropped: their slots
+                                    are free again, their state (window, stream, actor) is gone */
 } usolver_counters;
 
 /* Where a subject's actor calibration stands (ABI 3). */

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstddef>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -117,6 +118,7 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     eo.max_subjects = o.max_subjects;
     eo.online_calibration = o.online_calibration != 0;
     eo.calibration.freeze_after_s = o.calibration_freeze_s;
+    eo.subject_timeout_s = o.subject_timeout_s;
     auto e = std::make_unique<usolver_engine>();
     e->engine = std::make_unique<SolveEngine>(std::move(solver), eo);
     e->skeleton.set(e->engine->skeleton(""));
@@ -330,11 +332,13 @@ usolver_counters counters_of(const usolver_engine& e) {
 
 usolver_result get_counters(const usolver_engine* e, usolver_counters* out) {
   if (!e || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_counters: engine or output is NULL");
-  if (out->struct_size < sizeof(usolver_counters))  // ABI 2's; a later ABI's larger one is filled as far as known
+  if (out->struct_size < c_abi::counters_size_v2)  // ABI 2's; a larger one is filled as far as it and this ABI go
     return fail(USOLVER_ERROR_ARGUMENT, "get_counters: struct_size is " + std::to_string(out->struct_size) + ", expected " +
-                                            std::to_string(sizeof(usolver_counters)));
+                                            std::to_string(sizeof(usolver_counters)) + " (or ABI 2's " +
+                                            std::to_string(c_abi::counters_size_v2) + ")");
   const auto size = out->struct_size;
-  *out = counters_of(*e);
+  const usolver_counters c = counters_of(*e);
+  std::memcpy(static_cast<void*>(out), &c, std::min<std::size_t>(size, sizeof c));
   out->struct_size = size;
   return USOLVER_OK;
 }
@@ -427,6 +431,8 @@ std::string usolver::c_abi::options_problem(const usolver_options& o) {
     if (!problem.empty()) return problem;
   if (!(o.calibration_freeze_s >= 0 && o.calibration_freeze_s <= 1e6))
     return "options.calibration_freeze_s is " + std::to_string(o.calibration_freeze_s) + ", expected 0..1e6 seconds";
+  if (!(o.subject_timeout_s >= 0 && o.subject_timeout_s <= 1e6))
+    return "options.subject_timeout_s is " + std::to_string(o.subject_timeout_s) + ", expected 0..1e6 seconds";
   return {};
 }
 

@@ -19,6 +19,7 @@ void default_options(usolver_options* out) {
   out->poses_queued = 256;
   out->max_subjects = 16;
   out->online_calibration = 1;
+  out->subject_timeout_s = 5;
 }
 
 namespace {

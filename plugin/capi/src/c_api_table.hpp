@@ -19,6 +19,8 @@ void default_options(usolver_options* out);
 inline constexpr std::uint32_t options_size_v1 = offsetof(usolver_options, max_subjects);
 /// ... and in ABI 2 (it ended with max_subjects).
 inline constexpr std::uint32_t options_size_v2 = offsetof(usolver_options, online_calibration);
+/// usolver_counters before subjects_dropped (ABI 2's, and ABI 3's first).
+inline constexpr std::uint32_t counters_size_v2 = offsetof(usolver_counters, subjects_dropped);
 /// sizeof(usolver_pose) in ABI 2 (it ended with confidence).
 inline constexpr std::uint32_t pose_size_v2 = offsetof(usolver_pose, skeleton_version);
 /// sizeof(usolver_api) in ABI 2 (it ended with last_error).

@@ -102,6 +102,18 @@ void OnlineCalibration::restart(const std::string& name) {
   it->second.last_kept_ns = 0;
 }
 
+void OnlineCalibration::forget(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = subjects_.find(name);
+  if (it == subjects_.end()) return;
+  if (!it->second.busy) {
+    subjects_.erase(it);
+    return;
+  }
+  it->second = Subject{};  // a fresh one, should the name come back while the worker finishes
+  it->second.busy = it->second.forgotten = true;
+}
+
 SubjectCalibration OnlineCalibration::state(const std::string& name) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = subjects_.find(name);
@@ -146,6 +158,11 @@ void OnlineCalibration::work() {
     lock.lock();
     s.busy = false;  // std::map never moves its nodes: `s` is still this subject
     if (stopping_) break;
+    if (s.forgotten) {  // dropped while it ran: its result belongs to nobody
+      s.forgotten = false;
+      if (s.seen.empty() && s.status.state == SubjectCalibration::State::none) subjects_.erase(name);
+      continue;
+    }
     if (s.status.state != SubjectCalibration::State::collecting && s.status.state != SubjectCalibration::State::calibrated) continue;
     s.due_ns = until_ns + static_cast<std::uint64_t>(options_.every_s * 1e9);
     if (report.frames.empty()) continue;  // nothing usable yet: try again later

@@ -23,9 +23,12 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// A marker frame already mapped onto the solver's slots.
+constexpr std::uint64_t sweep_every_ns = 250'000'000;  // how often push() looks for silent subjects
+
+// A marker frame already mapped onto the solver's slots, or a subject's farewell.
 struct SlotFrame {
   std::string subject;
+  bool farewell = false;  // the subject went silent: the solve thread forgets it (after its frames)
   FrameStamp stamp;
   std::vector<float> positions_mm;
   std::vector<std::uint8_t> observed;
@@ -60,8 +63,13 @@ struct SolveEngine::Impl {
   EngineInfo info;
   Counters counters;
 
-  // push() side, one thread.
-  std::map<std::string, MarkerMapper> mappers;
+  // push() side, one thread: each subject's label map and when it last sent a frame (monotonic).
+  struct PushedSubject {
+    MarkerMapper mapper;
+    std::uint64_t last_ns = 0;
+  };
+  std::map<std::string, PushedSubject> mappers;
+  std::uint64_t last_sweep_ns = 0;
   RateLimitedLog bad_log, unknown_log, subject_log;
   std::atomic<std::uint64_t> frames_queued{0};  // handed to the solve thread
   std::atomic<std::uint64_t> frames_done{0};    // admitted (or refused) by it
@@ -169,9 +177,35 @@ struct SolveEngine::Impl {
     start_calibration();
   }
 
+  // Drops the subjects silent for the timeout: their slots are free, and a farewell after their
+  // last frame tells the solve thread to forget them.
+  void drop_silent_subjects(std::uint64_t now_ns) {
+    last_sweep_ns = now_ns;
+    if (options.subject_timeout_s <= 0) return;
+    const auto timeout_ns = static_cast<std::uint64_t>(options.subject_timeout_s * 1e9);
+    for (auto it = mappers.begin(); it != mappers.end();) {
+      if (now_ns - it->second.last_ns < timeout_ns) {
+        ++it;
+        continue;
+      }
+      spdlog::info("subject '{}': no frame for {:g} s, dropped (its slot is free; it starts over if it returns)",
+                   printable(it->first), options.subject_timeout_s);
+      auto farewell = std::make_unique<SlotFrame>();
+      farewell->subject = it->first;
+      farewell->farewell = true;
+      ++counters.subjects_dropped;
+      ++frames_queued;
+      to_solve.enqueue(std::move(farewell));
+      it = mappers.erase(it);
+    }
+  }
+
   void push(const MarkerFrame& frame, std::uint64_t receive_time_ns) {
     ++counters.frames_in;
+    const std::uint64_t now_ns = monotonic_ns();
+    if (now_ns - last_sweep_ns >= sweep_every_ns) drop_silent_subjects(now_ns);
     auto it = mappers.find(frame.subject);
+    if (it == mappers.end() && mappers.size() >= static_cast<std::size_t>(options.max_subjects)) drop_silent_subjects(now_ns);
     if (it == mappers.end()) {
       // Every subject costs a ring, a stream and a published skeleton: a bounded number of them.
       if (mappers.size() >= static_cast<std::size_t>(options.max_subjects)) {
@@ -180,18 +214,20 @@ struct SolveEngine::Impl {
                                      printable(frame.subject), options.max_subjects));
         return;
       }
-      it = mappers.emplace(frame.subject, MarkerMapper(solver->marker_slots())).first;
+      it = mappers.emplace(frame.subject, PushedSubject{MarkerMapper(solver->marker_slots()), now_ns}).first;
     }
+    it->second.last_ns = now_ns;
     std::unique_ptr<SlotFrame> slot;
     if (!free_frames.try_dequeue(slot)) {  // the solve thread is far behind: never queue unbounded
       ++counters.skipped;
       return;
     }
-    const auto report = it->second.map(frame, slot->positions_mm.data(), slot->observed.data());
-    for (const auto& label : it->second.take_new_unknown_labels())
+    auto& mapper = it->second.mapper;
+    const auto report = mapper.map(frame, slot->positions_mm.data(), slot->observed.data());
+    for (const auto& label : mapper.take_new_unknown_labels())
       spdlog::info("subject '{}': ignoring marker label '{}' (not in the solver's marker set)", printable(frame.subject),
                    printable(label));
-    if (report.unknown && it->second.unknown_log_full())
+    if (report.unknown && mapper.unknown_log_full())
       unknown_log.warn(fmt::format("subject '{}' frame {}: {} labels not in the solver's marker set (the first {} names "
                                    "were logged; further ones are counted only)", printable(frame.subject), frame.frame_number,
                                    report.unknown, MarkerMapper::max_reported_unknown));
@@ -295,6 +331,14 @@ struct SolveEngine::Impl {
     have_new_actors = false;
   }
 
+  // A dropped subject: nothing of it stays (a given actor stays in options.actors for its return).
+  void forget(std::map<std::string, SubjectState>& subjects, const std::string& name) {
+    subjects.erase(name);
+    if (calibration) calibration->forget(name);
+    std::lock_guard<std::mutex> lock(skeletons_mutex);
+    skeletons.erase(name);
+  }
+
   void run_solve() {
     std::map<std::string, SubjectState> subjects;
     std::vector<std::unique_ptr<SlotFrame>> batch(64);
@@ -308,6 +352,11 @@ struct SolveEngine::Impl {
       if (have_new_actors.load()) take_new_actors(subjects);
       for (std::size_t i = 0; i < n; ++i) {
         auto& f = batch[i];
+        if (f->farewell) {
+          forget(subjects, f->subject);
+          f.reset();  // made for the farewell, not one of the pool's
+          continue;
+        }
         auto it = subjects.find(f->subject);
         if (it == subjects.end()) {
           it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version}).first;

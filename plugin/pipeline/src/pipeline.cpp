@@ -25,6 +25,8 @@ using std::chrono::milliseconds;
 
 namespace {
 
+constexpr std::uint64_t join_resend_ns = 250'000'000;  // skeleton broadcasts for joiners: at most 4 a second
+
 // Why a well-formed MarkerFrame is still not admitted, or "": the message is exactly topic and
 // payload, the subject has a name, and the topic is that subject's (a payload never silently
 // overrides the topic its subscribers filtered on).
@@ -53,6 +55,9 @@ struct Pipeline::Impl {
 
   Impl(std::unique_ptr<Engine> e, PipelineOptions o) : engine(std::move(e)), options(std::move(o)) {}
 
+  // Moves when a CURVE client key leaves the admitted directory (0 without CURVE).
+  std::uint64_t revocations_now() const noexcept { return authenticator ? authenticator->revocations() : 0; }
+
   template <typename Body>
   void guarded(const char* name, Body body) {
     try {
@@ -75,8 +80,12 @@ struct Pipeline::Impl {
     ReceivedMessage msg;
     MarkerFrame frame;
     const std::string prefix = topic_prefix(MessageKind::marker_frame);
-    std::uint64_t refused_handshakes = 0;
+    std::uint64_t refused_handshakes = 0, revocations = revocations_now();
     while (!stop_ingest.load(std::memory_order_relaxed)) {
+      if (revocations_now() != revocations) {  // a source's key was revoked: only the admitted ones come back
+        revocations = revocations_now();
+        sub.reconnect();
+      }
       const bool got = sub.receive(msg, milliseconds(20));
       if (sub.refused_handshakes() != refused_handshakes) {
         refused_handshakes = sub.refused_handshakes();
@@ -103,30 +112,44 @@ struct Pipeline::Impl {
 
   void run_publish(Publisher& pub) {
     Encoder encoder;
-    std::map<std::string, SkeletonDefinition> skeletons;
-    std::map<std::string, std::uint64_t> engine_versions;  // the engine's skeleton version each was fetched at
+    // Each subject published: its skeleton, the engine's version of it that was fetched, its last pose.
+    struct Published {
+      SkeletonDefinition skeleton;
+      std::uint64_t engine_version = 0, last_pose_ns = 0;
+    };
+    std::map<std::string, Published> subjects;
     RateLimitedLog send_log;
     auto send_skeletons = [&] {
-      for (const auto& [subject, def] : skeletons)
-        pub.send(topic(MessageKind::skeleton_definition, subject), encoder.encode(def));
+      for (const auto& [subject, p] : subjects)
+        pub.send(topic(MessageKind::skeleton_definition, subject), encoder.encode(p.skeleton));
+    };
+    auto forget_silent = [&](std::uint64_t now) {
+      if (options.subject_timeout_ns == 0) return;
+      for (auto it = subjects.begin(); it != subjects.end();)
+        it = now - it->second.last_pose_ns >= options.subject_timeout_ns ? subjects.erase(it) : std::next(it);
     };
     std::vector<double> period_latency;
     std::uint64_t last_skeleton = monotonic_ns(), last_status = last_skeleton;
     std::uint64_t last_in = 0, last_out = 0;
     const auto started_ns = wall_clock_ns();
+    std::uint64_t revocations = revocations_now();
+    bool join_pending = false;
     PoseFrame pose;
     for (;;) {
+      if (revocations_now() != revocations) {  // a receiver's key was revoked: cut every session, the admitted return
+        revocations = revocations_now();
+        if (!options.out_connect) pub.reopen();
+      }
       if (engine->take_next(pose, milliseconds(10))) {
         // A new subject, or a new actor for one (the engine's version of its skeleton moved on):
         // the hierarchy first.
-        auto sk = skeletons.find(pose.subject);
-        auto seen = engine_versions.find(pose.subject);
-        if (sk == skeletons.end() || seen == engine_versions.end() || seen->second != pose.skeleton_version) {
-          sk = skeletons.insert_or_assign(pose.subject, engine->skeleton(pose.subject)).first;
-          engine_versions[pose.subject] = pose.skeleton_version;
-          pub.send(topic(MessageKind::skeleton_definition, pose.subject), encoder.encode(sk->second));
+        auto sk = subjects.find(pose.subject);
+        if (sk == subjects.end() || sk->second.engine_version != pose.skeleton_version) {
+          sk = subjects.insert_or_assign(pose.subject, Published{engine->skeleton(pose.subject), pose.skeleton_version, 0}).first;
+          pub.send(topic(MessageKind::skeleton_definition, pose.subject), encoder.encode(sk->second.skeleton));
         }
-        pose.skeleton_version = sk->second.version;
+        sk->second.last_pose_ns = monotonic_ns();
+        pose.skeleton_version = sk->second.skeleton.version;
         pose.publish_time_ns = wall_clock_ns();
         if (pub.send(topic(MessageKind::pose_frame, pose.subject), encoder.encode(pose))) {
           ++published;
@@ -142,9 +165,14 @@ struct Pipeline::Impl {
         break;
       }
       const auto now = monotonic_ns();
-      if (pub.take_new_subscriptions() > 0 || now - last_skeleton >= options.skeleton_period_ns) {
-        send_skeletons();  // late joiners get the hierarchy at once
+      // Late joiners get the hierarchy soon, but joins only bring the next broadcast forward: a
+      // peer connecting and leaving in a loop cannot multiply every receiver's skeleton traffic.
+      if (pub.take_new_subscriptions() > 0) join_pending = true;
+      if ((join_pending && now - last_skeleton >= join_resend_ns) || now - last_skeleton >= options.skeleton_period_ns) {
+        forget_silent(now);
+        send_skeletons();
         last_skeleton = now;
+        join_pending = false;
       }
       if (now - last_status >= options.status_period_ns) {
         const double seconds = static_cast<double>(now - last_status) / 1e9;
@@ -166,11 +194,12 @@ struct Pipeline::Impl {
         s.duplicates = c.duplicates;
         s.source_restarts = c.source_restarts;
         s.refused = c.subjects_refused;
+        s.subjects_dropped = c.subjects_dropped;
         s.latency_p50_us = static_cast<float>(summary.p50);
         s.latency_p99_us = static_cast<float>(summary.p99);
-        for (const auto& [subject, def] : skeletons) {
+        for (const auto& [subject, p] : subjects) {
           const SubjectCalibration c = engine->calibration(subject);
-          s.calibrations.push_back({subject, to_string(c.state), c.updates, c.rms_mm, def.version});
+          s.calibrations.push_back({subject, to_string(c.state), c.updates, c.rms_mm, p.skeleton.version});
         }
         pub.send(topic(MessageKind::status, options.status_name), encoder.encode(s));
         last_in = s.frames_in;
@@ -236,6 +265,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   p.non_finite = c.non_finite;
   p.source_restarts = c.source_restarts;
   p.subjects_refused = c.subjects_refused;
+  p.subjects_dropped = c.subjects_dropped;
   p.other_shards = i.other_shards;
   return p;
 }

@@ -50,6 +50,7 @@ PluginEngine::PluginEngine(const PluginEngineOptions& o) : impl_(std::make_uniqu
   co.max_subjects = o.max_subjects;
   co.online_calibration = o.online_calibration ? 1 : 0;
   co.calibration_freeze_s = static_cast<float>(o.calibration_freeze_s);
+  co.subject_timeout_s = static_cast<float>(o.subject_timeout_s);
   const auto r = i.c.create(o.model_path.empty() ? nullptr : o.model_path.c_str(), o.output_profile.c_str(), &co, &i.handle);
   if (r == USOLVER_ERROR_INPUT) throw BadInputError(i.c.last_error());
   if (r != USOLVER_OK) throw std::invalid_argument(i.c.last_error());

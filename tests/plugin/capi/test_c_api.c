@@ -308,6 +308,17 @@ int main(int argc, char** argv) {
   CHECK(counters.frames_in == 40 && counters.poses_solved == 40);
   CHECK(counters.skipped == 0);
   CHECK(counters.source_restarts == 0 && counters.subjects_refused == 0);
+  CHECK(counters.subjects_dropped == 0);
+  /* A host built before subjects_dropped: its shorter counters are filled as far as they go. */
+  {
+    usolver_counters older;
+    memset(&older, 0xAB, sizeof older);
+    older.struct_size = (uint32_t)offsetof(usolver_counters, subjects_dropped);
+    CHECK(api->get_counters(engine, &older) == USOLVER_OK);
+    CHECK(older.frames_in == 40);
+    CHECK(older.subjects_dropped == 0xABABABABABABABABull); /* past its struct_size: untouched */
+  }
+  CHECK(options.subject_timeout_s == 5.0f);
   api->destroy(engine);
 
   /* The classical solver behind the same ABI. */

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <thread>
 
 #include "counting_stream_solver.hpp"
 #include "mean_solver.hpp"
@@ -230,4 +231,45 @@ TEST(SolveEngine, ADeadSolveThreadIsReported) {
   engine.push(frame(1, 1.f), 1);
   engine.flush();  // returns: the thread is gone
   EXPECT_TRUE(engine.failed());
+}
+
+// Issue 30, finding 4: after 16 names had each been seen once (a typo, a renamed actor, a load
+// test), every new subject was refused until a restart. A subject silent for subject_timeout_s
+// now gives its slot back (counted), and comes back as a new subject if it returns.
+TEST(SolveEngine, SilentSubjectsGiveTheirSlotsBack) {
+  EngineOptions o = options();
+  o.subject_timeout_s = 0.3;
+  o.poses_queued = 1024;
+  SolveEngine engine(std::make_unique<test::CountingStreamSolver>(), o);
+  for (int s = 0; s < o.max_subjects; ++s) engine.push(frame(1, 1.f, "typo-" + std::to_string(s)), 1);
+  engine.push(frame(1, 1.f, "Bastian"), 1);  // all 16 slots taken a moment ago: refused
+  engine.flush();
+  EXPECT_EQ(engine.counters().subjects_refused, 1u);
+  std::this_thread::sleep_for(400ms);
+  for (int n = 1; n <= 600; ++n) {
+    engine.push(frame(n, 1.f, "Bastian"), 1);
+    if (n % 64 == 0) engine.flush();  // within the frames in flight: none skipped
+  }
+  engine.flush();
+  PoseFrame p;
+  std::map<std::string, int> poses;
+  while (engine.take_next(p, 0ms)) ++poses[p.subject];
+  EXPECT_EQ(poses["Bastian"], 600);
+  const auto c = engine.counters();
+  EXPECT_EQ(c.subjects_refused, 1u) << "the real subject was refused after the silent ones timed out";
+  EXPECT_EQ(c.subjects_dropped, 16u);
+  EXPECT_EQ(c.frames_in, 617u);  // the dropped ones' frames stay in the totals
+}
+
+TEST(SolveEngine, AZeroSubjectTimeoutKeepsEverySubject) {
+  EngineOptions o = options();
+  o.max_subjects = 1;
+  o.subject_timeout_s = 0;
+  SolveEngine engine(std::make_unique<test::CountingStreamSolver>(), o);
+  engine.push(frame(1, 1.f, "A"), 1);
+  std::this_thread::sleep_for(300ms);
+  engine.push(frame(1, 1.f, "B"), 1);
+  engine.flush();
+  EXPECT_EQ(engine.counters().subjects_refused, 1u);
+  EXPECT_EQ(engine.counters().subjects_dropped, 0u);
 }

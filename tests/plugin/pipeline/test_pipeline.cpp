@@ -160,6 +160,33 @@ TEST(Pipeline, LatestWinsWhenTheSolverFallsBehind) {
   EXPECT_EQ(poses.back().frame_number, 100);  // the newest frame was solved
 }
 
+// Issue 30, finding "traffic amplification": every join re-sent every skeleton to every
+// subscriber (1,000 connect/disconnects gave another receiver 600 skeleton messages a second
+// instead of 4-5). Joins now only bring the next broadcast forward, at most 4 a second.
+TEST(Pipeline, ChurningSubscribersDoNotMultiplyEveryonesSkeletons) {
+  Rig rig(std::make_unique<MeanSolver>());
+  rig.send(marker_frame(1, 1));
+  ReceivedMessage m;
+  for (const auto deadline = std::chrono::steady_clock::now() + 1s; std::chrono::steady_clock::now() < deadline;)
+    (void)rig.receiver->receive(m, 10ms);  // the first pose and its skeleton are out
+  int skeletons = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int churn = 0; std::chrono::steady_clock::now() - start < 2s; ++churn) {
+    if (churn < 400) {  // joins (its subscription reaches the publisher), then leaves
+      Subscriber churner(rig.ctx, rig.out, {"skeleton/"});
+      ReceivedMessage ignored;
+      (void)churner.receive(ignored, 2ms);
+    }
+    while (rig.receiver->receive(m, 0ms))
+      if (m.topic == "skeleton/Bastian") ++skeletons;
+    std::this_thread::sleep_for(5ms);
+  }
+  while (rig.receiver->receive(m, 50ms))
+    if (m.topic == "skeleton/Bastian") ++skeletons;
+  EXPECT_GE(skeletons, 1);
+  EXPECT_LE(skeletons, 12) << "skeleton broadcasts per 2 s of churn";  // at most 4 a second, plus the periodic one
+}
+
 TEST(Pipeline, PublishesSkeletonAndStatus) {
   Rig rig(std::make_unique<MeanSolver>());
   rig.send(marker_frame(1, 1));

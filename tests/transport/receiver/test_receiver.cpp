@@ -32,9 +32,11 @@ PoseFrame pose(const std::string& subject, std::int64_t n, std::uint64_t version
   p.subject = subject;
   p.frame_number = n;
   p.skeleton_version = version;
-  p.receive_time_ns = 1'000'000;
-  p.solve_start_ns = 1'500'000;   // 0.5 ms queued for the solve thread
-  p.publish_time_ns = 3'000'000;  // 2 ms in the pipeline
+  const std::uint64_t base = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::system_clock::now().time_since_epoch()).count() - 10'000'000;  // 10 ms ago
+  p.receive_time_ns = base + 1'000'000;
+  p.solve_start_ns = base + 1'500'000;   // 0.5 ms queued for the solve thread
+  p.publish_time_ns = base + 3'000'000;  // 2 ms in the pipeline
   p.joints.resize(2);
   p.joints[0].global_translation.x = static_cast<float>(n);
   p.confidence = {1.f, 1.f};
@@ -235,6 +237,27 @@ TEST(Receiver, WildFrameNumbersAndTimestampsAreCountedNotTrusted) {
   EXPECT_EQ(r.counters().implausible_times, 2u);
   ASSERT_EQ(r.pipeline_latency_ms().size(), 4u);
   for (const double ms : r.pipeline_latency_ms()) EXPECT_DOUBLE_EQ(ms, 2.0);
+}
+
+// Issue 30, finding 6: after a 30-s proxy outage a receiver got up to 1,649 poses per subject, up
+// to 30.2 s old, in a burst. A pose published over max_pose_age ago is counted stale, not handed on.
+TEST(Receiver, PosesPublishedLongAgoAreStaleNotLive) {
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
+  const auto a = definition("Bastian", 100);
+  live.send(a);
+  for (int n = 1; n <= 5; ++n) {
+    auto old = pose("Bastian", n, a.version);
+    old.publish_time_ns -= 30'000'000'000ull;  // 30 s before now
+    live.send(old);
+  }
+  live.send(pose("Bastian", 6, a.version));
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().poses == 1; }));
+  EXPECT_EQ(r.counters().stale, 5u);
+  ASSERT_NE(r.latest_pose("Bastian"), nullptr);
+  EXPECT_EQ(r.latest_pose("Bastian")->frame_number, 6);
+  EXPECT_EQ(r.counters().dropped, 0u);  // stale frames are not gaps as well
 }
 
 // Issue 21, finding 4: the latency samples of an engine that runs all day stay bounded.

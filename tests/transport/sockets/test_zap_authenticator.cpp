@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <thread>
 #include <unistd.h>
 #include <zmq.hpp>
@@ -90,6 +91,60 @@ TEST_F(CurveOnLoopback, AKeyAddedLaterIsAdmittedWithoutARestart) {
   // ZeroMQ never retries a refused handshake; the client's next connection is admitted.
   Subscriber newcomer(client_ctx, pub.endpoint(), {"pose/"}, SocketSecurity::curve_client(k.stranger, k.server.public_key));
   EXPECT_TRUE(reaches(pub, newcomer, 3000ms));
+}
+
+// What usolver-live's and usolver-proxy's socket owners do: once a key is revoked, make the
+// CURVE server socket again. True when the revocation was seen within `patience`.
+template <typename Remake>
+bool remade_on_revocation(const ZapAuthenticator& auth, std::uint64_t before, Remake remake,
+                          std::chrono::milliseconds patience = 2000ms) {
+  for (auto t = 0ms; t < patience; t += 20ms) {
+    if (auth.revocations() != before) {
+      remake();
+      return true;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+void drain(Subscriber& sub) {
+  ReceivedMessage m;
+  while (sub.receive(m, 50ms)) {
+  }
+}
+
+// Issue 30, finding 2: removing a receiver's key did nothing (it kept receiving to the end, and
+// was admitted again 4 s and 30 s later). Now its session ends within 2 s and it stays refused,
+// while a receiver still admitted is served again at once.
+TEST_F(CurveOnLoopback, ARevokedReceiverIsCutOffAndRefusedWhileOthersStay) {
+  save_curve_key_files(k.clients(), "kept", k.stranger);
+  Publisher pub(server_ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(k.server));
+  Subscriber revoked(client_ctx, pub.endpoint(), {"pose/"}, SocketSecurity::curve_client(k.client, k.server.public_key));
+  Subscriber kept(client_ctx, pub.endpoint(), {"pose/"}, SocketSecurity::curve_client(k.stranger, k.server.public_key));
+  ASSERT_TRUE(reaches(pub, revoked, 3000ms));
+  ASSERT_TRUE(reaches(pub, kept, 3000ms));
+  const auto before = auth.revocations();
+  fs::remove(k.dir / "clients" / "receiver.key");
+  ASSERT_TRUE(remade_on_revocation(auth, before, [&] { pub.reopen(); })) << "no revocation within 2 s";
+  drain(revoked);
+  EXPECT_FALSE(reaches(pub, revoked, 1500ms)) << "the revoked receiver still gets poses";
+  EXPECT_TRUE(reaches(pub, kept, 3000ms)) << "the admitted receiver did not come back";
+}
+
+// A removed source stopped injecting only at a restart; a key edited in place was never noticed.
+TEST_F(CurveOnLoopback, ASourceWhoseKeyFileChangedInPlaceIsCutOff) {
+  Publisher source(client_ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_client(k.client, k.server.public_key));
+  Subscriber from_source(server_ctx, source.endpoint(), {""}, SocketSecurity::curve_server(k.server));
+  ASSERT_TRUE(reaches(source, from_source, 3000ms));
+  const auto before = auth.revocations();
+  {
+    std::ofstream in_place(k.dir / "clients" / "receiver.key", std::ios::trunc);  // same file, another key
+    in_place << "public-key = \"" << k.stranger.public_key << "\"\n";
+  }
+  ASSERT_TRUE(remade_on_revocation(auth, before, [&] { from_source.reconnect(); })) << "no revocation within 2 s";
+  drain(from_source);
+  EXPECT_FALSE(reaches(source, from_source, 1500ms)) << "the revoked source still injects frames";
 }
 
 TEST(ZapAuthenticator, OneHandlerPerContextAndADirectoryIsRequired) {

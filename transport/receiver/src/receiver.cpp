@@ -85,7 +85,6 @@ struct Receiver::Impl {
     if (!wanted(pose.subject)) return ReceiverEvent::none;
     auto& s = subject_state(pose.subject);
     last_subject = pose.subject;
-    ++counters.poses;
     if (s.last_frame) {
       // Frame numbers are untrusted: the distance is taken in uint64 (no overflow), and a jump
       // ahead larger than any real gap is a restart, never 10^18 dropped frames.
@@ -95,6 +94,15 @@ struct Receiver::Impl {
       else ++counters.source_restarts;  // usolver-live never publishes a subject's frames backwards
     }
     s.last_frame = pose.frame_number;
+    // A pose published long ago (queued while a proxy was away, say) is no live pose: counted,
+    // never handed on. Both clocks are wall clocks: hosts on one stage agree to well under it.
+    const auto max_age_ns = static_cast<std::uint64_t>(options.max_pose_age.count()) * 1'000'000;
+    if (max_age_ns && pose.publish_time_ns && pose.publish_time_ns < message.receive_time_ns &&
+        message.receive_time_ns - pose.publish_time_ns > max_age_ns) {
+      ++counters.stale;
+      return ReceiverEvent::none;
+    }
+    ++counters.poses;
     if (!s.skeleton || s.skeleton->version != pose.skeleton_version) {
       ++counters.poses_without_skeleton;
       const auto now = monotonic_ns();
@@ -106,8 +114,10 @@ struct Receiver::Impl {
     }
     // Timestamps are untrusted too: a pose from the future or the far past is counted, not
     // averaged into latency (an unsigned wrap once reported 1.8e13 ms).
-    const double pipeline = static_cast<double>(pose.publish_time_ns) - static_cast<double>(pose.receive_time_ns);
-    const double end_to_end = static_cast<double>(message.receive_time_ns) - static_cast<double>(pose.capture_time_ns);
+    // Differences in integers first: a double holds today's epoch nanoseconds only to 256 ns.
+    auto ns_between = [](std::uint64_t from, std::uint64_t to) { return static_cast<double>(static_cast<std::int64_t>(to - from)); };
+    const double pipeline = ns_between(pose.receive_time_ns, pose.publish_time_ns);
+    const double end_to_end = ns_between(pose.capture_time_ns, message.receive_time_ns);
     const bool pipeline_ok = pipeline >= 0 && pipeline <= max_plausible_latency_ns;
     const bool end_to_end_ok = pose.capture_time_ns != 0 && std::abs(end_to_end) <= max_plausible_latency_ns;  // 0: unknown
     if (!pipeline_ok || (pose.capture_time_ns != 0 && !end_to_end_ok)) ++counters.implausible_times;

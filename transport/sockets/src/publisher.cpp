@@ -1,31 +1,67 @@
 #include "usolver/transport/publisher.hpp"
 
+#include <chrono>
+#include <thread>
 #include <zmq.hpp>
 
+#include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/transport/message_limits.hpp"
 
 namespace usolver {
 
 struct Publisher::Impl {
-  zmq::socket_t socket;
+  zmq::context_t& context;
+  SocketSecurity security;
+  Attach attach;
   std::string endpoint;
-};
+  zmq::socket_t socket;
 
-Publisher::Publisher(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security, Attach attach)
-    : impl_(std::make_unique<Impl>(Impl{zmq::socket_t(context, zmq::socket_type::xpub), endpoint})) {
-  auto& s = impl_->socket;
-  s.set(zmq::sockopt::linger, 1000);  // ms to flush on close, then give up: never hang shutdown
-  s.set(zmq::sockopt::sndhwm, 4096);  // messages per subscriber before drops (~17 s at 240 Hz)
-  s.set(zmq::sockopt::xpub_verbose, 1);  // every subscribe reaches us, so each joiner is greeted
-  apply_security(s, security);
-  try {
+  void make(int linger_ms) {
+    socket = zmq::socket_t(context, zmq::socket_type::xpub);
+    auto& s = socket;
+    s.set(zmq::sockopt::linger, linger_ms);  // ms to flush on close, then give up: never hang shutdown
+    s.set(zmq::sockopt::sndhwm, 4096);  // messages per subscriber before drops (~17 s at 240 Hz)
+    s.set(zmq::sockopt::xpub_verbose, 1);  // every subscribe reaches us, so each joiner is greeted
+    s.set(zmq::sockopt::maxmsgsize, max_subscription_bytes);
+    // A worker behind a proxy: while the proxy is away nothing is queued for it, so no burst of
+    // old poses follows its return.
+    if (attach == Attach::connect) s.set(zmq::sockopt::immediate, 1);
+    apply_security(s, security);
     if (attach == Attach::bind)
       s.bind(endpoint);
     else
       s.connect(endpoint);
-    if (attach == Attach::bind) impl_->endpoint = s.get(zmq::sockopt::last_endpoint);  // the port a "*" picked
+    if (attach == Attach::bind) endpoint = s.get(zmq::sockopt::last_endpoint);  // the port a "*" picked
+  }
+};
+
+Publisher::Publisher(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security, Attach attach)
+    : impl_(std::make_unique<Impl>(Impl{context, security, attach, endpoint, {}})) {
+  try {
+    impl_->make(1000);
   } catch (const zmq::error_t& e) {
     throw BindError(std::string(attach == Attach::bind ? "cannot bind " : "cannot connect to ") + endpoint + ": " + e.what());
+  }
+}
+
+void Publisher::reopen() {
+  auto& i = *impl_;
+  i.socket.set(zmq::sockopt::linger, 0);
+  i.socket.close();
+  // ZeroMQ releases the old listener on its I/O thread, a moment after close returns (and an
+  // ipc:// one then removes its file: it must be gone before the new one makes it).
+  if (i.endpoint.rfind("ipc://", 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto deadline = monotonic_ns() + 2'000'000'000ull;
+  for (;;) {
+    try {
+      i.make(1000);
+      return;
+    } catch (const zmq::error_t& e) {
+      if (i.socket) i.socket.close();
+      if (monotonic_ns() >= deadline) throw BindError("cannot bind " + i.endpoint + " again: " + e.what());
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   }
 }
 

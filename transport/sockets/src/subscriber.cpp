@@ -6,6 +6,7 @@
 
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/transport/message_limits.hpp"
 
 namespace usolver {
 namespace {
@@ -39,6 +40,7 @@ struct Subscriber::Impl {
     socket.set(zmq::sockopt::linger, 0);
     socket.set(zmq::sockopt::rcvhwm, 100000);  // a deep receive buffer: the reader, not ZeroMQ, decides what to skip
     socket.set(zmq::sockopt::reconnect_ivl, 50);
+    socket.set(zmq::sockopt::maxmsgsize, max_data_message_bytes);
     for (const auto& prefix : prefixes) socket.set(zmq::sockopt::subscribe, prefix);
     apply_security(socket, security);
     if (security.role != SocketSecurity::Role::none) {
@@ -66,10 +68,14 @@ struct Subscriber::Impl {
     }
     if (rebuild_at_ns && monotonic_ns() >= rebuild_at_ns) {
       rebuild_at_ns = 0;
-      monitor.close();  // before the socket it watches
-      socket.close();
-      make();
+      remake();
     }
+  }
+
+  void remake() {
+    if (monitor) monitor.close();  // before the socket it watches
+    socket.close();
+    make();
   }
 };
 
@@ -109,6 +115,8 @@ bool Subscriber::receive(ReceivedMessage& out, std::chrono::milliseconds timeout
   }
   return true;
 }
+
+void Subscriber::reconnect() { impl_->remake(); }
 
 void Subscriber::resubscribe(const std::string& prefix) {
   impl_->socket.set(zmq::sockopt::subscribe, prefix);

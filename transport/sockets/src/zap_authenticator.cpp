@@ -1,12 +1,16 @@
 #include "usolver/transport/zap_authenticator.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
+#include <iterator>
 #include <thread>
 #include <vector>
 #include <zmq.hpp>
 
+#include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
 #include "usolver/core/printable.hpp"
 #include "usolver/core/rate_limited_log.hpp"
@@ -17,6 +21,9 @@ namespace {
 
 constexpr const char* zap_endpoint = "inproc://zeromq.zap.01";  // fixed by RFC 27
 
+constexpr std::uint64_t reread_every_ns = 1'000'000'000;  // revocation takes effect within this, plus a socket's check
+constexpr std::uint64_t reread_on_miss_ns = 200'000'000;
+
 std::string part_text(const zmq::message_t& m) { return std::string(m.data<char>(), m.size()); }
 
 }  // namespace
@@ -25,25 +32,40 @@ struct ZapAuthenticator::Impl {
   zmq::socket_t socket;
   std::string dir;
   std::vector<std::string> allowed;  // sorted Z85 public keys
-  std::filesystem::file_time_type dir_modified;
+  std::vector<std::string> problems;  // of the last reading, each warned about once
+  std::uint64_t read_ns = 0;          // monotonic time of the last reading
   std::atomic<bool> stop{false};
-  std::atomic<std::uint64_t> accepted{0}, refused{0};
+  std::atomic<std::uint64_t> accepted{0}, refused{0}, revocations{0};
   RateLimitedLog refusal_log;
   std::thread thread;
 
-  // A key in a file added since the last reading is found at once: the directory is read again
-  // when its modification time moved, so a stranger's retries cost a stat each, not a rescan.
+  // Reads the directory again; a key that was admitted and is gone counts as a revocation.
+  void reread() {
+    read_ns = monotonic_ns();
+    std::vector<std::string> now_problems, keys;
+    try {
+      keys = load_allowed_curve_keys(dir, &now_problems);
+    } catch (const std::exception& e) {  // the directory itself went away: nobody is admitted
+      now_problems.push_back(e.what());
+    }
+    for (const auto& p : now_problems)
+      if (std::find(problems.begin(), problems.end(), p) == problems.end())
+        spdlog::warn("CURVE client keys: {} (skipped; the other keys still count)", p);
+    problems = std::move(now_problems);
+    std::vector<std::string> gone;
+    std::set_difference(allowed.begin(), allowed.end(), keys.begin(), keys.end(), std::back_inserter(gone));
+    allowed = std::move(keys);
+    if (gone.empty()) return;
+    for (const auto& key : gone) spdlog::warn("CURVE client key {} revoked: its sessions are cut off", key);
+    ++revocations;
+  }
+
+  // A key not admitted at the last reading may have been added since: read again, at most
+  // every 200 ms, so a stranger's retries cannot make the thread read files all the time.
   bool admits(const std::string& key) {
     if (std::binary_search(allowed.begin(), allowed.end(), key)) return true;
-    std::error_code ec;
-    const auto modified = std::filesystem::last_write_time(dir, ec);
-    if (ec || modified == dir_modified) return false;
-    dir_modified = modified;
-    try {
-      allowed = load_allowed_curve_keys(dir);
-    } catch (const std::exception& e) {
-      refusal_log.warn(std::string("CURVE client keys: ") + e.what() + " (keeping the keys read before)");
-    }
+    if (monotonic_ns() - read_ns < reread_on_miss_ns) return false;
+    reread();
     return std::binary_search(allowed.begin(), allowed.end(), key);
   }
 
@@ -85,6 +107,7 @@ struct ZapAuthenticator::Impl {
     while (!stop.load(std::memory_order_relaxed)) {
       zmq::pollitem_t item{static_cast<void*>(socket), 0, ZMQ_POLLIN, 0};
       if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) > 0) answer();
+      if (monotonic_ns() - read_ns >= reread_every_ns) reread();
     }
     socket.close();
   }
@@ -95,8 +118,8 @@ ZapAuthenticator::ZapAuthenticator(zmq::context_t& context, std::string client_k
   auto& i = *impl_;
   i.dir = std::move(client_keys_dir);
   std::error_code ec;
-  i.dir_modified = std::filesystem::last_write_time(i.dir, ec);
-  i.allowed = load_allowed_curve_keys(i.dir);
+  if (!std::filesystem::is_directory(i.dir, ec)) throw BadInputError(i.dir + ": expected a directory of client *.key files");
+  i.reread();
   i.socket = zmq::socket_t(context, zmq::socket_type::rep);
   i.socket.set(zmq::sockopt::linger, 0);
   try {
@@ -128,5 +151,6 @@ ZapAuthenticator& ZapAuthenticator::operator=(ZapAuthenticator&& other) noexcept
 
 std::uint64_t ZapAuthenticator::accepted() const noexcept { return impl_->accepted.load(); }
 std::uint64_t ZapAuthenticator::refused() const noexcept { return impl_->refused.load(); }
+std::uint64_t ZapAuthenticator::revocations() const noexcept { return impl_->revocations.load(); }
 
 }  // namespace usolver

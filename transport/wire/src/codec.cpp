@@ -177,7 +177,7 @@ ByteView Encoder::encode(const StatusReport& s) {
   fbb.Finish(wire::CreateStatus(fbb, schema_version, s.time_ns, solver, model, s.rate_in_hz,
                                 s.rate_out_hz, s.frames_in, s.frames_out, s.dropped, s.skipped,
                                 s.rejected, s.duplicates, s.latency_p50_us, s.latency_p99_us,
-                                s.started_ns, s.source_restarts, s.refused, calibrations),
+                                s.started_ns, s.source_restarts, s.refused, calibrations, s.subjects_dropped),
              wire::StatusIdentifier());
   return view(fbb);
 }
@@ -282,6 +282,7 @@ DecodeError decode(ByteView bytes, StatusReport& out) {
   out.started_ns = s->started_ns();
   out.source_restarts = s->source_restarts();
   out.refused = s->refused();
+  out.subjects_dropped = s->subjects_dropped();
   out.calibrations.clear();
   if (s->calibrations())
     for (const auto* c : *s->calibrations())

@@ -20,7 +20,8 @@ namespace usolver {
   X(rejected, rejected_frames, "frames refused as malformed (e.g. a subject name too long)")             \
   X(source_restarts, source_restarts, "frame numbers jumped a window or more, ahead or back: a new take, " \
                                       "a replay loop, a corrupt or hostile number")                      \
-  X(subjects_refused, subjects_refused, "frames of subjects beyond the engine's max_subjects")
+  X(subjects_refused, subjects_refused, "frames of subjects beyond the engine's max_subjects")            \
+  X(subjects_dropped, subjects_dropped, "subjects silent for subject_timeout_s, dropped (slots given back)")
 
 /// An engine's totals since it started; every pushed frame that does not become a pose is in one
 /// of them.

@@ -47,6 +47,9 @@ class OnlineCalibration {
   bool freeze(const std::string& subject);
   /// Forgets what was kept of `subject` (its source restarted); its actor stays until a new one.
   void restart(const std::string& subject);
+  /// Forgets `subject` altogether (it went silent and was dropped); a calibration under way for
+  /// it is thrown away when it ends. Waits for the lock: the worker holds it only to copy a ring.
+  void forget(const std::string& subject);
   SubjectCalibration state(const std::string& subject) const;
 
  private:
@@ -58,6 +61,7 @@ class OnlineCalibration {
     void forget() { xyz.clear(), seen.clear(), oldest = 0; }
     std::uint64_t first_ns = 0, last_kept_ns = 0, due_ns = 0;
     bool busy = false;
+    bool forgotten = false;            // while busy: drop the result, and the subject unless it came back
     std::optional<fit::Actor> result;
   };
   void work();

@@ -18,6 +18,9 @@ struct EngineOptions {
   int frames_in_flight = 512; ///< bound on frames pushed but not yet admitted by the solve thread
   int poses_queued = 256;     ///< bound on solved poses not yet taken; the oldest goes first
   int max_subjects = 16;      ///< subjects solved at once; frames of others are refused and counted
+  /// A subject with no frame for this many seconds is dropped: its slot is free for another name,
+  /// its window, stream, calibration and skeleton are gone (counted: subjects_dropped). 0 = never.
+  double subject_timeout_s = 5;
   /// Calibrate each subject's actor from its stream (needs the solver's markers to be the shipped
   /// layout's); a subject in `actors` is solved with that actor instead.
   bool online_calibration = true;

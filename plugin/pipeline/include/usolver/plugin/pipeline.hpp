@@ -27,6 +27,9 @@ struct PipelineOptions {
   std::string curve_clients_dir;
   std::uint64_t skeleton_period_ns = 1'000'000'000;  ///< SkeletonDefinition resend period
   std::uint64_t status_period_ns = 1'000'000'000;    ///< Status period
+  /// A subject with no pose for this long is no longer greeted with its skeleton nor in Status
+  /// (the engine drops it after its own subject timeout); 0 = never.
+  std::uint64_t subject_timeout_ns = 5'000'000'000;
 };
 
 /// The live pipeline around an engine: ingest thread (SUB; verify, decode, push) -> engine (its

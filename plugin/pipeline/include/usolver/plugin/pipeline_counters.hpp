@@ -18,6 +18,7 @@ struct PipelineCounters {
   std::uint64_t non_finite = 0;      ///< NaN / infinite coordinates, treated as occluded
   std::uint64_t source_restarts = 0; ///< a subject's frame numbers jumped a window or more
   std::uint64_t subjects_refused = 0;///< frames of subjects beyond the engine's subject limit
+  std::uint64_t subjects_dropped = 0;///< subjects silent for the subject timeout, dropped (slots given back)
   std::uint64_t other_shards = 0;    ///< frames of subjects that other workers solve (not an error)
 };
 

@@ -19,6 +19,7 @@ struct PluginEngineOptions {
   int max_subjects = 16;          ///< subjects solved at once; frames of others are refused and counted
   bool online_calibration = true; ///< calibrate each subject's actor from its stream
   double calibration_freeze_s = 0; ///< > 0: stop refining after this many stream seconds
+  double subject_timeout_s = 5;   ///< a subject silent this long is dropped, its slot given back; 0 = never
   /// (subject, ACTOR.json): those subjects are solved with that actor (set_actor).
   std::vector<std::pair<std::string, std::string>> actors;
 };

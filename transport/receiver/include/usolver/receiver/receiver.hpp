@@ -23,6 +23,9 @@ struct ReceiverOptions {
   std::string subject;                             ///< only this subject; empty = every subject
   /// Rebuild the socket when nothing arrived for this long after data had been flowing.
   std::chrono::milliseconds reconnect_after{2000};
+  /// A pose received longer than this after it was published is stale: counted, not handed on
+  /// (0 = no limit, for hosts whose clocks disagree by more).
+  std::chrono::milliseconds max_pose_age{1000};
   /// A subject's frame numbers jumping further ahead than this are a source restart, not a gap.
   std::uint64_t max_gap_frames = 4096;
   /// Latency samples kept per kind: at least this many of the newest, at most twice as many

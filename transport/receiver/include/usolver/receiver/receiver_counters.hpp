@@ -6,6 +6,8 @@ namespace usolver {
 /// What a Receiver saw since it was made.
 struct ReceiverCounters {
   std::uint64_t poses = 0;                   ///< poses accepted
+  std::uint64_t stale = 0;                   ///< poses older than ReceiverOptions::max_pose_age on
+                                             ///< arrival, not handed on
   std::uint64_t dropped = 0;                 ///< gaps in a subject's frame numbers
   std::uint64_t repeated = 0;                ///< a subject's frame number seen again
   std::uint64_t source_restarts = 0;         ///< frame numbers went back or jumped ahead past

@@ -14,6 +14,7 @@ namespace usolver {
 
 /// A bound ZeroMQ XPUB socket sending [topic, payload] messages. Move-only; owned by one thread.
 /// XPUB (rather than PUB) lets the owner see subscribers arrive, to resend state to late joiners.
+/// What it reads from a peer (subscriptions) is capped at max_subscription_bytes a message.
 class Publisher {
  public:
   /// How it reaches its subscribers: it binds the endpoint they connect to, or (behind a proxy's
@@ -30,6 +31,11 @@ class Publisher {
   bool send(std::string_view topic, ByteView payload) noexcept;
   /// Number of subscribe requests that arrived since the last call; never blocks.
   int take_new_subscriptions() noexcept;
+  /// Closes the socket and makes it again on the same endpoint (the port a "*" picked): every
+  /// subscriber's session ends and the ones still admitted reconnect, authenticated again (how a
+  /// CURVE server cuts off a revoked key). Throws BindError when the endpoint cannot be had back
+  /// within 2 s.
+  void reopen();
   /// The endpoint as bound (a "tcp://host:*" wildcard resolved to its port) or connected.
   const std::string& endpoint() const noexcept;
 

@@ -23,7 +23,8 @@ struct ReceivedMessage {
   ByteView bytes() const noexcept { return {payload.data(), payload.size()}; }
 };
 
-/// A connected ZeroMQ SUB socket. Move-only; owned by one thread.
+/// A connected ZeroMQ SUB socket. Move-only; owned by one thread. A peer that declares a message
+/// of more than max_data_message_bytes is disconnected before anything is allocated for it.
 class Subscriber {
  public:
   /// Connects to `endpoint` and subscribes to each topic prefix ("" = everything). Connecting
@@ -40,6 +41,9 @@ class Subscriber {
   /// Subscribes to `prefix` again; a usolver publisher (XPUB, verbose) answers a subscription to
   /// skeleton topics with the current SkeletonDefinitions.
   void resubscribe(const std::string& prefix);
+  /// Closes the socket and connects a new one (the same prefixes): how a CURVE server cuts off a
+  /// publisher whose key was revoked (its next handshake is refused; an admitted one is back at once).
+  void reconnect();
   /// CURVE handshakes the peer refused (or this side refused), so far. ZeroMQ never retries one;
   /// this socket is made again a second after each, so a key admitted later gets through.
   std::uint64_t refused_handshakes() const noexcept;

@@ -27,6 +27,7 @@ struct StatusReport {
   std::uint64_t source_restarts = 0;  ///< a subject's frame numbers jumped a window or more
   std::uint64_t refused = 0;          ///< frames past a limit (subjects beyond the engine's maximum)
   std::vector<CalibrationReport> calibrations;  ///< per subject published so far
+  std::uint64_t subjects_dropped = 0;  ///< subjects silent for the subject timeout, dropped (slots given back)
 };
 
 }  // namespace usolver

@@ -1,0 +1,145 @@
+// Issue 30, finding 1: a peer with no key sent a ZMTP greeting, then declared one 1 GiB frame, and
+// usolver-live held the memory until it closed (three peers: RSS 13 MB -> 3.17 GB). Every socket
+// now caps what a peer may declare; ZeroMQ disconnects it at the frame's header.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+#include <zmq.hpp>
+
+#include "usolver/transport/curve_keys.hpp"
+#include "usolver/transport/message_limits.hpp"
+#include "usolver/transport/publisher.hpp"
+#include "usolver/transport/subscriber.hpp"
+#include "usolver/wire/codec.hpp"
+
+using namespace usolver;
+using namespace std::chrono_literals;
+
+namespace {
+
+long resident_kb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+int port_of(const std::string& endpoint) { return std::stoi(endpoint.substr(endpoint.rfind(':') + 1)); }
+
+// A ZMTP 3.0 greeting (RFC 23): signature, version 3.0, mechanism, as-server, filler.
+std::vector<char> greeting(const char* mechanism) {
+  std::vector<char> g(64, 0);
+  g[0] = static_cast<char>(0xFF);
+  g[9] = 0x7F;
+  g[10] = 3;
+  std::memcpy(&g[12], mechanism, std::strlen(mechanism));
+  return g;
+}
+
+// A raw TCP peer that speaks just enough ZMTP to declare one huge frame, then streams its body.
+// Returns true when the other side hung up before `body_bytes` went through (within 5 s).
+bool declared_huge_frame_is_cut_off(int fd, const char* mechanism, std::size_t body_bytes) {
+  const auto g = greeting(mechanism);
+  if (::send(fd, g.data(), g.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(g.size())) return true;
+  unsigned char header[9] = {0x02};  // a long frame: 8-byte big-endian size
+  const std::uint64_t size = std::uint64_t{1} << 30;
+  for (int i = 0; i < 8; ++i) header[1 + i] = static_cast<unsigned char>(size >> (56 - 8 * i));
+  if (::send(fd, header, sizeof header, MSG_NOSIGNAL) != static_cast<ssize_t>(sizeof header)) return true;
+  timeval tv{0, 100'000};
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  const std::vector<char> chunk(1 << 20, 0);
+  std::size_t sent = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (sent < body_bytes && std::chrono::steady_clock::now() < deadline) {
+    const ssize_t n = ::send(fd, chunk.data(), chunk.size(), MSG_NOSIGNAL);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
+    if (n <= 0) return true;  // EPIPE / ECONNRESET: disconnected
+    sent += static_cast<std::size_t>(n);
+  }
+  return false;
+}
+
+int tcp_socket() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  EXPECT_GE(fd, 0);
+  return fd;
+}
+
+sockaddr_in loopback(int port) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  return a;
+}
+
+}  // namespace
+
+TEST(MessageLimits, APeerDeclaringAHugeFrameToAPublisherIsDisconnectedAndCostsNoMemory) {
+  zmq::context_t ctx(1);
+  Publisher pub(ctx, "tcp://127.0.0.1:*");
+  const long before_kb = resident_kb();
+  const int fd = tcp_socket();
+  const auto addr = loopback(port_of(pub.endpoint()));
+  ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+  EXPECT_TRUE(declared_huge_frame_is_cut_off(fd, "NULL", 64u << 20));
+  ::close(fd);
+  EXPECT_LT(resident_kb() - before_kb, 16 * 1024) << "the publisher held the declared frame's memory";
+}
+
+TEST(MessageLimits, ACurveServerDisconnectsAHugeFrameBeforeAuthentication) {
+  zmq::context_t ctx(1);
+  Publisher pub(ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(generate_curve_key_pair()));
+  const long before_kb = resident_kb();
+  const int fd = tcp_socket();
+  const auto addr = loopback(port_of(pub.endpoint()));
+  ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+  EXPECT_TRUE(declared_huge_frame_is_cut_off(fd, "CURVE", 64u << 20));
+  ::close(fd);
+  EXPECT_LT(resident_kb() - before_kb, 16 * 1024);
+}
+
+TEST(MessageLimits, ASourceDeclaringAHugeFrameToASubscriberIsDisconnected) {
+  const int listener = tcp_socket();
+  auto addr = loopback(0);
+  ASSERT_EQ(::bind(listener, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(::listen(listener, 4), 0);
+  socklen_t len = sizeof addr;
+  ASSERT_EQ(::getsockname(listener, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+  zmq::context_t ctx(1);
+  Subscriber sub(ctx, "tcp://127.0.0.1:" + std::to_string(ntohs(addr.sin_port)));
+  const long before_kb = resident_kb();
+  timeval tv{5, 0};
+  ::setsockopt(listener, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const int fd = ::accept(listener, nullptr, nullptr);
+  ASSERT_GE(fd, 0) << "the subscriber never connected";
+  EXPECT_TRUE(declared_huge_frame_is_cut_off(fd, "NULL", 64u << 20));
+  ::close(fd);
+  ::close(listener);
+  EXPECT_LT(resident_kb() - before_kb, 16 * 1024);
+}
+
+// The cap must leave room for the largest legitimate message: a MarkerFrame at the decoder's
+// marker limit with long labels.
+TEST(MessageLimits, TheLargestLegitimateMarkerFrameFitsWithAMargin) {
+  MarkerFrame f;
+  f.subject = std::string(63, 's');
+  for (std::size_t i = 0; i < max_markers_per_frame; ++i) {
+    f.names.push_back(std::string(256, 'a' + static_cast<char>(i % 26)) + std::to_string(i));
+    f.positions_mm.push_back({1e6f, -1e6f, 1e6f});
+    f.validity.push_back(MarkerValidity::valid);
+  }
+  Encoder enc;
+  const auto bytes = enc.encode(f);
+  EXPECT_LT(static_cast<std::int64_t>(bytes.size) * 2, max_data_message_bytes) << bytes.size << " bytes";
+}
