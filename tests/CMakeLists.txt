@@ -49,7 +49,7 @@ usolver_test(transport/wire/test_output_profile usolver::wire)
 usolver_test(transport/sockets/test_publisher_subscriber usolver::transport)
 usolver_test(transport/sockets/test_curve_keys usolver::transport)
 usolver_test(transport/sockets/test_zap_authenticator usolver::transport)
-usolver_test(transport/sockets/test_message_limits usolver::transport)
+usolver_test(transport/sockets/test_peer_limits usolver::transport)
 usolver_test(transport/receiver/test_receiver usolver::receiver usolver::transport)
 
 # replay/
@@ -68,6 +68,7 @@ usolver_test(solver/motion/test_layout_calibration usolver::motion usolver::repl
 usolver_test(solver/fit/test_kinematic_fit usolver::fit)
 usolver_test(solver/fit/test_body_calibration usolver::fit)
 usolver_test(solver/fit/test_actor usolver::fit)
+usolver_test(solver/fit/test_actor_plausibility usolver::fit)
 usolver_test(solver/inference/test_safetensors usolver::inference)
 usolver_test(solver/inference/test_model_files usolver::inference nlohmann_json::nlohmann_json)
 foreach(t trainer usolver_model streaming_model take_solvers actor_model)

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
 
@@ -14,6 +15,7 @@
 #include "usolver/motion/skeleton_profile.hpp"
 #include "usolver/replay/c3d_marker_frame.hpp"
 #include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/c3d_writer.hpp"
 #include "usolver/replay/recording.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/subject_shard.hpp"
@@ -458,6 +460,24 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
 
 // usolver-calibrate on a real capture writes an actor that usolver-solve's ik solves with; --calibrate
 // does both in one; a network says it cannot use an actor; a broken actor file is bad input, named.
+// Issue 30, finding "garbage calibrated": usolver-calibrate wrote actors for random markers with
+// exit 0. The demo capture's labels over random positions in a 2 m cube: exit 3, with the reason.
+TEST(Tools, CalibrateRefusesATakeOfRandomMarkers) {
+  test::ScratchDir dir;
+  usolver::C3dTake take = usolver::read_c3d(demo_capture());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> in_cube(-1000.f, 1000.f);
+  take.frame_count = 600;
+  take.positions_mm.resize(static_cast<std::size_t>(take.frame_count * take.point_count * 3));
+  take.valid.assign(static_cast<std::size_t>(take.frame_count * take.point_count), 1);
+  for (auto& v : take.positions_mm) v = 1000.f + in_cube(rng);
+  usolver::write_c3d(dir / "random.c3d", take);
+  const auto cal = run(dir, "calibrate", {dir / "random.c3d", "-o", dir / "actor.json"}, 120s);
+  EXPECT_EQ(cal.rc, 3) << cal.err;
+  EXPECT_NE(cal.err.find("no plausible actor"), std::string::npos) << cal.err;
+  EXPECT_FALSE(fs::exists(dir / "actor.json"));
+}
+
 TEST(Tools, CalibrateWritesAnActorThatSolveUses) {
   test::ScratchDir dir;
   const auto cal = run(dir, "calibrate", {demo_capture(), "-o", dir / "actor.json", "--name", "cmu-01", "--start", "100", "--end", "1600"}, 120s);

@@ -103,8 +103,12 @@ int main(int argc, char** argv) {
         printed_poses = c.poses;
         last_print = now;
       }
-      const auto refused = c.refused_handshakes;
+      const auto refused = c.refused_handshakes, duplicates = c.duplicate_publishers;
       const auto event = receiver.poll(std::chrono::milliseconds(20));
+      if (c.duplicate_publishers != duplicates && (duplicates == 0 || c.duplicate_publishers % 100 == 0))
+        spdlog::error("two publishers send status/{}: a second usolver-live serves a shard (or a name) that is already served; "
+                      "their poses of the same subjects interleave. Stop one, or give each worker its own --shard I/N",
+                      receiver.duplicate_publisher());
       if (c.refused_handshakes != refused && (c.refused_handshakes == 1 || c.refused_handshakes % 60 == 0))
         spdlog::warn("the CURVE handshake with {} failed ({} so far): is this receiver's key among the server's clients, and "
                      "--curve-server that server's key? Retrying every second", options.endpoint, c.refused_handshakes);
@@ -151,7 +155,7 @@ int main(int argc, char** argv) {
     nlohmann::json calibrations = nlohmann::json::object();  // per subject, as the publishers' newest Status says
     for (const auto& cal : status.calibrations)
         calibrations[cal.subject] = {{"state", cal.state}, {"updates", cal.updates}, {"rms_mm", cal.rms_mm},
-                                     {"skeleton_version", cal.skeleton_version}};
+                                     {"skeleton_version", cal.skeleton_version}, {"reason", cal.reason}};
     nlohmann::json summary = {
         {"frames", c.poses},
         {"rate_hz", span_s > 0 ? static_cast<double>(c.poses - 1) / span_s : 0.0},
@@ -164,6 +168,7 @@ int main(int argc, char** argv) {
         {"skeleton_updates", c.skeleton_updates},
         {"poses_without_skeleton", c.poses_without_skeleton},
         {"publisher_restarts", c.publisher_restarts},
+        {"duplicate_publishers", c.duplicate_publishers},  // Status from two publishers under one name
         {"refused_handshakes", c.refused_handshakes},
         {"publisher_skipped", status.skipped},  // frames the solvers could not keep up with
         {"publisher_refused", status.refused},  // frames past the publishers' limits

@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
   app.add_option("--subject-timeout", engine.subject_timeout_s, "seconds without a frame after which a subject is dropped: "
                  "its slot is free for another name, its skeleton no longer sent, its counters kept in the totals (0 = never)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  app.add_option("--max-marker-distance", engine.max_marker_distance_m, "metres from the capture's origin beyond which a marker "
+                 "is treated as missing and counted (out_of_range; 0 = no limit)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   std::string shard = "0/1";
   app.add_option("--shard", shard, "I/N: this worker of N solves the subjects whose name hashes to I (FNV-1a mod N); "
                  "frames of the others are left to their workers. Its Status is 'status/live-I'")
@@ -164,6 +167,7 @@ int main(int argc, char** argv) {
           {"subjects_dropped", c.subjects_dropped},
           {"solve_failures", c.solve_failures}, {"publish_failures", c.publish_failures},
           {"unknown_labels", c.unknown_labels}, {"duplicate_labels", c.duplicate_labels}, {"non_finite", c.non_finite},
+          {"out_of_range", c.out_of_range},
           {"shard", options.shard}, {"shards", options.shards}, {"other_shards", c.other_shards},
           {"cpu_s", process_cpu_s()},
           {"latency_ms", latency_ms_json(l)},  // receive -> publish, in this process

@@ -14,7 +14,8 @@
 #include "usolver/core/errors.hpp"
 #include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
-#include "usolver/transport/message_limits.hpp"
+#include "usolver/transport/connection_guard.hpp"
+#include "usolver/transport/peer_limits.hpp"
 #include "usolver/transport/socket_security.hpp"
 #include "usolver/transport/zap_authenticator.hpp"
 
@@ -24,12 +25,26 @@ using namespace usolver;
 
 constexpr const char* control_endpoint = "inproc://usolver-proxy-control";
 
+// A listening socket and, on TCP, the cap on its connections (attached before it binds).
+struct Listening {
+  zmq::socket_t socket;
+  std::unique_ptr<ConnectionGuard> guard;
+};
+
+std::unique_ptr<ConnectionGuard> guard_for(zmq::context_t& context, zmq::socket_t& s, const std::string& endpoint) {
+  if (endpoint.rfind("tcp://", 0) != 0) return nullptr;
+  return std::make_unique<ConnectionGuard>(context, s, max_connections_per_socket);
+}
+
 // Options are set before binding: a listener hands its accepted connections the options it had then.
-zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::string& endpoint, int receive_hwm = 1000) {
+zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::string& endpoint, int receive_hwm = 1000,
+                    std::unique_ptr<ConnectionGuard>* guard = nullptr) {
   zmq::socket_t s(context, type);
   s.set(zmq::sockopt::linger, 0);
   s.set(zmq::sockopt::rcvhwm, receive_hwm);
   s.set(zmq::sockopt::maxmsgsize, max_data_message_bytes);
+  s.set(zmq::sockopt::handshake_ivl, handshake_timeout_ms);
+  if (guard) *guard = guard_for(context, s, endpoint);
   try {
     s.bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -43,7 +58,7 @@ zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::s
 // receivers' socket). Owns its end of the control pair. The 8 statistics are ZeroMQ's: messages
 // and bytes in and out of the workers' side, then of the receivers' side; added to `statistics`.
 bool steer(zmq::context_t& context, std::uint64_t start_ns, double duration_s, const ZapAuthenticator* authenticator,
-           std::vector<std::uint64_t>& statistics) {
+           std::vector<ConnectionGuard*> guards, std::vector<std::uint64_t>& statistics) {
   zmq::socket_t control(context, zmq::socket_type::pair);
   control.set(zmq::sockopt::linger, 0);
   control.set(zmq::sockopt::rcvtimeo, 1000);
@@ -51,8 +66,11 @@ bool steer(zmq::context_t& context, std::uint64_t start_ns, double duration_s, c
   const auto revocations = [&] { return authenticator ? authenticator->revocations() : 0; };
   const std::uint64_t revoked_before = revocations();
   while (!stop_requested() && (duration_s <= 0 || static_cast<double>(monotonic_ns() - start_ns) / 1e9 < duration_s) &&
-         revocations() == revoked_before)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+         revocations() == revoked_before) {
+    for (auto* g : guards)
+      if (g) g->service();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   const bool revoked = revocations() != revoked_before && !stop_requested();
   control.send(zmq::str_buffer("STATISTICS"), zmq::send_flags::dontwait);
   zmq::message_t part;
@@ -70,19 +88,21 @@ bool steer(zmq::context_t& context, std::uint64_t start_ns, double duration_s, c
 
 // The receivers' side: an XPUB that reads only subscriptions (capped in size), a CURVE server
 // when asked.
-zmq::socket_t receivers_socket(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security) {
+Listening receivers_socket(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security) {
   zmq::socket_t s(context, zmq::socket_type::xpub);
   s.set(zmq::sockopt::linger, 0);
   s.set(zmq::sockopt::sndhwm, 4096);  // per receiver, as usolver-live's own publisher
   s.set(zmq::sockopt::xpub_verbose, 1);  // every joiner reaches the workers, which greet it with skeletons
   s.set(zmq::sockopt::maxmsgsize, max_subscription_bytes);
+  s.set(zmq::sockopt::handshake_ivl, handshake_timeout_ms);
   apply_security(s, security);
+  auto guard = guard_for(context, s, endpoint);
   // ZeroMQ releases a closed listener on its I/O thread: a remade one may wait a moment for its port.
   const auto deadline = monotonic_ns() + 2'000'000'000ull;
   for (;;) {
     try {
       s.bind(endpoint);
-      return s;
+      return {std::move(s), std::move(guard)};
     } catch (const zmq::error_t& e) {
       if (monotonic_ns() >= deadline) throw BindError("cannot bind " + endpoint + ": " + e.what());
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -120,9 +140,10 @@ int main(int argc, char** argv) {
     std::unique_ptr<ZapAuthenticator> authenticator;
     if (security.role == SocketSecurity::Role::curve_server)
       authenticator = std::make_unique<ZapAuthenticator>(context, curve.clients_dir);
-    auto from_workers = bound(context, zmq::socket_type::xsub, workers, 100000);
+    std::unique_ptr<ConnectionGuard> workers_guard;
+    auto from_workers = bound(context, zmq::socket_type::xsub, workers, 100000, &workers_guard);
     auto to_receivers = receivers_socket(context, out, security);
-    const std::string bound_out = to_receivers.get(zmq::sockopt::last_endpoint);  // a "*" port stays the same when remade
+    const std::string bound_out = to_receivers.socket.get(zmq::sockopt::last_endpoint);  // a "*" port stays the same when remade
     auto control = bound(context, zmq::socket_type::pair, control_endpoint);
     spdlog::info("workers -> {} -> receivers on {}{}", workers, out, curve.key_file.empty() ? "" : " (CURVE)");
     std::vector<std::uint64_t> statistics;
@@ -131,16 +152,17 @@ int main(int argc, char** argv) {
       bool revoked = false;
       std::thread steering([&] {
         pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // the one thread that takes SIGINT / SIGTERM
-        revoked = steer(context, start_ns, duration_s, authenticator.get(), statistics);
+        revoked = steer(context, start_ns, duration_s, authenticator.get(), {workers_guard.get(), to_receivers.guard.get()}, statistics);
       });
-      const int rc = zmq_proxy_steerable(from_workers.handle(), to_receivers.handle(), nullptr, control.handle());
+      const int rc = zmq_proxy_steerable(from_workers.handle(), to_receivers.socket.handle(), nullptr, control.handle());
       const int error = rc != 0 ? zmq_errno() : 0;
       if (rc != 0) request_stop();  // the proxy failed: so does the steering
       steering.join();
       if (rc != 0) throw std::runtime_error(std::string("the proxy stopped: ") + zmq_strerror(error));
       if (!revoked) break;
       // A receiver's key was revoked: every receiver's session ends, the admitted ones reconnect.
-      to_receivers.close();
+      to_receivers.guard.reset();
+      to_receivers.socket.close();
       to_receivers = receivers_socket(context, bound_out, security);
     }
     if (statistics.size() == 8)

@@ -34,6 +34,7 @@ extern "C" {
    A host built against ABI 1 still gets its own table from usolver_get_api(1). */
 #define USOLVER_ABI_VERSION 3u
 #define USOLVER_SUBJECT_CAPACITY 64 /* bytes, including the terminating NUL */
+#define USOLVER_REASON_CAPACITY 256 /* bytes, including the terminating NUL */
 
 typedef enum usolver_result {
   USOLVER_OK = 0,
@@ -79,6 +80,8 @@ typedef struct usolver_options {
                                     of its stream (frozen); default 0: refined while it runs */
   float subject_timeout_s;       /* a subject with no frame for this many seconds is dropped and its slot
                                     given back (counted in subjects_dropped); default 5; 0 = never */
+  float max_marker_distance_mm;  /* a marker farther than this from the origin is treated as missing
+                                    (counted in out_of_range); default 20000 (20 m); 0 = no limit */
 } usolver_options;
 
 /* SMPTE timecode of a frame; rate_num / rate_den frames per second (e.g. 30000/1001); subframe
@@ -156,6 +159,8 @@ typedef struct usolver_counters {
   /* ABI 3, filled when struct_size holds it */
   uint64_t subjects_dropped;     /* subjects silent for options.subject_timeout_s, dropped: their slots
                                     are free again, their state (window, stream, actor) is gone */
+  uint64_t out_of_range;         /* markers farther than options.max_marker_distance_mm from the
+                                    origin, treated as missing */
 } usolver_counters;
 
 /* Where a subject's actor calibration stands (ABI 3). */
@@ -164,7 +169,8 @@ typedef enum usolver_calibration_state {
   USOLVER_CALIBRATION_COLLECTING = 1,  /* keeping frames for the first estimate */
   USOLVER_CALIBRATION_CALIBRATED = 2,  /* an actor calibrated from the stream; still refined */
   USOLVER_CALIBRATION_FROZEN = 3,      /* calibrated, no longer refined */
-  USOLVER_CALIBRATION_GIVEN = 4        /* an actor file was given (set_actor) */
+  USOLVER_CALIBRATION_GIVEN = 4,       /* an actor file was given (set_actor) */
+  USOLVER_CALIBRATION_REJECTED = 5     /* no plausible actor from the stream yet; reason says why */
 } usolver_calibration_state;
 
 typedef struct usolver_calibration {
@@ -173,6 +179,9 @@ typedef struct usolver_calibration {
   uint32_t updates;              /* actors calibrated from the stream so far */
   float rms_mm;                  /* marker residual of the newest one */
   float seconds;                 /* of stream it was calibrated on */
+  /* ABI 3, filled when struct_size holds it */
+  char reason[USOLVER_REASON_CAPACITY]; /* why the last calibration was refused (NUL-terminated, cut
+                                           to fit); "" when it was not */
 } usolver_calibration;
 
 typedef struct usolver_api {

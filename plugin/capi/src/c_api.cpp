@@ -119,6 +119,7 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     eo.online_calibration = o.online_calibration != 0;
     eo.calibration.freeze_after_s = o.calibration_freeze_s;
     eo.subject_timeout_s = o.subject_timeout_s;
+    eo.max_marker_distance_mm = o.max_marker_distance_mm;
     auto e = std::make_unique<usolver_engine>();
     e->engine = std::make_unique<SolveEngine>(std::move(solver), eo);
     e->skeleton.set(e->engine->skeleton(""));
@@ -281,7 +282,7 @@ usolver_result get_subject_skeleton(usolver_engine* e, const char* subject, usol
 usolver_result get_calibration(const usolver_engine* e, const char* subject, usolver_calibration* out) {
   return guarded([&]() -> usolver_result {
     if (!e || !subject || !out) return fail(USOLVER_ERROR_ARGUMENT, "get_calibration: engine, subject or output is NULL");
-    if (out->struct_size < sizeof(usolver_calibration))
+    if (out->struct_size < c_abi::calibration_size_v3)
       return fail(USOLVER_ERROR_ARGUMENT, "get_calibration: struct_size is " + std::to_string(out->struct_size) + ", expected " +
                                               std::to_string(sizeof(usolver_calibration)));
     const SubjectCalibration c = e->engine->calibration(subject);
@@ -289,6 +290,11 @@ usolver_result get_calibration(const usolver_engine* e, const char* subject, uso
     out->updates = c.updates;
     out->rms_mm = c.rms_mm;
     out->seconds = c.seconds;
+    if (out->struct_size >= sizeof(usolver_calibration)) {
+      const std::size_t n = std::min(c.reason.size(), sizeof out->reason - 1);
+      std::memcpy(out->reason, c.reason.data(), n);
+      out->reason[n] = '\0';
+    }
     return USOLVER_OK;
   });
 }
@@ -433,6 +439,8 @@ std::string usolver::c_abi::options_problem(const usolver_options& o) {
     return "options.calibration_freeze_s is " + std::to_string(o.calibration_freeze_s) + ", expected 0..1e6 seconds";
   if (!(o.subject_timeout_s >= 0 && o.subject_timeout_s <= 1e6))
     return "options.subject_timeout_s is " + std::to_string(o.subject_timeout_s) + ", expected 0..1e6 seconds";
+  if (!(o.max_marker_distance_mm >= 0 && o.max_marker_distance_mm <= 1e9f))
+    return "options.max_marker_distance_mm is " + std::to_string(o.max_marker_distance_mm) + ", expected 0..1e9 mm";
   return {};
 }
 

@@ -20,6 +20,7 @@ void default_options(usolver_options* out) {
   out->max_subjects = 16;
   out->online_calibration = 1;
   out->subject_timeout_s = 5;
+  out->max_marker_distance_mm = 20000;
 }
 
 namespace {

@@ -21,6 +21,8 @@ inline constexpr std::uint32_t options_size_v1 = offsetof(usolver_options, max_s
 inline constexpr std::uint32_t options_size_v2 = offsetof(usolver_options, online_calibration);
 /// usolver_counters before subjects_dropped (ABI 2's, and ABI 3's first).
 inline constexpr std::uint32_t counters_size_v2 = offsetof(usolver_counters, subjects_dropped);
+/// usolver_calibration before reason (ABI 3's first).
+inline constexpr std::uint32_t calibration_size_v3 = offsetof(usolver_calibration, reason);
 /// sizeof(usolver_pose) in ABI 2 (it ended with confidence).
 inline constexpr std::uint32_t pose_size_v2 = offsetof(usolver_pose, skeleton_version);
 /// sizeof(usolver_api) in ABI 2 (it ended with last_error).

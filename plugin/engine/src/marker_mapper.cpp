@@ -6,7 +6,8 @@
 
 namespace usolver {
 
-MarkerMapper::MarkerMapper(std::vector<std::string> slots) : slots_(std::move(slots)) {
+MarkerMapper::MarkerMapper(std::vector<std::string> slots, float max_distance_mm)
+    : slots_(std::move(slots)), max_distance_sq_(max_distance_mm * max_distance_mm) {
   for (std::size_t i = 0; i < slots_.size(); ++i) slot_of_.emplace(canonical_marker_label(slots_[i]), static_cast<int>(i));
 }
 
@@ -49,6 +50,12 @@ MappingReport MarkerMapper::map(const MarkerFrame& frame, float* positions_mm, s
     const auto& p = frame.positions_mm[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       ++report.non_finite;
+      continue;
+    }
+    // In double: a marker at 1e20 mm must not overflow into a pass.
+    const double d2 = static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y + static_cast<double>(p.z) * p.z;
+    if (max_distance_sq_ > 0 && d2 > static_cast<double>(max_distance_sq_)) {
+      ++report.out_of_range;
       continue;
     }
     float* dst = positions_mm + 3 * slot;

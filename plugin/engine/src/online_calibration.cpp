@@ -50,6 +50,10 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
   if (s.status.state == State::none) {
     s.status.subject = name;
     s.status.state = State::collecting;
+    s.restarted = true;
+  }
+  if (s.restarted) {  // a new stream: its first estimate after first_s of it
+    s.restarted = false;
     s.first_ns = t_ns;
     s.due_ns = t_ns + static_cast<std::uint64_t>(options_.first_s * 1e9);
   }
@@ -100,6 +104,7 @@ void OnlineCalibration::restart(const std::string& name) {
   if (it == subjects_.end()) return;
   it->second.forget();
   it->second.last_kept_ns = 0;
+  it->second.restarted = true;
 }
 
 void OnlineCalibration::forget(const std::string& name) {
@@ -117,7 +122,7 @@ void OnlineCalibration::forget(const std::string& name) {
 SubjectCalibration OnlineCalibration::state(const std::string& name) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = subjects_.find(name);
-  if (it == subjects_.end()) return {name};
+  if (it == subjects_.end()) return SubjectCalibration::of(name);
   return it->second.status;
 }
 
@@ -130,7 +135,8 @@ void OnlineCalibration::work() {
     Subject* next = nullptr;
     for (auto& [name, s] : subjects_)
       if (!s.busy && !s.seen.empty() && s.last_kept_ns >= s.due_ns &&
-          (s.status.state == SubjectCalibration::State::collecting || s.status.state == SubjectCalibration::State::calibrated) &&
+          (s.status.state == SubjectCalibration::State::collecting || s.status.state == SubjectCalibration::State::calibrated ||
+           s.status.state == SubjectCalibration::State::rejected) &&
           (!next || s.due_ns < next->due_ns))
         next = &s;
     if (!next) {
@@ -163,9 +169,18 @@ void OnlineCalibration::work() {
       if (s.seen.empty() && s.status.state == SubjectCalibration::State::none) subjects_.erase(name);
       continue;
     }
-    if (s.status.state != SubjectCalibration::State::collecting && s.status.state != SubjectCalibration::State::calibrated) continue;
+    using State = SubjectCalibration::State;
+    if (s.status.state != State::collecting && s.status.state != State::calibrated && s.status.state != State::rejected) continue;
     s.due_ns = until_ns + static_cast<std::uint64_t>(options_.every_s * 1e9);
     if (report.frames.empty()) continue;  // nothing usable yet: try again later
+    if (!report.implausible.empty()) {  // never published; a subject with an actor keeps it
+      if (s.status.reason != report.implausible)
+        spdlog::warn("subject '{}': calibration on {:.0f} s of its stream refused: {}", printable(name), seconds, report.implausible);
+      s.status.reason = report.implausible;
+      if (s.status.state == State::collecting) s.status.state = State::rejected;
+      continue;
+    }
+    s.status.reason.clear();
     ++s.status.updates;
     s.status.rms_mm = static_cast<float>(report.rms_mm);
     s.status.seconds = static_cast<float>(seconds);

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/window_ring.hpp"
@@ -29,6 +30,7 @@ constexpr std::uint64_t sweep_every_ns = 250'000'000;  // how often push() looks
 struct SlotFrame {
   std::string subject;
   bool farewell = false;  // the subject went silent: the solve thread forgets it (after its frames)
+  std::uint64_t skipped_before = 0;  // this subject's frames push() skipped just before this one (counted there)
   FrameStamp stamp;
   std::vector<float> positions_mm;
   std::vector<std::uint8_t> observed;
@@ -67,6 +69,7 @@ struct SolveEngine::Impl {
   struct PushedSubject {
     MarkerMapper mapper;
     std::uint64_t last_ns = 0;
+    std::uint64_t skipped = 0;  // frames skipped since its last queued one
   };
   std::map<std::string, PushedSubject> mappers;
   std::uint64_t last_sweep_ns = 0;
@@ -214,14 +217,16 @@ struct SolveEngine::Impl {
                                      printable(frame.subject), options.max_subjects));
         return;
       }
-      it = mappers.emplace(frame.subject, PushedSubject{MarkerMapper(solver->marker_slots()), now_ns}).first;
+      it = mappers.emplace(frame.subject, PushedSubject{MarkerMapper(solver->marker_slots(), options.max_marker_distance_mm), now_ns}).first;
     }
     it->second.last_ns = now_ns;
     std::unique_ptr<SlotFrame> slot;
     if (!free_frames.try_dequeue(slot)) {  // the solve thread is far behind: never queue unbounded
       ++counters.skipped;
+      ++it->second.skipped;
       return;
     }
+    slot->skipped_before = std::exchange(it->second.skipped, 0);
     auto& mapper = it->second.mapper;
     const auto report = mapper.map(frame, slot->positions_mm.data(), slot->observed.data());
     for (const auto& label : mapper.take_new_unknown_labels())
@@ -234,10 +239,11 @@ struct SolveEngine::Impl {
     counters.unknown_labels += static_cast<std::uint64_t>(report.unknown);
     counters.duplicate_labels += static_cast<std::uint64_t>(report.duplicates);
     counters.non_finite += static_cast<std::uint64_t>(report.non_finite);
-    if (report.duplicates || report.non_finite)
-      bad_log.warn(fmt::format("subject '{}' frame {}: {} duplicate labels, {} NaN/infinite positions "
-                               "(treated as occluded)", printable(frame.subject), frame.frame_number,
-                               report.duplicates, report.non_finite));
+    counters.out_of_range += static_cast<std::uint64_t>(report.out_of_range);
+    if (report.duplicates || report.non_finite || report.out_of_range)
+      bad_log.warn(fmt::format("subject '{}' frame {}: {} duplicate labels, {} NaN/infinite positions, {} markers over {:g} m from "
+                               "the origin (treated as missing)", printable(frame.subject), frame.frame_number,
+                               report.duplicates, report.non_finite, report.out_of_range, options.max_marker_distance_mm / 1000));
     slot->subject = frame.subject;
     slot->stamp = {frame.frame_number, frame.capture_time_ns, receive_time_ns, frame.timecode};
     ++frames_queued;
@@ -367,10 +373,15 @@ struct SolveEngine::Impl {
         }
         const auto a = it->second.ring.push(f->stamp, f->positions_mm.data(), f->observed.data());
         if (a.kind == Admission::appended || a.kind == Admission::restarted) {
-          counters.dropped += static_cast<std::uint64_t>(a.gap);
-          if (a.kind == Admission::restarted) ++counters.source_restarts;
+          // This process's own skips are `skipped` (counted by push), never a source's drops or
+          // restarts: only the frames the source never sent count as dropped.
+          const std::uint64_t own = std::min(f->skipped_before, a.missing);
+          const bool source_restart = a.kind == Admission::restarted && (a.missing == 0 || a.missing - own >= static_cast<std::uint64_t>(t));
+          if (a.kind == Admission::appended) counters.dropped += static_cast<std::uint64_t>(a.gap) - own;
+          else if (!source_restart) counters.dropped += a.missing - own;
+          if (source_restart) ++counters.source_restarts;
           if (calibration && options.online_calibration) {
-            if (a.kind == Admission::restarted) calibration->restart(it->first);
+            if (source_restart) calibration->restart(it->first);
             calibration->offer(it->first, f->stamp.receive_time_ns, f->positions_mm.data(), f->observed.data());
             if (auto actor = calibration->take(it->first)) apply_actor(it->first, it->second, *actor);
           }
@@ -471,7 +482,7 @@ SkeletonDefinition SolveEngine::skeleton(const std::string& subject) const {
 EngineCounters SolveEngine::counters() const { return impl_->counters.snapshot(); }
 
 SubjectCalibration SolveEngine::calibration(const std::string& subject) const {
-  return impl_->calibration ? impl_->calibration->state(subject) : SubjectCalibration{subject};
+  return impl_->calibration ? impl_->calibration->state(subject) : SubjectCalibration::of(subject);
 }
 
 bool SolveEngine::freeze_calibration(const std::string& subject) {

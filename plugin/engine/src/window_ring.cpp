@@ -46,6 +46,7 @@ Admission WindowRing::push(const FrameStamp& stamp, const float* positions_mm, c
       const std::uint64_t missing = static_cast<std::uint64_t>(n) - static_cast<std::uint64_t>(newest) - 1;
       // A jump past the window leaves nothing of it relevant: the stream restarts, so no work and
       // no count is ever proportional to the jump.
+      a.missing = missing;
       if (missing >= window) a.kind = Admission::restarted;
       else a.gap = static_cast<std::int64_t>(missing);
     }

@@ -199,7 +199,7 @@ struct Pipeline::Impl {
         s.latency_p99_us = static_cast<float>(summary.p99);
         for (const auto& [subject, p] : subjects) {
           const SubjectCalibration c = engine->calibration(subject);
-          s.calibrations.push_back({subject, to_string(c.state), c.updates, c.rms_mm, p.skeleton.version});
+          s.calibrations.push_back({subject, to_string(c.state), c.updates, c.rms_mm, p.skeleton.version, c.reason});
         }
         pub.send(topic(MessageKind::status, options.status_name), encoder.encode(s));
         last_in = s.frames_in;
@@ -263,6 +263,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   p.unknown_labels = c.unknown_labels;
   p.duplicate_labels = c.duplicate_labels;
   p.non_finite = c.non_finite;
+  p.out_of_range = c.out_of_range;
   p.source_restarts = c.source_restarts;
   p.subjects_refused = c.subjects_refused;
   p.subjects_dropped = c.subjects_dropped;

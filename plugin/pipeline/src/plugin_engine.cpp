@@ -51,6 +51,7 @@ PluginEngine::PluginEngine(const PluginEngineOptions& o) : impl_(std::make_uniqu
   co.online_calibration = o.online_calibration ? 1 : 0;
   co.calibration_freeze_s = static_cast<float>(o.calibration_freeze_s);
   co.subject_timeout_s = static_cast<float>(o.subject_timeout_s);
+  co.max_marker_distance_mm = static_cast<float>(o.max_marker_distance_m * 1000);
   const auto r = i.c.create(o.model_path.empty() ? nullptr : o.model_path.c_str(), o.output_profile.c_str(), &co, &i.handle);
   if (r == USOLVER_ERROR_INPUT) throw BadInputError(i.c.last_error());
   if (r != USOLVER_OK) throw std::invalid_argument(i.c.last_error());
@@ -146,12 +147,13 @@ SkeletonDefinition PluginEngine::skeleton(const std::string& subject) const {
 SubjectCalibration PluginEngine::calibration(const std::string& subject) const {
   usolver_calibration c{};
   c.struct_size = sizeof c;
-  SubjectCalibration out{subject};
+  SubjectCalibration out = SubjectCalibration::of(subject);
   if (impl_->c.get_calibration(impl_->handle, subject.c_str(), &c) != USOLVER_OK) return out;
   out.state = static_cast<SubjectCalibration::State>(c.state);
   out.updates = c.updates;
   out.rms_mm = c.rms_mm;
   out.seconds = c.seconds;
+  out.reason = c.reason;
   return out;
 }
 

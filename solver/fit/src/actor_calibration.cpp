@@ -1,11 +1,18 @@
 #include "usolver/fit/actor_calibration.hpp"
 
+#include "usolver/fit/actor_plausibility.hpp"
+
 namespace usolver::fit {
 
 Actor calibrate_actor(const KinematicBody& templ, const std::vector<std::string>& joints, const std::string& skeleton,
                       const motion::MarkerLayout& layout, const float* xyz_mm, const std::uint8_t* observed, int frames,
                       const CalibrationOptions& options, BodyCalibration* report) {
   BodyCalibration cal = calibrate_body(templ, xyz_mm, observed, frames, {}, options);
+  if (!cal.frames.empty()) {
+    std::vector<double> marker_rms;  // markers the picked frames never saw: -1, not judged
+    for (const auto& r : cal.residuals) marker_rms.push_back(r.frames > 0 ? r.rms_mm : -1.0);
+    cal.implausible = implausibility(cal.body, templ, joints, marker_rms, xyz_mm, observed, cal.frames);
+  }
   Actor a;
   a.skeleton = skeleton;
   a.layout = layout.name;

@@ -184,8 +184,13 @@ fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& lay
   const std::size_t M = info.markers.size(), skip = static_cast<std::size_t>(first);
   fit::CalibrationOptions options;
   options.max_frames = picks;
-  return fit::calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,
-                              slotted.valid.data() + skip * M, count, options, report);
+  fit::BodyCalibration own;
+  if (!report) report = &own;
+  fit::Actor actor = fit::calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,
+                                          slotted.valid.data() + skip * M, count, options, report);
+  if (!report->implausible.empty())
+    throw BadInputError("calibration: this take's markers give no plausible actor: " + report->implausible);
+  return actor;
 }
 
 const std::vector<std::pair<std::string, std::string>>& take_solver_names() {

@@ -91,3 +91,23 @@ TEST(MarkerMapper, UnknownLabelNamesToLogAreBounded) {
   EXPECT_EQ(named, MarkerMapper::max_reported_unknown);
   EXPECT_TRUE(m.unknown_log_full());
 }
+
+// Issue 30, finding "absurd but finite markers": one marker at 1e20 mm gave joint translations of
+// 7.75e18 mm, one 1 km away moved the joints 31.5 m. Past the capture volume a marker is missing.
+TEST(MarkerMapper, MarkersBeyondTheCaptureVolumeAreMissingAndCounted) {
+  MarkerMapper m({"A", "B", "C"}, 20'000.f);
+  MarkerFrame f = frame({"A", "B", "C"});
+  f.positions_mm[1] = {1e20f, 0, 0};
+  f.positions_mm[2] = {0, 1e6f, 0};  // 1 km
+  float xyz[9];
+  std::uint8_t seen[3];
+  const auto r = m.map(f, xyz, seen);
+  EXPECT_EQ(r.out_of_range, 2);
+  EXPECT_EQ(r.observed, 1);
+  EXPECT_EQ(seen[0], 1);
+  EXPECT_EQ(seen[1], 0);
+  EXPECT_EQ(seen[2], 0);
+  EXPECT_EQ(xyz[3], 0.f);  // a missing slot holds zeros, never the wild value
+  MarkerMapper unlimited({"A", "B", "C"});
+  EXPECT_EQ(unlimited.map(f, xyz, seen).out_of_range, 0);
+}

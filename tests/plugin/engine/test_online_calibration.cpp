@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -136,4 +137,43 @@ TEST(OnlineCalibration, KeepsABoundedRingOfFramesAndCalibratesOnThemInStreamOrde
   ASSERT_TRUE(actor);
   for (int j = 1; j < toy.actor.joints(); ++j) EXPECT_LT((actor->body.bone_mm[j] - toy.actor.bone_mm[j]).norm(), 5.0) << j;
   EXPECT_LT(c.state("A").rms_mm, 2.0f);
+}
+
+// Issue 30, finding "garbage calibrated": a subject of random markers was published as calibrated
+// at RMS 2,200 mm. It now stays without an actor, `rejected`, with the reason.
+TEST(OnlineCalibration, RandomMarkersAreRejectedWithTheReasonAndNoActor) {
+  const Toy toy;
+  OnlineCalibrationOptions o;
+  o.first_s = 1, o.every_s = 1;
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> in_volume(-700.f, 700.f);
+  std::vector<float> xyz(static_cast<std::size_t>(toy.templ.markers()) * 3);
+  const std::vector<std::uint8_t> seen(static_cast<std::size_t>(toy.templ.markers()), 1);
+  for (int t = 0; t < 200; ++t) {
+    for (auto& v : xyz) v = 1000.f + in_volume(rng);
+    c.offer("noise", static_cast<std::uint64_t>(t) * 10'000'000, xyz.data(), seen.data());
+  }
+  for (int i = 0; i < 300 && c.state("noise").state != SubjectCalibration::State::rejected; ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(c.state("noise").state, SubjectCalibration::State::rejected);
+  EXPECT_NE(c.state("noise").reason.find("median marker residual"), std::string::npos) << c.state("noise").reason;
+  EXPECT_FALSE(c.take("noise"));
+}
+
+// After a source restart the next refit ran on 5-7 frames; it now waits for first_s of the new stream.
+TEST(OnlineCalibration, ARefitAfterARestartWaitsForEnoughNewFrames) {
+  const Toy toy;
+  OnlineCalibrationOptions o;
+  o.first_s = 1, o.every_s = 1;
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  toy.feed(c, "A", 0, 150);
+  ASSERT_TRUE(wait_for(c, "A"));
+  const auto updates = c.state("A").updates;
+  c.restart("A");
+  toy.feed(c, "A", 1000, 1030);  // 0.3 s of the new stream
+  std::this_thread::sleep_for(600ms);
+  EXPECT_FALSE(c.take("A")) << "refitted on a handful of frames after the restart";
+  EXPECT_EQ(c.state("A").updates, updates);
+  toy.feed(c, "A", 1030, 1150);
+  EXPECT_TRUE(wait_for(c, "A"));
 }

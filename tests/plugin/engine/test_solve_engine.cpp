@@ -273,3 +273,37 @@ TEST(SolveEngine, AZeroSubjectTimeoutKeepsEverySubject) {
   EXPECT_EQ(engine.counters().subjects_refused, 1u);
   EXPECT_EQ(engine.counters().subjects_dropped, 0u);
 }
+
+// Issue 30, finding "accounting under overload": live's own skips (frames thrown away while the
+// solve thread was behind) left gaps of 32+ frames that counted as source_restarts (4-260 on a
+// take that never restarts) and as dropped. They are `skipped`, and nothing else.
+TEST(SolveEngine, OwnSkipsUnderOverloadAreSkippedNotDroppedOrRestarts) {
+  class SlowStream final : public SolverStream {
+   public:
+    bool push(const float* p, const std::uint8_t* o, PoseFrame& out) noexcept override {
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+      return inner_.push(p, o, out);
+    }
+    void reset() noexcept override { inner_.reset(); }
+
+   private:
+    test::CountingStream inner_;
+  };
+  class SlowSolver final : public test::OneJointSolver {
+   public:
+    SlowSolver() : OneJointSolver("slow") {}
+    bool solve(const MarkerWindow&, int, PoseFrame&) noexcept override { return false; }
+    std::unique_ptr<SolverStream> open_stream() const override { return std::make_unique<SlowStream>(); }
+  };
+  EngineOptions o = options();
+  o.frames_in_flight = 4;
+  o.poses_queued = 4096;
+  SolveEngine engine(std::make_unique<SlowSolver>(), o);
+  for (int n = 1; n <= 2000; ++n) engine.push(frame(n, 1.f), 1);
+  engine.flush();
+  const auto c = engine.counters();
+  EXPECT_GT(c.skipped, 100u) << "the test did not overload the engine";
+  EXPECT_EQ(c.source_restarts, 0u);
+  EXPECT_EQ(c.dropped, 0u);
+  EXPECT_EQ(c.poses_solved + c.skipped, 2000u);
+}

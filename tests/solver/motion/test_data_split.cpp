@@ -14,7 +14,7 @@ TEST(DataSplit, EveryManifestSubjectIsInExactlyOneSplit) {
   USOLVER_REQUIRE_SHARED();
   const DataSplit split = load_data_split(default_data_split_path());
   const auto manifest = read_manifest((test::shared_dir() / "data/motion/manifest.csv").string());
-  EXPECT_EQ(manifest.size(), 360u);
+  EXPECT_EQ(manifest.size(), 369u);  // 28.7 min: CMU 01_10..01_14 and subject 03 (in train) joined the 360
   std::set<std::string> seen[3];
   for (const auto& e : manifest) {
     EXPECT_EQ(e.fps, 120);

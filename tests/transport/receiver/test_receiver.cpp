@@ -260,6 +260,27 @@ TEST(Receiver, PosesPublishedLongAgoAreStaleNotLive) {
   EXPECT_EQ(r.counters().dropped, 0u);  // stale frames are not gaps as well
 }
 
+// Issue 30, finding "duplicate shard": a second worker on a shard already served went unnoticed,
+// each of its Status messages read as a restart of the first. A restart starts later; an older
+// start, or the one a restart replaced coming back, is a second publisher.
+TEST(Receiver, ASecondPublisherUnderOneNameIsNotARestart) {
+  Rig rig;
+  auto& live = *rig.live;
+  auto& r = rig.r;
+  live.send_status("live-0", 111);
+  ASSERT_TRUE(poll_until(r, [&] { return r.status() != nullptr; }));
+  for (int i = 0; i < 3; ++i) {
+    live.send_status("live-0", 222);  // the second worker (started later)
+    live.send_status("live-0", 111);  // the first, still there
+  }
+  live.send_status("live-0", 90);     // a third, started before both
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().duplicate_publishers >= 4; }));
+  EXPECT_EQ(r.counters().publisher_restarts, 1u) << "only the first sight of the second one looks like a restart";
+  EXPECT_EQ(r.duplicate_publisher(), "live-0");
+  live.send_status("live-0", 333);  // a real restart still counts
+  ASSERT_TRUE(poll_until(r, [&] { return r.counters().publisher_restarts == 2; }));
+}
+
 // Issue 21, finding 4: the latency samples of an engine that runs all day stay bounded.
 TEST(Receiver, LatencySamplesAreBoundedToTheNewest) {
   test::ScratchDir dir;

@@ -35,7 +35,9 @@ struct Receiver::Impl {
   SkeletonDefinition definition;
   StatusReport incoming_status;
   std::map<std::string, StatusReport> statuses;  // by publisher name
+  std::map<std::string, std::uint64_t> replaced_starts;  // by publisher name: the start time a restart replaced
   const StatusReport* status = nullptr;          // the latest, in statuses
+  std::string duplicate_publisher;               // the name two publishers were last seen under
   std::map<std::string, SubjectState> subjects;
   std::vector<std::string> subject_names;  // the map's keys in order, kept for subjects()
   std::string last_subject;
@@ -153,8 +155,21 @@ struct Receiver::Impl {
     const std::string publisher = message.topic.substr(prefix.size());
     if (statuses.size() >= max_publishers && !statuses.count(publisher)) return reject();  // bounded under any input
     const auto [it, first] = statuses.try_emplace(publisher);
-    // Per publisher: sharded workers each have their own start time, which is no restart.
-    const bool restarted = !first && it->second.started_ns != 0 && incoming_status.started_ns != it->second.started_ns;
+    // Per publisher: sharded workers each have their own start time, which is no restart. A
+    // restart starts later; a start time older than the current one, or the one a restart
+    // replaced coming back, is a second publisher under the same name (a second worker on an
+    // already served shard): counted, and never taken for a restart.
+    const std::uint64_t current = it->second.started_ns, incoming = incoming_status.started_ns;
+    if (!first && current != 0 && incoming != current) {
+      const auto replaced = replaced_starts.find(publisher);
+      if (incoming < current || (replaced != replaced_starts.end() && replaced->second == incoming)) {
+        ++counters.duplicate_publishers;
+        duplicate_publisher = publisher;
+        return ReceiverEvent::status;
+      }
+      replaced_starts[publisher] = current;
+    }
+    const bool restarted = !first && current != 0 && incoming != current;
     std::swap(it->second, incoming_status);
     status = &it->second;
     if (!restarted) return ReceiverEvent::status;
@@ -209,6 +224,7 @@ const SkeletonDefinition* Receiver::skeleton(const std::string& subject) const {
 
 const StatusReport* Receiver::status() const { return impl_->status; }
 const std::map<std::string, StatusReport>& Receiver::statuses() const noexcept { return impl_->statuses; }
+const std::string& Receiver::duplicate_publisher() const noexcept { return impl_->duplicate_publisher; }
 const ReceiverCounters& Receiver::counters() const noexcept { return impl_->counters; }
 const std::vector<double>& Receiver::pipeline_latency_ms() const noexcept { return impl_->pipeline_ms; }
 const std::vector<double>& Receiver::end_to_end_latency_ms() const noexcept { return impl_->end_to_end_ms; }

@@ -6,7 +6,8 @@
 
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
-#include "usolver/transport/message_limits.hpp"
+#include "usolver/transport/connection_guard.hpp"
+#include "usolver/transport/peer_limits.hpp"
 
 namespace usolver {
 
@@ -16,6 +17,7 @@ struct Publisher::Impl {
   Attach attach;
   std::string endpoint;
   zmq::socket_t socket;
+  std::unique_ptr<ConnectionGuard> guard;  // a bound TCP socket's cap on connections
 
   void make(int linger_ms) {
     socket = zmq::socket_t(context, zmq::socket_type::xpub);
@@ -24,10 +26,14 @@ struct Publisher::Impl {
     s.set(zmq::sockopt::sndhwm, 4096);  // messages per subscriber before drops (~17 s at 240 Hz)
     s.set(zmq::sockopt::xpub_verbose, 1);  // every subscribe reaches us, so each joiner is greeted
     s.set(zmq::sockopt::maxmsgsize, max_subscription_bytes);
+    s.set(zmq::sockopt::handshake_ivl, handshake_timeout_ms);
     // A worker behind a proxy: while the proxy is away nothing is queued for it, so no burst of
     // old poses follows its return.
     if (attach == Attach::connect) s.set(zmq::sockopt::immediate, 1);
     apply_security(s, security);
+    guard.reset();
+    if (attach == Attach::bind && endpoint.rfind("tcp://", 0) == 0)
+      guard = std::make_unique<ConnectionGuard>(context, s, max_connections_per_socket);
     if (attach == Attach::bind)
       s.bind(endpoint);
     else
@@ -70,6 +76,7 @@ Publisher::Publisher(Publisher&&) noexcept = default;
 Publisher& Publisher::operator=(Publisher&&) noexcept = default;
 
 bool Publisher::send(std::string_view topic, ByteView payload) noexcept {
+  if (impl_->guard) impl_->guard->service();
   try {
     auto& s = impl_->socket;
     if (!s.send(zmq::const_buffer(topic.data(), topic.size()),
@@ -83,6 +90,7 @@ bool Publisher::send(std::string_view topic, ByteView payload) noexcept {
 }
 
 int Publisher::take_new_subscriptions() noexcept {
+  if (impl_->guard) impl_->guard->service();
   int count = 0;
   try {
     zmq::message_t m;

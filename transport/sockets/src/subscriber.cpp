@@ -6,7 +6,7 @@
 
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
-#include "usolver/transport/message_limits.hpp"
+#include "usolver/transport/peer_limits.hpp"
 
 namespace usolver {
 namespace {
@@ -41,6 +41,7 @@ struct Subscriber::Impl {
     socket.set(zmq::sockopt::rcvhwm, 100000);  // a deep receive buffer: the reader, not ZeroMQ, decides what to skip
     socket.set(zmq::sockopt::reconnect_ivl, 50);
     socket.set(zmq::sockopt::maxmsgsize, max_data_message_bytes);
+    socket.set(zmq::sockopt::handshake_ivl, handshake_timeout_ms);
     for (const auto& prefix : prefixes) socket.set(zmq::sockopt::subscribe, prefix);
     apply_security(socket, security);
     if (security.role != SocketSecurity::Role::none) {

@@ -172,7 +172,7 @@ ByteView Encoder::encode(const StatusReport& s) {
   std::vector<flatbuffers::Offset<wire::SubjectCalibration>> cals;
   for (const auto& c : s.calibrations)
     cals.push_back(wire::CreateSubjectCalibration(fbb, fbb.CreateString(c.subject), fbb.CreateString(c.state), c.updates, c.rms_mm,
-                                                  c.skeleton_version));
+                                                  c.skeleton_version, fbb.CreateString(c.reason)));
   auto calibrations = fbb.CreateVector(cals);
   fbb.Finish(wire::CreateStatus(fbb, schema_version, s.time_ns, solver, model, s.rate_in_hz,
                                 s.rate_out_hz, s.frames_in, s.frames_out, s.dropped, s.skipped,
@@ -286,7 +286,9 @@ DecodeError decode(ByteView bytes, StatusReport& out) {
   out.calibrations.clear();
   if (s->calibrations())
     for (const auto* c : *s->calibrations())
-      if (c) out.calibrations.push_back({to_string(c->subject()), to_string(c->state()), c->updates(), c->rms_mm(), c->skeleton_version()});
+      if (c)
+        out.calibrations.push_back(
+            {to_string(c->subject()), to_string(c->state()), c->updates(), c->rms_mm(), c->skeleton_version(), to_string(c->reason())});
   return DecodeError::none;
 }
 

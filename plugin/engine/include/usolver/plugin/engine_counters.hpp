@@ -17,6 +17,7 @@ namespace usolver {
   X(unknown_labels, unknown_labels, "label occurrences not in the solver's marker slots")                \
   X(duplicate_labels, duplicate_labels, "labels seen twice in one frame")                                \
   X(non_finite, non_finite, "NaN / infinite coordinates, treated as occluded")                           \
+  X(out_of_range, out_of_range, "markers farther from the origin than max_marker_distance, treated as missing") \
   X(rejected, rejected_frames, "frames refused as malformed (e.g. a subject name too long)")             \
   X(source_restarts, source_restarts, "frame numbers jumped a window or more, ahead or back: a new take, " \
                                       "a replay loop, a corrupt or hostile number")                      \

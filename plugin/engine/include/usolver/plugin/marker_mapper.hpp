@@ -17,6 +17,7 @@ struct MappingReport {
   int unknown = 0;        ///< labels that are not in the profile (ignored)
   int duplicates = 0;     ///< labels seen twice in one frame (the first one wins)
   int non_finite = 0;     ///< NaN / infinite positions (treated as occluded)
+  int out_of_range = 0;   ///< finite positions farther from the origin than the capture volume allows (treated as missing)
 };
 
 /// Maps a frame's labeled markers onto a profile's slots by name (canonical_marker_label:
@@ -25,7 +26,9 @@ struct MappingReport {
 /// compare and a copy per marker.
 class MarkerMapper {
  public:
-  explicit MarkerMapper(std::vector<std::string> slots);
+  /// `max_distance_mm`: a position farther than this from the world origin is no marker of a
+  /// capture volume (treated as missing, counted); 0 = no limit.
+  explicit MarkerMapper(std::vector<std::string> slots, float max_distance_mm = 0);
 
   /// Fills positions_mm (slots * 3, zeros where unobserved) and observed (slots).
   MappingReport map(const MarkerFrame& frame, float* positions_mm, std::uint8_t* observed);
@@ -42,6 +45,7 @@ class MarkerMapper {
   void rebuild(const std::vector<std::string>& names);
 
   std::vector<std::string> slots_;
+  float max_distance_sq_ = 0;  // mm^2; 0 = no limit
   std::unordered_map<std::string, int> slot_of_;  // upper-case canonical name -> slot
   std::vector<std::string> cached_names_;
   std::vector<int> cached_slot_;  // per label in the cached list: slot, -1 unknown, -2 duplicate

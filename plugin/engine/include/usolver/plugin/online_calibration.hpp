@@ -45,7 +45,8 @@ class OnlineCalibration {
   void give(const std::string& subject);
   /// Stops refining `subject`; false when it is not known.
   bool freeze(const std::string& subject);
-  /// Forgets what was kept of `subject` (its source restarted); its actor stays until a new one.
+  /// Forgets what was kept of `subject` (its source restarted); its actor stays until a new one,
+  /// which waits for first_s of the new stream (never a refit on a handful of frames).
   void restart(const std::string& subject);
   /// Forgets `subject` altogether (it went silent and was dropped); a calibration under way for
   /// it is thrown away when it ends. Waits for the lock: the worker holds it only to copy a ring.
@@ -62,6 +63,7 @@ class OnlineCalibration {
     std::uint64_t first_ns = 0, last_kept_ns = 0, due_ns = 0;
     bool busy = false;
     bool forgotten = false;            // while busy: drop the result, and the subject unless it came back
+    bool restarted = false;            // its source restarted: the next refit waits first_s of new stream
     std::optional<fit::Actor> result;
   };
   void work();

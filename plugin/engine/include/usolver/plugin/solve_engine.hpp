@@ -21,6 +21,10 @@ struct EngineOptions {
   /// A subject with no frame for this many seconds is dropped: its slot is free for another name,
   /// its window, stream, calibration and skeleton are gone (counted: subjects_dropped). 0 = never.
   double subject_timeout_s = 5;
+  /// A marker farther than this from the world origin (mm) is treated as missing and counted
+  /// (out_of_range): no capture volume is 20 m across, and one wild marker must not fling the
+  /// skeleton kilometres. 0 = no limit.
+  float max_marker_distance_mm = 20'000;
   /// Calibrate each subject's actor from its stream (needs the solver's markers to be the shipped
   /// layout's); a subject in `actors` is solved with that actor instead.
   bool online_calibration = true;

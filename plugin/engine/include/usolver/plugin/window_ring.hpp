@@ -20,6 +20,7 @@ struct FrameStamp {
 struct Admission {
   enum Kind { appended, restarted, duplicate, out_of_order } kind = appended;
   std::int64_t gap = 0;  ///< source frames never received before this one, 0..T-1 (0 = contiguous)
+  std::uint64_t missing = 0;  ///< frame numbers between the newest and this one when it is ahead (a restart's too)
 };
 
 /// The last T frames of one subject in slot order, always readable as one contiguous

@@ -16,6 +16,7 @@ struct PipelineCounters {
   std::uint64_t unknown_labels = 0;  ///< label occurrences not in the profile
   std::uint64_t duplicate_labels = 0;
   std::uint64_t non_finite = 0;      ///< NaN / infinite coordinates, treated as occluded
+  std::uint64_t out_of_range = 0;    ///< markers beyond --max-marker-distance, treated as missing
   std::uint64_t source_restarts = 0; ///< a subject's frame numbers jumped a window or more
   std::uint64_t subjects_refused = 0;///< frames of subjects beyond the engine's subject limit
   std::uint64_t subjects_dropped = 0;///< subjects silent for the subject timeout, dropped (slots given back)

@@ -2,6 +2,7 @@
 // Calibrates an actor's bones and marker placements from a stretch of their own capture, from
 // the markers alone (no solve given): bundle adjustment over frames picked for pose variety.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "usolver/fit/kinematic_fit.hpp"
@@ -40,6 +41,7 @@ struct BodyCalibration {
   std::vector<Constraint> markers;       ///< per marker offset
   std::vector<Constraint> bones;         ///< per joint (the root's is empty)
   double rms_mm = 0;                     ///< over every seen marker of every picked frame
+  std::string implausible;               ///< why the body cannot be a person's (actor_plausibility.hpp); "" = it can
 };
 
 /// Bundle adjustment over a stretch of `frames` frames (markers * 3 floats and markers flags

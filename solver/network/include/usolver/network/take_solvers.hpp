@@ -53,6 +53,7 @@ class TakeSolver {
 /// usolver-calibrate's calibration of the actor in frames [first, first + count) of `slotted`
 /// (info.markers order; count < 0: to the end), with `layout` (a layout model) as the prior on
 /// marker offsets and info's reference skeleton as the template; `picks` frames for pose variety.
+/// Throws BadInputError saying why when the markers give no plausible actor (actor_plausibility.hpp).
 fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
                           int first = 0, int count = -1, int picks = 60, fit::BodyCalibration* report = nullptr);
 

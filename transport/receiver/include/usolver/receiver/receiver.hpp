@@ -68,6 +68,8 @@ class USOLVER_RECEIVER_API Receiver {
   /// The latest Status of each publisher by name (its topic's "status/<name>": "live", or
   /// "live-0", "live-1", ... for sharded workers behind usolver-proxy).
   const std::map<std::string, StatusReport>& statuses() const noexcept;
+  /// The Status name two publishers were last seen under ("" = never; counters().duplicate_publishers).
+  const std::string& duplicate_publisher() const noexcept;
 
   const ReceiverCounters& counters() const noexcept;
   /// Per accepted pose, the newest ReceiverOptions::latency_samples or more, oldest first:

@@ -19,6 +19,8 @@ struct ReceiverCounters {
   std::uint64_t skeleton_requests = 0;       ///< re-fetches asked for, a pose named an unknown version
   std::uint64_t poses_without_skeleton = 0;  ///< poses whose skeleton version was not (yet) known
   std::uint64_t publisher_restarts = 0;      ///< the publisher's start time changed
+  std::uint64_t duplicate_publishers = 0;    ///< Status from a second publisher under one name (two
+                                             ///< workers on one shard): never taken for a restart
   std::uint64_t reconnects = 0;              ///< sockets rebuilt after a silence
   std::uint64_t refused_handshakes = 0;      ///< CURVE handshakes that failed (a key not admitted, a
                                              ///< wrong server key); retried every second

@@ -14,7 +14,9 @@ namespace usolver {
 
 /// A bound ZeroMQ XPUB socket sending [topic, payload] messages. Move-only; owned by one thread.
 /// XPUB (rather than PUB) lets the owner see subscribers arrive, to resend state to late joiners.
-/// What it reads from a peer (subscriptions) is capped at max_subscription_bytes a message.
+/// What it reads from a peer (subscriptions) is capped at max_subscription_bytes a message; a
+/// bound TCP one holds at most max_connections_per_socket connections (ConnectionGuard, serviced
+/// on send and take_new_subscriptions), each given handshake_timeout_ms to authenticate.
 class Publisher {
  public:
   /// How it reaches its subscribers: it binds the endpoint they connect to, or (behind a proxy's

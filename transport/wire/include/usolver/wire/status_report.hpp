@@ -9,10 +9,11 @@ namespace usolver {
 /// One subject's actor calibration as a Status carries it.
 struct CalibrationReport {
   std::string subject;
-  std::string state;                  ///< none, collecting, calibrated, frozen or given
+  std::string state;                  ///< none, collecting, calibrated, frozen, given or rejected
   std::uint32_t updates = 0;          ///< actors calibrated from the stream so far
   float rms_mm = 0.f;                 ///< marker residual of the newest one
   std::uint64_t skeleton_version = 0; ///< of the SkeletonDefinition its poses index into
+  std::string reason;                 ///< why its last calibration was refused; "" = it was not
 };
 
 struct StatusReport {

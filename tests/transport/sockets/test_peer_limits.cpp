@@ -17,7 +17,7 @@
 #include <zmq.hpp>
 
 #include "usolver/transport/curve_keys.hpp"
-#include "usolver/transport/message_limits.hpp"
+#include "usolver/transport/peer_limits.hpp"
 #include "usolver/transport/publisher.hpp"
 #include "usolver/transport/subscriber.hpp"
 #include "usolver/wire/codec.hpp"
@@ -85,7 +85,7 @@ sockaddr_in loopback(int port) {
 
 }  // namespace
 
-TEST(MessageLimits, APeerDeclaringAHugeFrameToAPublisherIsDisconnectedAndCostsNoMemory) {
+TEST(PeerLimits, APeerDeclaringAHugeFrameToAPublisherIsDisconnectedAndCostsNoMemory) {
   zmq::context_t ctx(1);
   Publisher pub(ctx, "tcp://127.0.0.1:*");
   const long before_kb = resident_kb();
@@ -97,7 +97,7 @@ TEST(MessageLimits, APeerDeclaringAHugeFrameToAPublisherIsDisconnectedAndCostsNo
   EXPECT_LT(resident_kb() - before_kb, 16 * 1024) << "the publisher held the declared frame's memory";
 }
 
-TEST(MessageLimits, ACurveServerDisconnectsAHugeFrameBeforeAuthentication) {
+TEST(PeerLimits, ACurveServerDisconnectsAHugeFrameBeforeAuthentication) {
   zmq::context_t ctx(1);
   Publisher pub(ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(generate_curve_key_pair()));
   const long before_kb = resident_kb();
@@ -109,7 +109,7 @@ TEST(MessageLimits, ACurveServerDisconnectsAHugeFrameBeforeAuthentication) {
   EXPECT_LT(resident_kb() - before_kb, 16 * 1024);
 }
 
-TEST(MessageLimits, ASourceDeclaringAHugeFrameToASubscriberIsDisconnected) {
+TEST(PeerLimits, ASourceDeclaringAHugeFrameToASubscriberIsDisconnected) {
   const int listener = tcp_socket();
   auto addr = loopback(0);
   ASSERT_EQ(::bind(listener, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
@@ -131,7 +131,7 @@ TEST(MessageLimits, ASourceDeclaringAHugeFrameToASubscriberIsDisconnected) {
 
 // The cap must leave room for the largest legitimate message: a MarkerFrame at the decoder's
 // marker limit with long labels.
-TEST(MessageLimits, TheLargestLegitimateMarkerFrameFitsWithAMargin) {
+TEST(PeerLimits, TheLargestLegitimateMarkerFrameFitsWithAMargin) {
   MarkerFrame f;
   f.subject = std::string(63, 's');
   for (std::size_t i = 0; i < max_markers_per_frame; ++i) {
@@ -142,4 +142,67 @@ TEST(MessageLimits, TheLargestLegitimateMarkerFrameFitsWithAMargin) {
   Encoder enc;
   const auto bytes = enc.encode(f);
   EXPECT_LT(static_cast<std::int64_t>(bytes.size) * 2, max_data_message_bytes) << bytes.size << " bytes";
+}
+
+namespace {
+
+// True when the peer closed `fd` (EOF or a reset), waiting up to `patience`.
+bool closed_by_peer(int fd, std::chrono::milliseconds patience) {
+  timeval tv{0, static_cast<suseconds_t>(std::chrono::microseconds(patience).count())};
+  if (patience >= 1s) tv = {static_cast<time_t>(patience.count() / 1000), static_cast<suseconds_t>((patience.count() % 1000) * 1000)};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char buffer[256];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n == 0) return true;
+    if (n < 0) return errno == ECONNRESET;  // EAGAIN: still open after `patience`
+  }
+}
+
+}  // namespace
+
+// Issue 30, finding 5: 1,100 idle TCP connections under `ulimit -n 1024` left usolver-live
+// spinning on accept, an admitted receiver getting nothing. A listening socket holds at most
+// max_connections_per_socket; past it the ones that never finished a handshake go first, and a
+// peer that never finishes one is disconnected after handshake_timeout_ms anyway.
+TEST(PeerLimits, IdleConnectionsPastTheCapAreCutAndAdmittedPeersStillServed) {
+  zmq::context_t ctx(1);
+  Publisher pub(ctx, "tcp://127.0.0.1:*");
+  const auto addr = loopback(port_of(pub.endpoint()));
+  Subscriber receiver(ctx, pub.endpoint(), {"pose/"});
+  const std::uint8_t payload[] = {7};
+  ReceivedMessage m;
+  bool served = false;
+  for (int i = 0; i < 300 && !served; ++i) {
+    pub.send("pose/a", {payload, 1});
+    served = receiver.receive(m, 10ms);
+  }
+  ASSERT_TRUE(served);
+  const int flood = max_connections_per_socket + 24;
+  std::vector<int> idle;
+  for (int i = 0; i < flood; ++i) {
+    const int fd = tcp_socket();
+    ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+    idle.push_back(fd);
+  }
+  for (int i = 0; i < 50; ++i) {  // the owner's loop: the guard is serviced as it sends
+    pub.take_new_subscriptions();
+    std::this_thread::sleep_for(10ms);
+  }
+  int cut = 0;
+  for (const int fd : idle) cut += closed_by_peer(fd, 1ms) ? 1 : 0;
+  EXPECT_GE(cut, 24) << "connections past the cap were kept";
+  EXPECT_LT(cut, flood) << "every idle connection was cut at once, not just those past the cap";
+  served = false;
+  for (int i = 0; i < 300 && !served; ++i) {
+    pub.send("pose/a", {payload, 1});
+    served = receiver.receive(m, 10ms);
+  }
+  EXPECT_TRUE(served) << "the handshaken receiver lost its place";
+  // Those never handshaken are gone once their handshake time is up.
+  std::this_thread::sleep_for(std::chrono::milliseconds(handshake_timeout_ms + 500));
+  int open = 0;
+  for (const int fd : idle) open += closed_by_peer(fd, 1ms) ? 0 : 1;
+  EXPECT_EQ(open, 0) << "idle connections outlived the handshake timeout";
+  for (const int fd : idle) ::close(fd);
 }

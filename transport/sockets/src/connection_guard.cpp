@@ -1,0 +1,113 @@
+#include "usolver/transport/connection_guard.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+
+#include <atomic>
+#include <cstring>
+#include <map>
+#include <string>
+#include <zmq.hpp>
+
+#include "usolver/core/clock.hpp"
+
+namespace usolver {
+namespace {
+
+constexpr int watched_events = ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_HANDSHAKE_SUCCEEDED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_CLOSED |
+                               ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                               ZMQ_EVENT_HANDSHAKE_FAILED_AUTH;
+
+std::string monitor_endpoint() {
+  static std::atomic<std::uint64_t> next{0};
+  return "inproc://usolver-connection-guard-" + std::to_string(next++);
+}
+
+}  // namespace
+
+struct ConnectionGuard::Impl {
+  zmq::socket_t monitor;
+  int max_connections;
+  struct Connection {
+    std::uint64_t accepted_ns = 0;
+    bool handshaken = false;
+  };
+  std::map<int, Connection> open;  // by descriptor
+  std::uint64_t cut = 0;
+  std::uint64_t last_warning_ns = 0;
+
+  void take_events() {
+    zmq::message_t event, address;
+    while (monitor.recv(event, zmq::recv_flags::dontwait)) {
+      if (!event.more() || event.size() < 6) continue;  // frame 1: event (uint16) and value (int32); frame 2: address
+      (void)monitor.recv(address, zmq::recv_flags::dontwait);
+      std::uint16_t id = 0;
+      std::int32_t fd = 0;
+      std::memcpy(&id, event.data(), 2);
+      std::memcpy(&fd, static_cast<const char*>(event.data()) + 2, 4);
+      if (id == ZMQ_EVENT_ACCEPTED) open[fd] = {monotonic_ns(), false};
+      else if (id == ZMQ_EVENT_HANDSHAKE_SUCCEEDED) {
+        if (auto it = open.find(fd); it != open.end()) it->second.handshaken = true;
+      } else if (id == ZMQ_EVENT_DISCONNECTED || id == ZMQ_EVENT_CLOSED) {
+        open.erase(fd);
+      }
+    }
+  }
+
+  // The connection to give up: the longest waiting for its handshake, else the newest.
+  std::map<int, Connection>::iterator victim() {
+    auto pick = open.end();
+    for (auto it = open.begin(); it != open.end(); ++it)
+      if (!it->second.handshaken && (pick == open.end() || it->second.accepted_ns < pick->second.accepted_ns)) pick = it;
+    if (pick != open.end()) return pick;
+    for (auto it = open.begin(); it != open.end(); ++it)
+      if (pick == open.end() || it->second.accepted_ns > pick->second.accepted_ns) pick = it;
+    return pick;
+  }
+
+  void enforce() {
+    int over = static_cast<int>(open.size()) - max_connections;
+    if (over <= 0) return;
+    for (; over > 0; --over) {
+      auto it = victim();
+      // ZeroMQ owns the descriptor: shutting it down (never closing it) makes its I/O thread see
+      // the peer leave and close the connection itself, which the monitor then reports.
+      ::shutdown(it->first, SHUT_RDWR);
+      open.erase(it);
+      ++cut;
+    }
+    const auto now = monotonic_ns();
+    if (now - last_warning_ns >= 1'000'000'000) {
+      last_warning_ns = now;
+      spdlog::warn("more than {} connections on one socket: {} cut so far (those waiting longest for their handshake first)",
+                   max_connections, cut);
+    }
+  }
+};
+
+ConnectionGuard::ConnectionGuard(zmq::context_t& context, zmq::socket_t& watched, int max_connections)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->max_connections = max_connections;
+  const auto at = monitor_endpoint();
+  if (zmq_socket_monitor(watched.handle(), at.c_str(), watched_events) != 0) throw zmq::error_t();
+  impl_->monitor = zmq::socket_t(context, zmq::socket_type::pair);
+  impl_->monitor.set(zmq::sockopt::linger, 0);
+  impl_->monitor.connect(at);
+}
+
+ConnectionGuard::~ConnectionGuard() = default;
+ConnectionGuard::ConnectionGuard(ConnectionGuard&&) noexcept = default;
+ConnectionGuard& ConnectionGuard::operator=(ConnectionGuard&&) noexcept = default;
+
+void ConnectionGuard::service() noexcept {
+  try {
+    impl_->take_events();
+    impl_->enforce();
+  } catch (const zmq::error_t&) {  // the context is ending
+  }
+}
+
+int ConnectionGuard::open_connections() const noexcept { return static_cast<int>(impl_->open.size()); }
+std::uint64_t ConnectionGuard::cut() const noexcept { return impl_->cut; }
+
+}  // namespace usolver
