@@ -2,6 +2,9 @@
 // Where tests find the shared data, the built tools and scratch space.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,6 +15,21 @@ namespace usolver::test {
 inline std::filesystem::path shared_dir() { return USOLVER_SHARED_DIR; }
 inline std::filesystem::path bin_dir() { return USOLVER_BIN_DIR; }
 inline std::filesystem::path source_dir() { return USOLVER_SOURCE_DIR; }
+
+/// A loopback TCP port nothing listens on just now (the kernel's pick for a moment's bind), for a
+/// test whose tools must bind a fixed tcp:// endpoint; "tcp://127.0.0.1:PORT".
+inline std::string free_loopback_endpoint() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  int port = 0;
+  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  if (fd >= 0) ::close(fd);
+  return "tcp://127.0.0.1:" + std::to_string(port);
+}
 
 /// A fresh scratch folder under the system temp dir, removed when the test's object dies.
 class ScratchDir {

@@ -777,6 +777,36 @@ TEST(Tools, ARevokedReceiverIsCutOffWhileAnAdmittedOneStays) {
 
 // Issue 21 item 6: two subjects, two workers (sharded by subject name) behind usolver-proxy, one
 // listener on the proxy: every frame of both, each solved by its own worker.
+// Issue 30, finding "stale poses after a proxy restart": with the proxy down 5 s the listener's
+// end-to-end p99 was 4.9 s once it came back (the worker's connecting socket had queued them).
+// Now nothing is queued for an absent proxy, and no pose over a second old reaches a receiver.
+TEST(Tools, AfterAProxyOutageNoReceiverGetsOldPoses) {
+  test::ScratchDir dir;
+  // TCP, as on a stage: the worker's connecting socket keeps its pipe (and would queue) while it reconnects.
+  const std::string in = "ipc://" + (dir / "in.ipc"), workers = test::free_loopback_endpoint(), out = "ipc://" + (dir / "out.ipc");
+  const std::vector<std::string> proxy_args{"--workers", workers, "--out", out};
+  auto proxy = std::make_unique<test::Process>(tool("proxy"), proxy_args, dir / "proxy1.out", dir / "proxy1.err");
+  test::Process live(tool("live"), {"--in", in, "--out", workers, "--out-connect", "--solver", "cluster"}, dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--duration", "11"}, dir / "listen.out", dir / "listen.err");
+  test::Process replay(tool("replay"), {demo_capture(), "--to", in, "--rate", "1", "--loop", "--wait", "1"}, dir / "replay.out",
+                       dir / "replay.err");
+  std::this_thread::sleep_for(3s);
+  proxy->signal(SIGINT);
+  ASSERT_EQ(proxy->wait(5s), 0) << proxy->err();
+  std::this_thread::sleep_for(3s);  // the worker keeps solving 120 poses a second into nowhere
+  proxy = std::make_unique<test::Process>(tool("proxy"), proxy_args, dir / "proxy2.out", dir / "proxy2.err");
+  EXPECT_EQ(listen.wait(30s), 0) << listen.err();
+  for (auto* p : {&replay, &live}) p->signal(SIGINT);
+  EXPECT_EQ(replay.wait(10s), 0);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  proxy->signal(SIGINT);
+  EXPECT_EQ(proxy->wait(5s), 0);
+  const auto summary = nlohmann::json::parse(listen.out());
+  EXPECT_GT(summary["frames"].get<int>(), 300) << "no poses after the proxy came back";
+  EXPECT_EQ(summary["stale"], 0) << "poses queued while the proxy was away reached the receiver";
+  EXPECT_LT(summary["end_to_end_latency_ms"]["max"].get<double>(), 1000.0) << listen.out();
+}
+
 TEST(Tools, ShardedWorkersBehindOneProxyDeliverEveryFrame) {
   test::ScratchDir dir;
   const std::string in = "ipc://" + (dir / "in.ipc"), workers = "ipc://" + (dir / "workers.ipc"), out = "ipc://" + (dir / "out.ipc");
