@@ -79,7 +79,8 @@ int write_report(Options o) {
     const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
     const fit::Actor a = o.actor.empty() ? calibrate_take(info, layout, slotted) : fit::load_actor(o.actor);
     const fit::KinematicBody body = fit::body_for(a, info.joints, info.parents, info.markers,
-                                                  fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout), o.actor);
+                                                  fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout),
+                                                  o.actor.empty() ? fit::actor_label(a) : o.actor);
     actor = {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)};
     actor_fact = o.actor.empty() ? "calibrated on this take (RMS " + std::to_string(a.rms_mm).substr(0, 4) + " mm)" : o.actor;
   } else if (!o.actor.empty()) {

@@ -12,6 +12,7 @@
 #include <thread>
 #include <utility>
 
+#include "usolver/fit/actor_plausibility.hpp"
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/window_ring.hpp"
 #include "usolver/core/clock.hpp"
@@ -493,8 +494,13 @@ void SolveEngine::set_actor(const std::string& subject, fit::Actor actor) {
   const SkeletonDefinition& raw = impl_->solver->skeleton();
   const std::vector<int> parents(raw.parents.begin(), raw.parents.end());
   if (actor.joints != raw.joint_names || actor.body.parents != parents)
-    throw BadInputError("actor " + actor.name + ": its skeleton (" + actor.skeleton + ", " + std::to_string(actor.joints.size()) +
+    throw BadInputError(fit::actor_label(actor) + ": its skeleton (" + actor.skeleton + ", " + std::to_string(actor.joints.size()) +
                         " joints) is not the " + impl_->info.solver + " solver's (" + std::to_string(raw.joint_names.size()) + " joints)");
+  fit::KinematicBody reference;  // the solver's own bones: what a person's are measured against
+  reference.parents = parents;
+  for (const auto& r : raw.rest_offsets) reference.bone_mm.emplace_back(r.x, r.y, r.z);
+  if (const auto problem = fit::bone_implausibility(actor.body, reference, raw.joint_names); !problem.empty())
+    throw BadInputError(fit::actor_label(actor) + ": not a person's skeleton: " + problem);
   std::lock_guard<std::mutex> lock(impl_->actors_mutex);
   impl_->new_actors.insert_or_assign(subject, std::move(actor));
   impl_->have_new_actors = true;

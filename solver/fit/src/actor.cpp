@@ -1,5 +1,7 @@
 #include "usolver/fit/actor.hpp"
 
+#include "usolver/fit/actor_plausibility.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -124,6 +126,8 @@ void save_actor(const Actor& a, const std::string& path) {
   if (!out) throw BadInputError(path + ": cannot write the actor file");
 }
 
+std::string actor_label(const Actor& actor) { return actor.name.empty() ? "the unnamed actor" : "actor '" + actor.name + "'"; }
+
 KinematicBody body_for(const Actor& a, const std::vector<std::string>& joints, const std::vector<int>& parents,
                        const std::vector<std::string>& markers, const KinematicBody& fallback, const std::string& where) {
   if (a.joints != joints)
@@ -144,6 +148,8 @@ KinematicBody body_for(const Actor& a, const std::vector<std::string>& joints, c
     ++found;
   }
   if (found == 0) throw BadInputError(where + ": none of the solver's markers is in the actor file");
+  if (const auto problem = bone_implausibility(b, fallback, joints); !problem.empty())
+    throw BadInputError(where + ": not a person's skeleton: " + problem);
   return b;
 }
 

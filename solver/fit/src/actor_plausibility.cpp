@@ -15,6 +15,22 @@ std::string mm(double v) {
 
 }  // namespace
 
+std::string bone_implausibility(const KinematicBody& body, const KinematicBody& templ, const std::vector<std::string>& joints,
+                                const PlausibilityLimits& limits) {
+  for (int j = 1; j < templ.joints() && j < body.joints(); ++j) {
+    const double t = templ.bone_mm[j].norm(), b = body.bone_mm[j].norm();
+    if (t < 30) continue;
+    const double ratio = b / t;
+    if (!(ratio >= limits.min_bone_ratio && ratio <= limits.max_bone_ratio)) {
+      char text[160];
+      std::snprintf(text, sizeof text, " is %.0f mm, %.2f of the template's %.0f mm (expected %.2f..%.2f)", b, ratio, t,
+                    limits.min_bone_ratio, limits.max_bone_ratio);
+      return "bone " + (static_cast<std::size_t>(j) < joints.size() ? joints[j] : std::to_string(j)) + text;
+    }
+  }
+  return {};
+}
+
 std::string implausibility(const KinematicBody& body, const KinematicBody& templ, const std::vector<std::string>& joints,
                            const std::vector<double>& marker_rms_mm, const float* xyz_mm,
                            const std::uint8_t* observed, const std::vector<int>& picked, const PlausibilityLimits& limits) {
@@ -44,18 +60,7 @@ std::string implausibility(const KinematicBody& body, const KinematicBody& templ
       return "median marker residual " + mm(median) + " RMS (at most " + mm(limits.max_median_rms_mm) +
              "): the markers are not this skeleton's";
   }
-  for (int j = 1; j < templ.joints() && j < body.joints(); ++j) {
-    const double t = templ.bone_mm[j].norm(), b = body.bone_mm[j].norm();
-    if (t < 30) continue;
-    const double ratio = b / t;
-    if (!(ratio >= limits.min_bone_ratio && ratio <= limits.max_bone_ratio)) {
-      char text[160];
-      std::snprintf(text, sizeof text, " is %.0f mm, %.2f of the template's %.0f mm (expected %.2f..%.2f)", b, ratio, t,
-                    limits.min_bone_ratio, limits.max_bone_ratio);
-      return "bone " + (static_cast<std::size_t>(j) < joints.size() ? joints[j] : std::to_string(j)) + text;
-    }
-  }
-  return {};
+  return bone_implausibility(body, templ, joints, limits);
 }
 
 }  // namespace usolver::fit

@@ -84,7 +84,7 @@ class NetworkTakeSolver final : public TakeSolver {
   bool use_actor(const fit::Actor& actor) override {
     if (!model_.info().config.actor) return false;
     const ModelInfo& i = model_.info();
-    body_ = fit::body_for(actor, i.joints, i.parents, i.markers, template_, "actor " + actor.name);
+    body_ = fit::body_for(actor, i.joints, i.parents, i.markers, template_, fit::actor_label(actor));
     actor_ = offsets_of(body_);
     return true;
   }
@@ -109,7 +109,7 @@ class NetworkTakeSolver final : public TakeSolver {
     for (int t = 0; t < F; ++t) {
       for (; next < schedule.size() && schedule[next].first <= t; ++next) {
         finish_stretch(t);
-        body = fit::body_for(schedule[next].second, i.joints, i.parents, i.markers, template_, "actor " + schedule[next].second.name);
+        body = fit::body_for(schedule[next].second, i.joints, i.parents, i.markers, template_, fit::actor_label(schedule[next].second));
         set_stream_actor(*stream, state, offsets_of(body));
       }
       solve_next_frame(*stream, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
@@ -156,7 +156,7 @@ class KinematicTakeSolver final : public TakeSolver {
   bool causal() const override { return true; }
   std::int64_t parameter_count() const override { return 0; }
   bool use_actor(const fit::Actor& actor) override {
-    body_ = fit::body_for(actor, info_.joints, info_.parents, info_.markers, template_, "actor " + actor.name);
+    body_ = fit::body_for(actor, info_.joints, info_.parents, info_.markers, template_, fit::actor_label(actor));
     actor_ = true;
     return true;
   }

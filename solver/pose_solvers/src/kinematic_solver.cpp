@@ -24,7 +24,7 @@ class KinematicStream final : public SolverStream {
   }
   void reset() noexcept override { fitter_.reset(); }
   bool use_actor(const fit::Actor& actor) override {
-    fitter_ = fit::KinematicFitter(fit::body_for(actor, info_.joints, info_.parents, info_.markers, template_, "actor " + actor.name));
+    fitter_ = fit::KinematicFitter(fit::body_for(actor, info_.joints, info_.parents, info_.markers, template_, fit::actor_label(actor)));
     return true;
   }
 

@@ -99,3 +99,22 @@ TEST(Actor, ABodyForASolverTakesItsMarkersByNameAndRefusesAnotherSkeleton) {
   other[2] = "chest";
   EXPECT_THROW(body_for(a, other, a.body.parents, markers, fallback, "test"), BadInputError);
 }
+
+// Issue 30, the small findings: an actor with every bone 1,499 mm was accepted silently, and a
+// message about an unnamed actor printed "actor : ...".
+TEST(Actor, ABodyForASolverRefusesBonesNoPersonHasAndNamesTheActor) {
+  Actor a = toy_actor();
+  for (auto& b : a.body.bone_mm)
+    if (b.norm() > 0) b = b.normalized() * 1499;
+  const KinematicBody templ = toy::body();
+  try {
+    (void)body_for(a, a.joints, a.body.parents, a.markers, templ, actor_label(a));
+    FAIL() << "an actor of 1,499 mm bones was used";
+  } catch (const BadInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a person's skeleton: bone"), std::string::npos) << e.what();
+  }
+  a.name.clear();
+  EXPECT_EQ(actor_label(a), "the unnamed actor");
+  a.name = "cmu-01";
+  EXPECT_EQ(actor_label(a), "actor 'cmu-01'");
+}

@@ -31,9 +31,13 @@ struct Actor {
 Actor load_actor(const std::string& path);
 void save_actor(const Actor& actor, const std::string& path);
 
+/// "actor 'NAME'", or "the unnamed actor": how messages name it.
+std::string actor_label(const Actor& actor);
+
 /// The actor's body in the slot order of a solver (`joints`, `parents`, `markers`): markers the
 /// actor lacks keep `fallback`'s (the template) placement. Throws BadInputError, naming `where`,
-/// when the actor's skeleton is not the solver's.
+/// when the actor's skeleton is not the solver's or its bones cannot be a person's against the
+/// template's (bone_implausibility: an actor with every bone 1,499 mm is refused).
 KinematicBody body_for(const Actor& actor, const std::vector<std::string>& joints, const std::vector<int>& parents,
                        const std::vector<std::string>& markers, const KinematicBody& fallback, const std::string& where);
 

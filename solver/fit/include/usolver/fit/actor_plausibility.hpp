@@ -20,6 +20,11 @@ struct PlausibilityLimits {
   double max_distance_mm = 20'000;     ///< from the world origin: a capture volume
 };
 
+/// Why `body`'s bones cannot be a person's against `templ`'s (each of 30 mm or more within
+/// min..max_bone_ratio of it), or "": the check a given actor file gets too.
+std::string bone_implausibility(const KinematicBody& body, const KinematicBody& templ, const std::vector<std::string>& joints,
+                                const PlausibilityLimits& limits = {});
+
 /// Why `body` (joints named by `joints`, calibrated from `templ` on `frames` frames of markers in the layout's slots, mm
 /// world; `picked` the frames it used) cannot be a person, or "" when it can: markers that cannot
 /// be one body's, a median of the per-marker residuals `marker_rms_mm` (markers never seen: < 0)
