@@ -9,6 +9,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "monitor_endpoint.hpp"
 #include "usolver/core/clock.hpp"
 
 namespace usolver {
@@ -17,11 +18,6 @@ namespace {
 constexpr int watched_events = ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_HANDSHAKE_SUCCEEDED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_CLOSED |
                                ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
                                ZMQ_EVENT_HANDSHAKE_FAILED_AUTH;
-
-std::string monitor_endpoint() {
-  static std::atomic<std::uint64_t> next{0};
-  return "inproc://usolver-connection-guard-" + std::to_string(next++);
-}
 
 }  // namespace
 
@@ -88,7 +84,7 @@ struct ConnectionGuard::Impl {
 ConnectionGuard::ConnectionGuard(zmq::context_t& context, zmq::socket_t& watched, int max_connections)
     : impl_(std::make_unique<Impl>()) {
   impl_->max_connections = max_connections;
-  const auto at = monitor_endpoint();
+  const auto at = detail::monitor_endpoint("connection-guard");
   if (zmq_socket_monitor(watched.handle(), at.c_str(), watched_events) != 0) throw zmq::error_t();
   impl_->monitor = zmq::socket_t(context, zmq::socket_type::pair);
   impl_->monitor.set(zmq::sockopt::linger, 0);

@@ -6,6 +6,7 @@
 
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
+#include "monitor_endpoint.hpp"
 #include "usolver/transport/peer_limits.hpp"
 
 namespace usolver {
@@ -14,11 +15,6 @@ namespace {
 constexpr std::uint64_t handshake_retry_ns = 1'000'000'000;  // after a refused handshake
 constexpr int handshake_failures = ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
                                    ZMQ_EVENT_HANDSHAKE_FAILED_AUTH;
-
-std::string monitor_endpoint() {
-  static std::atomic<std::uint64_t> next{0};
-  return "inproc://usolver-subscriber-monitor-" + std::to_string(next++);
-}
 
 }  // namespace
 
@@ -45,7 +41,7 @@ struct Subscriber::Impl {
     for (const auto& prefix : prefixes) socket.set(zmq::sockopt::subscribe, prefix);
     apply_security(socket, security);
     if (security.role != SocketSecurity::Role::none) {
-      const auto at = monitor_endpoint();
+      const auto at = detail::monitor_endpoint("subscriber");
       if (zmq_socket_monitor(socket.handle(), at.c_str(), handshake_failures) != 0) throw zmq::error_t();
       monitor = zmq::socket_t(context, zmq::socket_type::pair);
       monitor.set(zmq::sockopt::linger, 0);
