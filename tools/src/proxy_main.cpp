@@ -25,7 +25,8 @@ using namespace usolver;
 
 constexpr const char* control_endpoint = "inproc://usolver-proxy-control";
 
-// A listening socket and, on TCP, the cap on its connections (attached before it binds).
+// A listening socket and, on TCP, the cap on its connections (attached before it binds;
+// destroyed before it, as members go in reverse order).
 struct Listening {
   zmq::socket_t socket;
   std::unique_ptr<ConnectionGuard> guard;
@@ -140,8 +141,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<ZapAuthenticator> authenticator;
     if (security.role == SocketSecurity::Role::curve_server)
       authenticator = std::make_unique<ZapAuthenticator>(context, curve.clients_dir);
-    std::unique_ptr<ConnectionGuard> workers_guard;
-    auto from_workers = bound(context, zmq::socket_type::xsub, workers, 100000, &workers_guard);
+    Listening from_workers;  // its guard goes before its socket
+    from_workers.socket = bound(context, zmq::socket_type::xsub, workers, 100000, &from_workers.guard);
     auto to_receivers = receivers_socket(context, out, security);
     const std::string bound_out = to_receivers.socket.get(zmq::sockopt::last_endpoint);  // a "*" port stays the same when remade
     auto control = bound(context, zmq::socket_type::pair, control_endpoint);
@@ -152,9 +153,9 @@ int main(int argc, char** argv) {
       bool revoked = false;
       std::thread steering([&] {
         pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // the one thread that takes SIGINT / SIGTERM
-        revoked = steer(context, start_ns, duration_s, authenticator.get(), {workers_guard.get(), to_receivers.guard.get()}, statistics);
+        revoked = steer(context, start_ns, duration_s, authenticator.get(), {from_workers.guard.get(), to_receivers.guard.get()}, statistics);
       });
-      const int rc = zmq_proxy_steerable(from_workers.handle(), to_receivers.socket.handle(), nullptr, control.handle());
+      const int rc = zmq_proxy_steerable(from_workers.socket.handle(), to_receivers.socket.handle(), nullptr, control.handle());
       const int error = rc != 0 ? zmq_errno() : 0;
       if (rc != 0) request_stop();  // the proxy failed: so does the steering
       steering.join();

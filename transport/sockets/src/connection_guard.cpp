@@ -22,6 +22,7 @@ constexpr int watched_events = ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_HANDSHAKE_SUCCEEDE
 }  // namespace
 
 struct ConnectionGuard::Impl {
+  void* watched = nullptr;  // the socket's handle: its monitor is stopped before it closes
   zmq::socket_t monitor;
   int max_connections;
   struct Connection {
@@ -84,6 +85,7 @@ struct ConnectionGuard::Impl {
 ConnectionGuard::ConnectionGuard(zmq::context_t& context, zmq::socket_t& watched, int max_connections)
     : impl_(std::make_unique<Impl>()) {
   impl_->max_connections = max_connections;
+  impl_->watched = watched.handle();
   const auto at = detail::monitor_endpoint("connection-guard");
   if (zmq_socket_monitor(watched.handle(), at.c_str(), watched_events) != 0) throw zmq::error_t();
   impl_->monitor = zmq::socket_t(context, zmq::socket_type::pair);
@@ -91,7 +93,11 @@ ConnectionGuard::ConnectionGuard(zmq::context_t& context, zmq::socket_t& watched
   impl_->monitor.connect(at);
 }
 
-ConnectionGuard::~ConnectionGuard() = default;
+ConnectionGuard::~ConnectionGuard() {
+  // The monitor first, then its reader: a socket closed with its monitor still running would
+  // hang on in ZeroMQ's reaper with its sessions open (peers never see it go).
+  if (impl_ && impl_->watched) zmq_socket_monitor(impl_->watched, nullptr, 0);
+}
 ConnectionGuard::ConnectionGuard(ConnectionGuard&&) noexcept = default;
 ConnectionGuard& ConnectionGuard::operator=(ConnectionGuard&&) noexcept = default;
 

@@ -20,6 +20,7 @@ struct Publisher::Impl {
   std::unique_ptr<ConnectionGuard> guard;  // a bound TCP socket's cap on connections
 
   void make(int linger_ms) {
+    guard.reset();  // before the socket it watches goes
     socket = zmq::socket_t(context, zmq::socket_type::xpub);
     auto& s = socket;
     s.set(zmq::sockopt::linger, linger_ms);  // ms to flush on close, then give up: never hang shutdown
@@ -31,7 +32,6 @@ struct Publisher::Impl {
     // old poses follows its return.
     if (attach == Attach::connect) s.set(zmq::sockopt::immediate, 1);
     apply_security(s, security);
-    guard.reset();
     if (attach == Attach::bind && endpoint.rfind("tcp://", 0) == 0)
       guard = std::make_unique<ConnectionGuard>(context, s, max_connections_per_socket);
     if (attach == Attach::bind)
@@ -53,6 +53,7 @@ Publisher::Publisher(zmq::context_t& context, const std::string& endpoint, const
 
 void Publisher::reopen() {
   auto& i = *impl_;
+  i.guard.reset();
   i.socket.set(zmq::sockopt::linger, 0);
   i.socket.close();
   // ZeroMQ releases the old listener on its I/O thread, a moment after close returns (and an
@@ -64,6 +65,7 @@ void Publisher::reopen() {
       i.make(1000);
       return;
     } catch (const zmq::error_t& e) {
+      i.guard.reset();
       if (i.socket) i.socket.close();
       if (monotonic_ns() >= deadline) throw BindError("cannot bind " + i.endpoint + " again: " + e.what());
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

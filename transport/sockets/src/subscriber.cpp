@@ -70,9 +70,16 @@ struct Subscriber::Impl {
   }
 
   void remake() {
-    if (monitor) monitor.close();  // before the socket it watches
+    stop_monitor();
     socket.close();
     make();
+  }
+
+  // The monitor stopped, then its reader closed, before the socket they watch goes.
+  void stop_monitor() {
+    if (!monitor) return;
+    zmq_socket_monitor(socket.handle(), nullptr, 0);
+    monitor.close();
   }
 };
 
@@ -83,7 +90,7 @@ Subscriber::Subscriber(zmq::context_t& context, const std::string& endpoint,
 }
 
 Subscriber::~Subscriber() {
-  if (impl_ && impl_->monitor) impl_->monitor.close();
+  if (impl_) impl_->stop_monitor();
 }
 Subscriber::Subscriber(Subscriber&&) noexcept = default;
 Subscriber& Subscriber::operator=(Subscriber&&) noexcept = default;

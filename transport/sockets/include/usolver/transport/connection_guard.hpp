@@ -14,7 +14,7 @@ namespace usolver {
 /// (then it spins on accept and serves nobody). A monitor reports accepts, handshakes and closes;
 /// past `max_connections`, the connection that has waited longest without finishing its handshake
 /// (else the newest) is shut down, so admitted peers keep their place. Attach it before the socket
-/// binds. Owned by one thread, which calls service() often; that thread need not own the socket.
+/// binds, and destroy it before the socket closes. Owned by one thread, which calls service() often; that thread need not own the socket.
 /// Move-only.
 class ConnectionGuard {
  public:
