@@ -10,7 +10,9 @@
 #include "process.hpp"
 #include "test_paths.hpp"
 #include "usolver/fit/actor.hpp"
+#include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
+#include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/skeleton_profile.hpp"
 #include "usolver/replay/c3d_marker_frame.hpp"
@@ -18,6 +20,7 @@
 #include "usolver/replay/c3d_writer.hpp"
 #include "usolver/replay/recording.hpp"
 #include "usolver/core/clock.hpp"
+#include "usolver/core/marker_label.hpp"
 #include "usolver/core/subject_shard.hpp"
 #include "usolver/wire/codec.hpp"
 #include "usolver/wire/message_kind.hpp"
@@ -460,6 +463,56 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
 
 // usolver-calibrate on a real capture writes an actor that usolver-solve's ik solves with; --calibrate
 // does both in one; a network says it cannot use an actor; a broken actor file is bad input, named.
+// Issue 28 item 1: the actor a take's Vicon solve implies, the reference usolver-calibrate is
+// scored against. It reproduces the solve: the solve's joints carry the oracle's markers onto the
+// capture's to the solve's own residual, and its bones are the ASF's.
+TEST(Tools, OracleActorReproducesTheViconSolve) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  const auto made = run(dir, "data", {"oracle-actor", "--c3d", real / "01_01.c3d", "--asf", real / "01.asf", "--amc", real / "01_01.amc",
+                                      "--amc-frame-1-is-c3d-frame", "40", "-o", dir / "oracle.json"});
+  ASSERT_EQ(made.rc, 0) << made.err;
+  const usolver::fit::Actor oracle = usolver::fit::load_actor(dir / "oracle.json");
+  EXPECT_EQ(oracle.markers.size(), 41u);
+  EXPECT_LT(oracle.rms_mm, 25.0);  // the Vicon solve's own marker residual on this take: 16.9 mm
+
+  using namespace usolver::motion;
+  const Take solve = read_amc(read_asf(real / "01.asf"), real / "01_01.amc");
+  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+  profile.bind(solve.skeleton);
+  const ProfileTake take = to_profile_take(solve, profile);
+  ASSERT_EQ(oracle.joints, profile.joints);
+  for (std::size_t j = 0; j < take.offsets_mm.size(); ++j)
+    EXPECT_LT((oracle.body.bone_mm[j] - take.offsets_mm[j]).norm(), 0.01) << profile.joints[j];
+  const usolver::C3dTake c3d = usolver::read_c3d(real / "01_01.c3d");
+  std::vector<int> column;  // the capture's point of each oracle marker
+  for (const auto& name : oracle.markers) {
+    int found = -1;
+    for (int p = 0; p < c3d.point_count; ++p)
+      if (usolver::canonical_marker_label(c3d.labels[p]) == usolver::canonical_marker_label(name)) found = p;
+    column.push_back(found);
+  }
+  double sum = 0;
+  int n = 0;
+  std::vector<Mat3> R;
+  std::vector<Vec3> p;
+  const int shift = 40 + solve.motion.first_frame - 1 - static_cast<int>(c3d.first_frame);  // AMC frame 1 = C3D frame 40
+  for (int f = 0; f < take.frame_count(); f += 25) {
+    profile_pose(take, f, nullptr, 1.0, R, p);
+    for (std::size_t m = 0; m < oracle.markers.size(); ++m) {
+      const int k = f + shift;
+      if (column[m] < 0 || k < 0 || k >= c3d.frame_count || !c3d.valid[static_cast<std::size_t>(k * c3d.point_count + column[m])]) continue;
+      const int j = oracle.body.marker_joint[m];
+      const float* x = c3d.position(k, column[m]);
+      sum += (p[j] + R[j] * oracle.body.marker_mm[m] - Vec3(x[0], x[1], x[2])).norm();
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 1000);
+  EXPECT_LT(sum / n, 25.0) << "the oracle's markers on the solve's joints miss the capture's by " << sum / n << " mm on average";
+}
+
 // Issue 30, finding "garbage calibrated": usolver-calibrate wrote actors for random markers with
 // exit 0. The demo capture's labels over random positions in a 2 m cube: exit 3, with the reason.
 TEST(Tools, CalibrateRefusesATakeOfRandomMarkers) {

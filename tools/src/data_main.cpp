@@ -1,9 +1,12 @@
 // usolver-data: the training-data factory's command line (summary, synth, calibrate, layout-stats,
 // crosscheck).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
+#include "usolver/fit/actor.hpp"
 #include "usolver/motion/asf_amc.hpp"
+#include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/layout_calibration.hpp"
 #include "usolver/motion/layout_model.hpp"
@@ -62,6 +65,44 @@ int calibrate(const std::string& c3d_path, const std::string& asf_path, const st
     save_marker_layout(layout, layout_out);
     spdlog::info("wrote {}", layout_out);
   }
+  return exit_ok;
+}
+
+// The actor a take's Vicon solve implies (what a stage's own calibration, a Vicon VSK, holds):
+// the bones of the take's ASF reduced to the profile, and each marker's offset fitted to the solve
+// (calibrate_layout, closed form per marker). The reference usolver-calibrate is scored against.
+int oracle_actor(const std::string& c3d_path, const std::string& asf_path, const std::string& amc_path, int amc_first_c3d_frame,
+                 const std::string& layout_in, const std::string& out, const std::string& command) {
+  const AsfSkeleton asf = read_asf(asf_path);
+  const Take solve = read_amc(asf, amc_path);
+  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+  profile.bind(solve.skeleton);
+  const C3dTake c3d = read_c3d(c3d_path);
+  const int shift = static_cast<int>(amc_first_c3d_frame + solve.motion.first_frame - 1 - c3d.first_frame);
+  const LayoutCalibration cal = calibrate_layout(load_marker_layout(layout_in), profile, solve, to_trajectories(c3d), shift);
+  const ProfileTake bones = to_profile_take(solve, profile);
+  fit::Actor a;
+  a.name = "oracle " + std::filesystem::path(amc_path).stem().string();
+  a.skeleton = profile.name;
+  a.layout = cal.layout.name;
+  a.joints = profile.joints;
+  a.markers = cal.layout.names();
+  a.body = fit::template_body(profile.joints, profile.parents, fit::flattened(bones.offsets_mm), cal.layout);
+  double sq = 0;
+  int seen = 0;
+  for (const auto& f : cal.fits) {
+    a.residual_mm.push_back(f.rms_mm);
+    sq += f.rms_mm * f.rms_mm * f.frames;
+    seen += f.frames;
+  }
+  a.poorly_constrained.assign(a.markers.size(), false);
+  a.bone_poorly_constrained.assign(a.joints.size(), false);
+  a.rms_mm = seen ? std::sqrt(sq / seen) : 0;
+  a.source = command;
+  fit::save_actor(a, out);
+  std::printf("oracle actor of %s: %zu joints from %s, %zu marker offsets fitted to the solve over %d marker samples, RMS residual %.1f mm\n",
+              c3d_path.c_str(), a.joints.size(), asf_path.c_str(), a.markers.size(), seen, a.rms_mm);
+  spdlog::info("wrote {}", out);
   return exit_ok;
 }
 
@@ -232,6 +273,16 @@ int main(int argc, char** argv) {
   cal->add_option("--layout", layout_in, "template layout (marker -> joint, spreads)")->check(CLI::ExistingFile);
   cal->add_option("-o,--output", layout_out, "write the calibrated layout here");
 
+  auto* oracle = app.add_subcommand("oracle-actor", "the actor a take's Vicon solve implies: the ASF's bones, marker offsets "
+                                    "fitted to the solve (the reference for usolver-calibrate)");
+  std::string oracle_out;
+  oracle->add_option("--c3d", c3d, "the real capture")->required()->check(CLI::ExistingFile);
+  oracle->add_option("--asf", asf, "the solve's skeleton")->required()->check(CLI::ExistingFile);
+  oracle->add_option("--amc", amc, "the solve's motion")->required()->check(CLI::ExistingFile);
+  oracle->add_option("--amc-frame-1-is-c3d-frame", amc_first_c3d_frame, "C3D frame number of AMC frame 1");
+  oracle->add_option("--layout", layout_in, "marker layout (marker -> joint)")->check(CLI::ExistingFile);
+  oracle->add_option("-o,--output", oracle_out, "ACTOR.json to write")->required();
+
   auto* stats = app.add_subcommand("layout-stats", "fit the layout model to calibrated layouts; print what it draws beside them");
   std::vector<std::string> calibrations;
   std::string population = default_population_spread_path(), model_name = "cmu41";
@@ -285,6 +336,7 @@ int main(int argc, char** argv) {
     if (*sum) return summary(data_dir, split_path, frames, stride);
     if (*syn) return synth(asf, amc, out, noise, seed, randomize);
     if (*stats) return layout_stats(calibrations, population, model_name, layout_out, draws, stats_seed, command_line);
+    if (*oracle) return oracle_actor(c3d, asf, amc, amc_first_c3d_frame, layout_in, oracle_out, command_line);
     if (*cal) return calibrate(c3d, asf, amc, amc_first_c3d_frame, layout_in, layout_out, command_line);
     if (bvh_mm <= 0) bvh_mm = asf_to_c3d(read_asf(asf).length_unit).mm_per_unit;
     return crosscheck(asf, amc, bvh, bvh_mm, shift);
