@@ -513,6 +513,28 @@ TEST(Tools, OracleActorReproducesTheViconSolve) {
   EXPECT_LT(sum / n, 25.0) << "the oracle's markers on the solve's joints miss the capture's by " << sum / n << " mm on average";
 }
 
+// Issue 28 item 1: the calibration's scoreboard. With the oracle actor, ik lands near the Vicon
+// solve's own residual (the issue measured 13.9 and 25.4 mm); the table says how far
+// usolver-calibrate's actor is from it.
+TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto eval = run(dir, "eval", {"--solver", "ik", "--actor-error", "--json", dir / "actor_error.json"}, 300s);
+  ASSERT_EQ(eval.rc, 0) << eval.err;
+  EXPECT_NE(eval.out.find("| take | joints mean mm | markers mean mm |"), std::string::npos) << eval.out;
+  std::ifstream in(dir / "actor_error.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["actor_error"].size(), 2u);
+  for (const auto& r : j["actor_error"]) {
+    EXPECT_EQ(r["joint_mm"].size(), j["joints"].size());
+    EXPECT_EQ(r["marker_mm"].size(), j["markers"].size());
+    EXPECT_GT(r["mean_joint_mm"].get<double>(), 0.0);
+    EXPECT_LT(r["ik_oracle_mpjpe_mm"].get<double>(), r["ik_template_mpjpe_mm"].get<double>()) << r["take"];
+  }
+  EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
+  EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13
+}
+
 // Issue 30, finding "garbage calibrated": usolver-calibrate wrote actors for random markers with
 // exit 0. The demo capture's labels over random positions in a 2 m cube: exit 3, with the reason.
 TEST(Tools, CalibrateRefusesATakeOfRandomMarkers) {

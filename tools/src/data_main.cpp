@@ -1,12 +1,10 @@
 // usolver-data: the training-data factory's command line (summary, synth, calibrate, layout-stats,
 // crosscheck).
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
-#include "usolver/fit/actor.hpp"
+#include "usolver/fit/oracle_actor.hpp"
 #include "usolver/motion/asf_amc.hpp"
-#include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/layout_calibration.hpp"
 #include "usolver/motion/layout_model.hpp"
@@ -79,29 +77,13 @@ int oracle_actor(const std::string& c3d_path, const std::string& asf_path, const
   profile.bind(solve.skeleton);
   const C3dTake c3d = read_c3d(c3d_path);
   const int shift = static_cast<int>(amc_first_c3d_frame + solve.motion.first_frame - 1 - c3d.first_frame);
-  const LayoutCalibration cal = calibrate_layout(load_marker_layout(layout_in), profile, solve, to_trajectories(c3d), shift);
-  const ProfileTake bones = to_profile_take(solve, profile);
-  fit::Actor a;
+  int samples = 0;
+  fit::Actor a = fit::oracle_actor(solve, profile, to_trajectories(c3d), shift, load_marker_layout(layout_in), &samples);
   a.name = "oracle " + std::filesystem::path(amc_path).stem().string();
-  a.skeleton = profile.name;
-  a.layout = cal.layout.name;
-  a.joints = profile.joints;
-  a.markers = cal.layout.names();
-  a.body = fit::template_body(profile.joints, profile.parents, fit::flattened(bones.offsets_mm), cal.layout);
-  double sq = 0;
-  int seen = 0;
-  for (const auto& f : cal.fits) {
-    a.residual_mm.push_back(f.rms_mm);
-    sq += f.rms_mm * f.rms_mm * f.frames;
-    seen += f.frames;
-  }
-  a.poorly_constrained.assign(a.markers.size(), false);
-  a.bone_poorly_constrained.assign(a.joints.size(), false);
-  a.rms_mm = seen ? std::sqrt(sq / seen) : 0;
   a.source = command;
   fit::save_actor(a, out);
   std::printf("oracle actor of %s: %zu joints from %s, %zu marker offsets fitted to the solve over %d marker samples, RMS residual %.1f mm\n",
-              c3d_path.c_str(), a.joints.size(), asf_path.c_str(), a.markers.size(), seen, a.rms_mm);
+              c3d_path.c_str(), a.joints.size(), asf_path.c_str(), a.markers.size(), samples, a.rms_mm);
   spdlog::info("wrote {}", out);
   return exit_ok;
 }

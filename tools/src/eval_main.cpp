@@ -17,10 +17,51 @@ struct Options {
   std::string solver = "usolver", model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
-  bool per_joint = false, no_hold_out = false, refine = false;
+  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false;
   int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
   double limb_rotation = 0;    // degrees, RandomizationConfig::limb_rotation_deg
 };
+
+// The calibration's scoreboard: usolver-calibrate's actor against the oracle on every real paired
+// take, per joint and per marker, and ik's MPJPE with the template, the calibration and the oracle.
+int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
+  const auto rows = eval.actor_error(ik);
+  const ModelInfo& info = ik.info();
+  std::printf("usolver-calibrate's actor (whole take, the layout model fitted without it) against the actor the take's Vicon solve "
+              "implies (usolver-data oracle-actor), at rest with the marker centroids aligned; ik's MPJPE against the Vicon solve with "
+              "each actor\n\n");
+  std::printf("| take | joints mean mm | markers mean mm | template's joints mean mm | ik, template (held-out layout) MPJPE mm | "
+              "ik --calibrate MPJPE mm | ik, oracle actor MPJPE mm | oracle's own marker RMS mm |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& r : rows)
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.mean_joint_mm, r.mean_marker_mm,
+                r.template_mean_joint_mm, r.ik_template_mpjpe_mm, r.ik_calibrated_mpjpe_mm, r.ik_oracle_mpjpe_mm, r.oracle_rms_mm);
+  auto per = [&](const char* title, const std::vector<std::string>& names, auto values) {
+    std::printf("\n%s, mm\n\n| take |", title);
+    for (const auto& n : names) std::printf(" %s |", n.c_str());
+    std::printf("\n|---|");
+    for (std::size_t i = 0; i < names.size(); ++i) std::printf("---:|");
+    std::printf("\n");
+    for (const auto& r : rows) {
+      std::printf("| %s |", r.take.c_str());
+      for (double d : values(r)) std::printf(" %.0f |", d);
+      std::printf("\n");
+    }
+  };
+  per("Per joint", info.joints, [](const Evaluation::ActorError& r) { return r.joint_mm; });
+  per("Per marker", info.markers, [](const Evaluation::ActorError& r) { return r.marker_mm; });
+  if (!o.json.empty()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : rows)
+      out.push_back({{"take", r.take}, {"mean_joint_mm", r.mean_joint_mm}, {"mean_marker_mm", r.mean_marker_mm},
+                     {"template_mean_joint_mm", r.template_mean_joint_mm}, {"joint_mm", r.joint_mm}, {"marker_mm", r.marker_mm},
+                     {"ik_template_mpjpe_mm", r.ik_template_mpjpe_mm}, {"ik_calibrated_mpjpe_mm", r.ik_calibrated_mpjpe_mm},
+                     {"ik_oracle_mpjpe_mm", r.ik_oracle_mpjpe_mm}, {"oracle_rms_mm", r.oracle_rms_mm}});
+    std::ofstream file(o.json);
+    if (!file) throw BadInputError(o.json + ": cannot write");
+    file << nlohmann::json{{"joints", info.joints}, {"markers", info.markers}, {"actor_error", out}}.dump(1) << "\n";
+  }
+  return exit_ok;
+}
 
 // What a calibration leaves on synthetic takes (the errors an actor model is trained with).
 int calibration_error(const Options& o, const Evaluation& eval, const ModelInfo& info) {
@@ -51,6 +92,7 @@ int evaluate(const Options& o) {
   Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   eval.turn_limbs(o.limb_rotation);
   if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
+  if (o.actor_error) return actor_error(o, eval, *solver);
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
   for (auto r : {eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{}), eval.real(*solver),
                  eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", motion::CorruptionConfig{})})
@@ -110,6 +152,8 @@ int main(int argc, char** argv) {
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "
                  "on their first S s (0: the whole take)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--actor-error", o.actor_error, "instead of scoring: the calibration's scoreboard on the real paired takes, "
+               "usolver-calibrate's actor against the oracle (per joint, per marker) and ik's MPJPE with each (use --solver ik)");
   app.add_flag("--no-hold-out", o.no_hold_out, "real takes with the shipped layout model, fitted with their own calibrations too "
                "(default: each with the model fitted without it, a cross-actor figure)");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));

@@ -1,5 +1,7 @@
 #include "usolver/evaluation/evaluation.hpp"
 
+#include "usolver/fit/oracle_actor.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -107,6 +109,11 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
     for (const auto& m : missing) missing_.push_back(r.name + ":" + m);
     r.rate_hz = c3d.rate_hz;
     r.held_out = hold_out ? load_marker_layout(data_path("profiles/layouts/cmu41-without-" + r.name + ".json")) : layout_;
+    SkeletonProfile bound = profile;
+    bound.bind(solve.skeleton);
+    r.oracle = fit::oracle_actor(solve, bound, {c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid},
+                                 static_cast<int>(s.solve_start + solve.motion.first_frame - 1 - c3d.first_frame), layout_);
+    r.oracle.name = "oracle " + r.name;
     real_.push_back(std::move(r));
   }
 }
@@ -245,6 +252,51 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     if (scheduled) out.push_back(live.result(r.label(), "real", live_protocol));
   }
   solver.use_layout(layout_);  // forget the last actor
+  return out;
+}
+
+std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) const {
+  check(ik);
+  const ModelInfo& info = ik.info();
+  const int J = test_.profile.size();
+  const std::vector<float> offsets = flat_offsets_mm(bound_);
+  auto mpjpe = [&](const RealTake& r) {
+    Score s;
+    s.add(ik.solve(r.slotted, Protocol::offline, r.rate_hz), r.paired.truth, r.paired.frames(), J, bound_, offsets.data());
+    return s.result(r.label(), "real", Protocol::offline).mpjpe_mm;
+  };
+  // Mean over the pairs of |a - b|, each into `each` when given.
+  auto distances = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b, std::vector<double>* each) {
+    double sum = 0;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+      const double d = (a[i] - b[i]).norm();
+      if (each) each->push_back(d);
+      sum += d;
+    }
+    return a.empty() ? 0.0 : sum / static_cast<double>(a.size());
+  };
+  std::vector<ActorError> out;
+  for (const RealTake& r : real_) {
+    ActorError e;
+    e.take = r.name;
+    e.oracle_rms_mm = r.oracle.rms_mm;
+    const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, r.held_out);
+    const fit::Actor calibrated = calibrate_take(info, r.held_out, r.slotted);
+    const fit::KinematicBody oracle = fit::body_for(r.oracle, info.joints, info.parents, info.markers, templ, fit::actor_label(r.oracle));
+    const fit::RestPose want = fit::centred_rest_pose(oracle), got = fit::centred_rest_pose(calibrated.body),
+                        start = fit::centred_rest_pose(templ);
+    e.mean_joint_mm = distances(got.joints, want.joints, &e.joint_mm);
+    e.mean_marker_mm = distances(got.markers, want.markers, &e.marker_mm);
+    e.template_mean_joint_mm = distances(start.joints, want.joints, nullptr);
+    ik.use_layout(r.held_out);
+    e.ik_template_mpjpe_mm = mpjpe(r);
+    if (!ik.use_actor(calibrated)) throw BadInputError("--actor-error: the solver cannot use an actor (ik can)");
+    e.ik_calibrated_mpjpe_mm = mpjpe(r);
+    ik.use_actor(r.oracle);
+    e.ik_oracle_mpjpe_mm = mpjpe(r);
+    out.push_back(std::move(e));
+  }
+  ik.use_layout(layout_);
   return out;
 }
 

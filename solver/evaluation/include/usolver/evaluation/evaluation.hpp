@@ -11,6 +11,7 @@
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/paired_take.hpp"
+#include "usolver/fit/actor.hpp"
 #include "usolver/network/take_solvers.hpp"
 
 namespace usolver::network {
@@ -63,6 +64,21 @@ class Evaluation {
   CalibrationError calibration_error(const ModelInfo& info, const motion::CorruptionConfig& noise, int takes = 0,
                                      double seconds = 0) const;
 
+  /// The calibration's scoreboard on the real paired takes: usolver-calibrate's actor (on the
+  /// whole take, the layout model fitted without it as prior) against the oracle, the actor the
+  /// take's Vicon solve implies (fit::oracle_actor): per joint and per marker the distance at
+  /// rest, marker centroids aligned, mm; and `ik`'s MPJPE solving the take with the template (the
+  /// held-out layout model), the calibrated actor and the oracle.
+  struct ActorError {
+    std::string take;
+    std::vector<double> joint_mm, marker_mm;  ///< per joint (info order) and per marker (slot order)
+    double mean_joint_mm = 0, mean_marker_mm = 0;
+    double template_mean_joint_mm = 0;        ///< the template actor's distance to the oracle, for scale
+    double ik_template_mpjpe_mm = 0, ik_calibrated_mpjpe_mm = 0, ik_oracle_mpjpe_mm = 0;
+    double oracle_rms_mm = 0;                 ///< the oracle's own marker residual (the solve's)
+  };
+  std::vector<ActorError> actor_error(TakeSolver& ik) const;
+
   /// Poses no training take holds: the synthetic takes' shoulders turned by up to `deg` and their
   /// hips by half of it (RandomizationConfig::limb_rotation_deg); 0, the default: as captured.
   void turn_limbs(double deg) { limb_rotation_deg_ = deg; }
@@ -82,6 +98,7 @@ class Evaluation {
     motion::MarkerTrajectories slotted;
     double rate_hz = 120;
     motion::MarkerLayout held_out;     ///< the layout model fitted without this take
+    fit::Actor oracle;                 ///< the actor its Vicon solve implies (fit::oracle_actor)
     std::string label() const { return "real " + name + " (Vicon markers vs Vicon solve)"; }
   };
 
