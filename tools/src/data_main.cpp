@@ -29,17 +29,31 @@ MarkerTrajectories to_trajectories(const C3dTake& c3d) {
   return m;
 }
 
+// A real capture and its solve: the solve, the profile bound to its skeleton, the capture, and
+// the shift that pairs them (solve frame f is capture frame f + shift).
+struct PairedFiles {
+  Take solve;
+  SkeletonProfile profile;
+  C3dTake c3d;
+  int shift = 0;
+};
+
+PairedFiles read_paired(const std::string& c3d_path, const std::string& asf_path, const std::string& amc_path, int amc_first_c3d_frame) {
+  PairedFiles p;
+  p.solve = read_amc(read_asf(asf_path), amc_path);
+  p.profile = load_skeleton_profile(default_skeleton_profile_path());
+  p.profile.bind(p.solve.skeleton);
+  p.c3d = read_c3d(c3d_path);
+  // Motion frame 0 is AMC frame first_frame, which is C3D frame amc_first_c3d_frame + first_frame - 1.
+  p.shift = static_cast<int>(amc_first_c3d_frame + p.solve.motion.first_frame - 1 - p.c3d.first_frame);
+  return p;
+}
+
 int calibrate(const std::string& c3d_path, const std::string& asf_path, const std::string& amc_path,
               int amc_first_c3d_frame, const std::string& layout_in, const std::string& layout_out,
               const std::string& command) {
-  const AsfSkeleton asf = read_asf(asf_path);
-  const Take solve = read_amc(asf, amc_path);
-  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
-  profile.bind(solve.skeleton);
-  const C3dTake c3d = read_c3d(c3d_path);
-  // Motion frame 0 is AMC frame first_frame, which is C3D frame amc_first_c3d_frame + first_frame - 1.
-  const int shift = static_cast<int>(amc_first_c3d_frame + solve.motion.first_frame - 1 - c3d.first_frame);
-  const LayoutCalibration cal = calibrate_layout(load_marker_layout(layout_in), profile, solve, to_trajectories(c3d), shift);
+  const PairedFiles p = read_paired(c3d_path, asf_path, amc_path, amc_first_c3d_frame);
+  const LayoutCalibration cal = calibrate_layout(load_marker_layout(layout_in), p.profile, p.solve, to_trajectories(p.c3d), p.shift);
   std::printf("| marker | joint | offset_mm (x, y, z) | RMS residual mm | frames | best-fitting joint (RMS mm) |\n");
   std::printf("|---|---|---|---:|---:|---|\n");
   double sum = 0;
@@ -71,14 +85,9 @@ int calibrate(const std::string& c3d_path, const std::string& asf_path, const st
 // (calibrate_layout, closed form per marker). The reference usolver-calibrate is scored against.
 int oracle_actor(const std::string& c3d_path, const std::string& asf_path, const std::string& amc_path, int amc_first_c3d_frame,
                  const std::string& layout_in, const std::string& out, const std::string& command) {
-  const AsfSkeleton asf = read_asf(asf_path);
-  const Take solve = read_amc(asf, amc_path);
-  SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
-  profile.bind(solve.skeleton);
-  const C3dTake c3d = read_c3d(c3d_path);
-  const int shift = static_cast<int>(amc_first_c3d_frame + solve.motion.first_frame - 1 - c3d.first_frame);
+  const PairedFiles p = read_paired(c3d_path, asf_path, amc_path, amc_first_c3d_frame);
   int samples = 0;
-  fit::Actor a = fit::oracle_actor(solve, profile, to_trajectories(c3d), shift, load_marker_layout(layout_in), &samples);
+  fit::Actor a = fit::oracle_actor(p.solve, p.profile, to_trajectories(p.c3d), p.shift, load_marker_layout(layout_in), &samples);
   a.name = "oracle " + std::filesystem::path(amc_path).stem().string();
   a.source = command;
   fit::save_actor(a, out);
