@@ -14,6 +14,7 @@
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/marker_layout.hpp"
+#include "usolver/motion/skeleton_file.hpp"
 #include "usolver/motion/skeleton_profile.hpp"
 #include "usolver/replay/c3d_marker_frame.hpp"
 #include "usolver/replay/c3d_reader.hpp"
@@ -533,6 +534,34 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
   }
   EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
   EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13
+}
+
+// Issue 28 item 3: skeleton given. The stage's own skeleton (the take's ASF, or a BVH of the
+// profile's skeleton) gives the bones; only the markers are calibrated; solve takes it too.
+TEST(Tools, CalibrateAndSolveTakeTheStagesSkeleton) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto real = test::shared_dir() / "data/real/cmu-01_01";
+  const auto cal = run(dir, "calibrate", {real / "01_01.c3d", "-o", dir / "actor.json", "--skeleton", real / "01.asf", "--end", "1200"}, 120s);
+  ASSERT_EQ(cal.rc, 0) << cal.err;
+  EXPECT_NE(cal.err.find("only the markers were calibrated"), std::string::npos) << cal.err;
+  using namespace usolver::motion;
+  const auto bones = profile_bones_of_file(real / "01.asf", load_skeleton_profile(default_skeleton_profile_path()));
+  const usolver::fit::Actor actor = usolver::fit::load_actor(dir / "actor.json");
+  ASSERT_EQ(actor.body.bone_mm.size(), bones.size());
+  for (std::size_t j = 0; j < bones.size(); ++j) EXPECT_LT((actor.body.bone_mm[j] - bones[j]).norm(), 0.1) << actor.joints[j];
+  const auto solved = run(dir, "solve", {real / "01_01.c3d", "-o", dir / "a.bvh", "--solver", "ik", "--calibrate", "--skeleton", real / "01.asf"}, 180s);
+  ASSERT_EQ(solved.rc, 0) << solved.err;
+  EXPECT_NE(solved.err.find("on the bones of"), std::string::npos) << solved.err;
+  // The BVH usolver-solve writes is a skeleton file too (the profile's joints, ASF axes, cm).
+  const auto from_bvh = run(dir, "calibrate", {real / "01_01.c3d", "-o", dir / "b.json", "--skeleton", dir / "a.bvh", "--end", "1200"}, 120s);
+  ASSERT_EQ(from_bvh.rc, 0) << from_bvh.err;
+  const auto bvh_bones = profile_bones_of_file(dir / "a.bvh", load_skeleton_profile(default_skeleton_profile_path()));
+  const usolver::fit::Actor b = usolver::fit::load_actor(dir / "b.json");
+  for (std::size_t j = 0; j < bvh_bones.size(); ++j) EXPECT_LT((b.body.bone_mm[j] - bvh_bones[j]).norm(), 0.1) << b.joints[j];
+  const auto wrong = run(dir, "calibrate", {real / "01_01.c3d", "-o", dir / "c.json", "--skeleton", real / "01_01.amc"});
+  EXPECT_EQ(wrong.rc, 3);
+  EXPECT_NE(wrong.err.find("expected a skeleton file ending in .asf or .bvh"), std::string::npos) << wrong.err;
 }
 
 // Issue 30, finding "garbage calibrated": usolver-calibrate wrote actors for random markers with

@@ -6,6 +6,7 @@
 #include "usolver/network/safetensors.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/network/take_solvers.hpp"
+#include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/tools/tool_main.hpp"
 
@@ -15,7 +16,7 @@ using namespace usolver;
 using namespace usolver::motion;
 
 struct Options {
-  std::string in, out, model, layout = default_marker_layout_path(), name;
+  std::string in, out, model, layout = default_marker_layout_path(), name, skeleton;
   std::int64_t start = -1, end = -1;  // C3D frame numbers, inclusive; -1 = the take's own
   int frames = 60;
 };
@@ -42,8 +43,11 @@ int calibrate(const Options& o, const std::string& command) {
 
   const std::size_t M = info.markers.size();
   fit::BodyCalibration report;
+  std::vector<Vec3> bones;
+  if (!o.skeleton.empty()) bones = profile_bones_of_file(o.skeleton, load_skeleton_profile(default_skeleton_profile_path()));
   fit::Actor actor = network::calibrate_take(info, layout, slotted, static_cast<int>(start - first), static_cast<int>(end - start + 1),
-                                             o.frames, &report);
+                                             o.frames, &report, o.skeleton.empty() ? nullptr : &bones);
+  if (!o.skeleton.empty()) spdlog::info("bones from {} (the stage's skeleton); only the markers were calibrated", o.skeleton);
   if (report.frames.empty()) throw BadInputError(o.in + ": no frame in " + std::to_string(start) + ".." + std::to_string(end) + " sees enough markers to calibrate on");
   actor.name = o.name;
   actor.source = command + " (frames " + std::to_string(start) + ".." + std::to_string(end) + " of " + o.in + ", " +
@@ -100,5 +104,7 @@ int main(int argc, char** argv) {
   app.add_option("--end", o.end, "last C3D frame to use (default: the take's last)")->check(CLI::NonNegativeNumber);
   app.add_option("--frames", o.frames, "frames picked for pose variety")->check(CLI::Range(2, 1000));
   app.add_option("--name", o.name, "the actor's name, for people");
+  app.add_option("--skeleton", o.skeleton, "the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the profile's "
+                 "skeleton as usolver-solve writes it): its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile);
   return tool_main(app, argc, argv, [&] { return calibrate(o, command); });
 }

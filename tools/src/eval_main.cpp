@@ -30,11 +30,13 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   std::printf("usolver-calibrate's actor (whole take, the layout model fitted without it) against the actor the take's Vicon solve "
               "implies (usolver-data oracle-actor), at rest with the marker centroids aligned; ik's MPJPE against the Vicon solve with "
               "each actor\n\n");
-  std::printf("| take | joints mean mm | markers mean mm | template's joints mean mm | ik, template (held-out layout) MPJPE mm | "
-              "ik --calibrate MPJPE mm | ik, oracle actor MPJPE mm | oracle's own marker RMS mm |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| take | joints mean mm | markers mean mm | template's joints mean mm | --skeleton markers mean mm | "
+              "ik, template (held-out layout) MPJPE mm | ik --calibrate MPJPE mm | ik --calibrate --skeleton MPJPE mm | "
+              "ik, oracle actor MPJPE mm | oracle's own marker RMS mm |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& r : rows)
-    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.mean_joint_mm, r.mean_marker_mm,
-                r.template_mean_joint_mm, r.ik_template_mpjpe_mm, r.ik_calibrated_mpjpe_mm, r.ik_oracle_mpjpe_mm, r.oracle_rms_mm);
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.mean_joint_mm, r.mean_marker_mm,
+                r.template_mean_joint_mm, r.skeleton_mean_marker_mm, r.ik_template_mpjpe_mm, r.ik_calibrated_mpjpe_mm,
+                r.ik_skeleton_mpjpe_mm, r.ik_oracle_mpjpe_mm, r.oracle_rms_mm);
   auto per = [&](const char* title, const std::vector<std::string>& names, auto values) {
     std::printf("\n%s, mm\n\n| take |", title);
     for (const auto& n : names) std::printf(" %s |", n.c_str());
@@ -55,7 +57,8 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
       out.push_back({{"take", r.take}, {"mean_joint_mm", r.mean_joint_mm}, {"mean_marker_mm", r.mean_marker_mm},
                      {"template_mean_joint_mm", r.template_mean_joint_mm}, {"joint_mm", r.joint_mm}, {"marker_mm", r.marker_mm},
                      {"ik_template_mpjpe_mm", r.ik_template_mpjpe_mm}, {"ik_calibrated_mpjpe_mm", r.ik_calibrated_mpjpe_mm},
-                     {"ik_oracle_mpjpe_mm", r.ik_oracle_mpjpe_mm}, {"oracle_rms_mm", r.oracle_rms_mm}});
+                     {"ik_oracle_mpjpe_mm", r.ik_oracle_mpjpe_mm}, {"oracle_rms_mm", r.oracle_rms_mm},
+                     {"skeleton_mean_marker_mm", r.skeleton_mean_marker_mm}, {"ik_skeleton_mpjpe_mm", r.ik_skeleton_mpjpe_mm}});
     std::ofstream file(o.json);
     if (!file) throw BadInputError(o.json + ": cannot write");
     file << nlohmann::json{{"joints", info.joints}, {"markers", info.markers}, {"actor_error", out}}.dump(1) << "\n";

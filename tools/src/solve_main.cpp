@@ -8,6 +8,7 @@
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/world_frame.hpp"
 #include "usolver/network/take_solvers.hpp"
+#include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/tools/tool_main.hpp"
 
@@ -88,7 +89,7 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
 }
 
 int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
-          int threads, int batch, const std::string& actor_path, bool calibrate, bool refine) {
+          int threads, int batch, const std::string& actor_path, bool calibrate, bool refine, const std::string& skeleton) {
   configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
@@ -111,8 +112,14 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     calibrate = true;
   }
   if (!actor_path.empty() || calibrate) {
-    const fit::Actor actor = calibrate ? calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted) : fit::load_actor(actor_path);
-    if (calibrate) spdlog::info("calibrated the actor on {} itself: RMS residual {:.1f} mm", in, actor.rms_mm);
+    std::vector<Vec3> bones;
+    if (!skeleton.empty()) bones = profile_bones_of_file(skeleton, load_skeleton_profile(default_skeleton_profile_path()));
+    const fit::Actor actor = calibrate ? calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted, 0, -1, 60, nullptr,
+                                                        skeleton.empty() ? nullptr : &bones)
+                                       : fit::load_actor(actor_path);
+    if (calibrate)
+      spdlog::info("calibrated the actor on {} itself{}: RMS residual {:.1f} mm", in, skeleton.empty() ? "" : " on the bones of " + skeleton,
+                   actor.rms_mm);
     if (solver->use_actor(actor))
       spdlog::info("solving with the actor {}", calibrate ? "calibrated on the take" : actor_path);
     else
@@ -150,7 +157,10 @@ int main(int argc, char** argv) {
                         ->check(CLI::ExistingFile);
   app.add_flag("--calibrate", calibrate, "calibrate the actor on the take itself first (usolver-calibrate's calibration), then solve")
       ->excludes(actor_opt);
+  std::string skeleton;
+  app.add_option("--skeleton", skeleton, "with --calibrate: the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the "
+                 "profile's skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->needs("--calibrate");
   app.add_flag("--refine", refine, "usolver-actor: refine each solved frame against the markers with the actor's body (a few robust "
                "Gauss-Newton steps that keep the network's rotations where the markers say nothing)");
-  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine); });
+  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton); });
 }

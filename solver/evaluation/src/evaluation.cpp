@@ -294,6 +294,10 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.ik_calibrated_mpjpe_mm = mpjpe(r);
     ik.use_actor(r.oracle);
     e.ik_oracle_mpjpe_mm = mpjpe(r);
+    const fit::Actor on_bones = calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, &oracle.bone_mm);
+    e.skeleton_mean_marker_mm = distances(fit::centred_rest_pose(on_bones.body).markers, want.markers, nullptr);
+    ik.use_actor(on_bones);
+    e.ik_skeleton_mpjpe_mm = mpjpe(r);
     out.push_back(std::move(e));
   }
   ik.use_layout(layout_);

@@ -245,11 +245,12 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
   pr.bone_prior.assign(J, Mat3::Zero());
   std::vector<Vec3> bone_sigma(J, Vec3::Zero());
   for (int j = 1; j < J; ++j) {
-    const double length = templ.bone_mm[j].norm(), along = options.bone_sigma * length + 10.0;
+    const double length = templ.bone_mm[j].norm();
+    const double along = options.fixed_bones ? 1e-3 : options.bone_sigma * length + 10.0;
+    const double across = options.fixed_bones ? 1e-3 : options.bone_across_mm;
     const Vec3 u = length > 1e-6 ? Vec3(templ.bone_mm[j] / length) : Vec3::Zero();
-    pr.bone_prior[j] = u * u.transpose() / (along * along) +
-                       (Mat3::Identity() - u * u.transpose()) / (options.bone_across_mm * options.bone_across_mm);
-    bone_sigma[j] = Vec3(along, options.bone_across_mm, options.bone_across_mm);
+    pr.bone_prior[j] = u * u.transpose() / (along * along) + (Mat3::Identity() - u * u.transpose()) / (across * across);
+    bone_sigma[j] = Vec3(along, across, across);
   }
   std::vector<Vec3> marker_sigma;
   for (int m = 0; m < M; ++m) {

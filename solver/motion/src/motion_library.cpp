@@ -13,22 +13,25 @@
 
 namespace usolver::motion {
 
+std::vector<Vec3> profile_rest_offsets(const Skeleton& s, const SkeletonProfile& p) {
+  // Rest positions: every rotation is the identity at rest.
+  std::vector<Vec3> rest(s.size());
+  for (int j = 0; j < s.size(); ++j) rest[j] = (s.parents[j] < 0 ? Vec3::Zero() : rest[s.parents[j]]) + s.offsets_mm[j];
+  std::vector<Vec3> out;
+  for (int k = 0; k < p.size(); ++k) out.push_back(k == 0 ? Vec3::Zero() : Vec3(rest[p.source[k]] - rest[p.source[p.parents[k]]]));
+  return out;
+}
+
 ProfileTake to_profile_take(const Take& take, const SkeletonProfile& p) {
   const Skeleton& s = take.skeleton;
   ProfileTake out;
   out.rate_hz = take.motion.rate_hz;
   out.first_frame = take.motion.first_frame;
   out.parents = p.parents;
-  // Rest positions (every rotation is the identity at rest), and the dropped joints in between.
-  std::vector<Vec3> rest(s.size());
-  for (int j = 0; j < s.size(); ++j) rest[j] = (s.parents[j] < 0 ? Vec3::Zero() : rest[s.parents[j]]) + s.offsets_mm[j];
-  std::vector<int> between;
-  for (int k = 0; k < p.size(); ++k) {
-    const int j = p.source[k];
-    out.offsets_mm.push_back(k == 0 ? Vec3::Zero() : Vec3(rest[j] - rest[p.source[p.parents[k]]]));
-    if (k > 0)
-      for (int a = s.parents[j]; a != p.source[p.parents[k]]; a = s.parents[a]) between.push_back(a);
-  }
+  out.offsets_mm = profile_rest_offsets(s, p);
+  std::vector<int> between;  // the dropped joints between kept ones: they must not rotate
+  for (int k = 1; k < p.size(); ++k)
+    for (int a = s.parents[p.source[k]]; a != p.source[p.parents[k]]; a = s.parents[a]) between.push_back(a);
   const int frames = take.motion.frame_count();
   out.root_mm.resize(frames);
   out.R_WJ.resize(static_cast<std::size_t>(frames) * p.size());

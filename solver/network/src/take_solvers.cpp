@@ -177,13 +177,19 @@ class KinematicTakeSolver final : public TakeSolver {
 }  // namespace
 
 fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
-                          int first, int count, int picks, fit::BodyCalibration* report) {
+                          int first, int count, int picks, fit::BodyCalibration* report,
+                          const std::vector<motion::Vec3>* skeleton_bones_mm) {
   if (layout.names() != info.markers) throw BadInputError("calibration: layout " + layout.name + "'s markers are not the model's slots");
-  const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
+  if (skeleton_bones_mm && skeleton_bones_mm->size() != info.joints.size())
+    throw BadInputError("calibration: the given skeleton has " + std::to_string(skeleton_bones_mm->size()) + " of the profile's joints, expected " +
+                        std::to_string(info.joints.size()));
+  const fit::KinematicBody templ =
+      fit::template_body(info.joints, info.parents, skeleton_bones_mm ? fit::flattened(*skeleton_bones_mm) : info.rest_offsets_mm, layout);
   if (count < 0) count = slotted.frame_count - first;
   const std::size_t M = info.markers.size(), skip = static_cast<std::size_t>(first);
   fit::CalibrationOptions options;
   options.max_frames = picks;
+  options.fixed_bones = skeleton_bones_mm != nullptr;
   fit::BodyCalibration own;
   if (!report) report = &own;
   fit::Actor actor = fit::calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,

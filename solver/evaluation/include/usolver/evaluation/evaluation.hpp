@@ -75,6 +75,9 @@ class Evaluation {
     double mean_joint_mm = 0, mean_marker_mm = 0;
     double template_mean_joint_mm = 0;        ///< the template actor's distance to the oracle, for scale
     double ik_template_mpjpe_mm = 0, ik_calibrated_mpjpe_mm = 0, ik_oracle_mpjpe_mm = 0;
+    /// Skeleton given (usolver-calibrate --skeleton with the take's ASF): the markers calibrated on
+    /// the oracle's bones, their mean distance to the oracle's and ik's MPJPE with that actor.
+    double skeleton_mean_marker_mm = 0, ik_skeleton_mpjpe_mm = 0;
     double oracle_rms_mm = 0;                 ///< the oracle's own marker residual (the solve's)
   };
   std::vector<ActorError> actor_error(TakeSolver& ik) const;

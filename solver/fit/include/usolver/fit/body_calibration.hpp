@@ -16,6 +16,9 @@ struct CalibrationOptions {
   double residual_mm = 10;    ///< expected marker noise: weighs the data against the priors
   double bone_sigma = 0.15;   ///< prior: a bone's length within this fraction of the template's (plus 10 mm)
   double bone_across_mm = 5;  ///< and its end within this of the template's direction
+  /// The template's bones are the actor's (a stage's own skeleton calibration): held to within a
+  /// micrometre, only the markers are calibrated.
+  bool fixed_bones = false;
   /// Poorly constrained: a marker offset whose posterior standard deviation stays above this
   /// fraction of its prior's (on average over its axes), a bone length whose posterior with every
   /// prior ten times wider does: the priors, not the markers, decided it.

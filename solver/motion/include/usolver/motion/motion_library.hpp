@@ -25,6 +25,10 @@ struct ProfileTake {
   int frame_count() const { return static_cast<int>(root_mm.size()); }
 };
 
+/// The profile's bones of skeleton `s` (which `bound_profile` is bound to): each joint's rest
+/// position relative to its profile parent, world axes, mm (root: 0).
+std::vector<Vec3> profile_rest_offsets(const Skeleton& s, const SkeletonProfile& bound_profile);
+
 /// Reduces a take to a bound profile. Throws BadInputError when a dropped joint between two kept
 /// ones rotates (the reduced offsets would then be wrong).
 ProfileTake to_profile_take(const Take& take, const SkeletonProfile& bound_profile);
