@@ -25,7 +25,7 @@ using std::chrono::milliseconds;
 
 namespace {
 
-constexpr std::uint64_t join_resend_ns = 250'000'000;  // skeleton broadcasts for joiners: at most 4 a second
+constexpr std::uint64_t join_resend_ns = 1'000'000'000;  // skeleton broadcasts, joiners' included: at most one a second
 
 // Why a well-formed MarkerFrame is still not admitted, or "": the message is exactly topic and
 // payload, the subject has a name, and the topic is that subject's (a payload never silently

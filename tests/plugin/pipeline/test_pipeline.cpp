@@ -162,7 +162,7 @@ TEST(Pipeline, LatestWinsWhenTheSolverFallsBehind) {
 
 // Issue 30, finding "traffic amplification": every join re-sent every skeleton to every
 // subscriber (1,000 connect/disconnects gave another receiver 600 skeleton messages a second
-// instead of 4-5). Joins now only bring the next broadcast forward, at most 4 a second.
+// instead of 4-5). Joins now only bring the next broadcast forward: at most one a second in all.
 TEST(Pipeline, ChurningSubscribersDoNotMultiplyEveryonesSkeletons) {
   Rig rig(std::make_unique<MeanSolver>());
   rig.send(marker_frame(1, 1));
@@ -184,7 +184,7 @@ TEST(Pipeline, ChurningSubscribersDoNotMultiplyEveryonesSkeletons) {
   while (rig.receiver->receive(m, 50ms))
     if (m.topic == "skeleton/Bastian") ++skeletons;
   EXPECT_GE(skeletons, 1);
-  EXPECT_LE(skeletons, 12) << "skeleton broadcasts per 2 s of churn";  // at most 4 a second, plus the periodic one
+  EXPECT_LE(skeletons, 4) << "skeleton broadcasts per 2 s of churn";  // one a second (and one at the edge of the window)
 }
 
 TEST(Pipeline, PublishesSkeletonAndStatus) {
