@@ -6,9 +6,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <limits>
 
 #include "usolver/core/printable.hpp"
 #include "usolver/fit/actor_calibration.hpp"
+#include "usolver/fit/kinematic_fit.hpp"
 
 namespace usolver {
 namespace {
@@ -126,6 +129,20 @@ SubjectCalibration OnlineCalibration::state(const std::string& name) const {
   return it->second.status;
 }
 
+constexpr double gate_tolerance_mm = 0.1;  // a refit this much worse on the held-back frames still ties
+
+// Mean over `frames` frames of the tracked marker residual (RMS of inliers, mm) of `body`.
+double OnlineCalibration::held_back_residual_mm(const fit::KinematicBody& body, const float* xyz, const std::uint8_t* seen, int frames) const {
+  fit::KinematicFitter fitter(body);
+  const std::size_t M = static_cast<std::size_t>(body.markers());
+  std::vector<float> y(static_cast<std::size_t>(body.joints()) * 9);
+  double sum = 0;
+  int n = 0;
+  for (int f = 0; f < frames; ++f)
+    if (fitter.fit(xyz + static_cast<std::size_t>(f) * M * 3, seen + static_cast<std::size_t>(f) * M, y.data())) sum += fitter.last_rms_mm(), ++n;
+  return n ? sum / n : std::numeric_limits<double>::infinity();
+}
+
 void OnlineCalibration::work() {
   lower_this_threads_priority();
   const int M = template_.markers();
@@ -153,12 +170,26 @@ void OnlineCalibration::work() {
     const std::string name = s.status.subject;
     const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
     const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;
+    const fit::KinematicBody current = s.published ? *s.published : template_;
     lock.unlock();
+    const int kept = static_cast<int>(seen.size() / static_cast<std::size_t>(M));
+    const int held = options_.hold_back && kept >= 25 ? std::clamp(kept / 5, 5, 60) : 0;
     fit::CalibrationOptions options;
     options.max_frames = options_.picks;
     fit::BodyCalibration report;
-    fit::Actor actor = fit::calibrate_actor(template_, joints_, skeleton_, layout_, xyz.data(), seen.data(),
-                                            static_cast<int>(seen.size() / static_cast<std::size_t>(M)), options, &report);
+    fit::Actor actor = fit::calibrate_actor(template_, joints_, skeleton_, layout_, xyz.data(), seen.data(), kept - held, options, &report);
+    std::string worse;  // why the new actor explains the held-back frames no better than the current one
+    if (held > 0 && !report.frames.empty() && report.implausible.empty()) {
+      const std::size_t from = static_cast<std::size_t>(kept - held);
+      const double now_mm = held_back_residual_mm(current, xyz.data() + from * M * 3, seen.data() + from * M, held);
+      const double new_mm = held_back_residual_mm(actor.body, xyz.data() + from * M * 3, seen.data() + from * M, held);
+      if (!(new_mm <= now_mm + gate_tolerance_mm)) {  // worse, beyond a tie (a clean stream's refits tie)
+        char text[200];
+        std::snprintf(text, sizeof text, "a refit explains the newest %d frames worse (%.1f mm) than the %s (%.1f mm)", held, new_mm,
+                      s.published ? "current actor" : "template", now_mm);
+        worse = text;
+      }
+    }
     actor.name = name;
     actor.source = "online calibration of subject '" + printable(name) + "' on " + std::to_string(static_cast<int>(seconds)) + " s of its stream";
     lock.lock();
@@ -180,6 +211,12 @@ void OnlineCalibration::work() {
       if (s.status.state == State::collecting) s.status.state = State::rejected;
       continue;
     }
+    if (!worse.empty()) {  // plausible, but no improvement: the current actor (or the template) stays
+      if (s.status.reason != worse) spdlog::info("subject '{}': refit on {:.0f} s of its stream not published: {}", printable(name), seconds, worse);
+      s.status.reason = worse;
+      continue;
+    }
+    s.published = actor.body;
     s.status.reason.clear();
     ++s.status.updates;
     s.status.rms_mm = static_cast<float>(report.rms_mm);

@@ -177,3 +177,25 @@ TEST(OnlineCalibration, ARefitAfterARestartWaitsForEnoughNewFrames) {
   toy.feed(c, "A", 1030, 1150);
   EXPECT_TRUE(wait_for(c, "A"));
 }
+
+// Issue 28 item 6: a new actor is published only when it explains the newest frames (held back
+// from its calibration) better than the current one. A stretch of another body's markers (a
+// marker set moved, a wrong subject name) drags the refit off; the actor already published, which
+// explains the newest frames better, stays, and Status says why.
+TEST(OnlineCalibration, ARefitThatExplainsTheNewestFramesWorseIsNotPublished) {
+  Toy toy;
+  OnlineCalibrationOptions o;
+  o.first_s = 2, o.every_s = 4;
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  toy.feed(c, "A", 0, 250);
+  ASSERT_TRUE(wait_for(c, "A"));
+  EXPECT_EQ(c.state("A").updates, 1u);
+  Toy other = toy;
+  for (int j = 1; j < other.actor.joints(); ++j) other.actor.bone_mm[j] *= 1.25;
+  other.feed(c, "A", 250, 450);
+  toy.feed(c, "A", 450, 800);
+  for (int i = 0; i < 300 && c.state("A").reason.empty() && !c.take("A"); ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(c.state("A").updates, 1u) << "a refit dragged off by another body's markers was published";
+  EXPECT_NE(c.state("A").reason.find("explains the newest"), std::string::npos) << c.state("A").reason;
+  EXPECT_EQ(c.state("A").state, SubjectCalibration::State::calibrated);  // the current actor stays
+}

@@ -1,6 +1,8 @@
 #pragma once
 // Calibrates each subject's actor from its own stream while it is solved: a first estimate after
-// a few seconds of motion, refined while it runs, until frozen. The bundle adjustment runs on a
+// a few seconds of motion, refined while it runs, until frozen. A new actor is published only when
+// it can be a person's (fit::implausibility) and explains the newest frames, which it was not
+// calibrated on, better than the current one; Status says why one was refused. The bundle adjustment runs on a
 // worker thread of its own at nice 19, never on the solve thread, which never waits for it.
 #include <condition_variable>
 #include <cstdint>
@@ -22,6 +24,10 @@ struct OnlineCalibrationOptions {
   double sample_hz = 30;      ///< frames kept per second of stream (the rest only solve)
   int max_frames = 1800;      ///< kept per subject (the oldest goes): memory is bounded
   int picks = 40;             ///< frames each calibration picks for pose variety
+  /// The newest kept frames a calibration leaves out (a fifth, 5..60 of them): a new actor is
+  /// published only when it explains them at least as well (within 0.1 mm of tracked marker
+  /// residual) as the current one, or the template before the first, does.
+  bool hold_back = true;
   double freeze_after_s = 0;  ///< > 0: no refinement after this many stream seconds
 };
 
@@ -64,9 +70,11 @@ class OnlineCalibration {
     bool busy = false;
     bool forgotten = false;            // while busy: drop the result, and the subject unless it came back
     bool restarted = false;            // its source restarted: the next refit waits first_s of new stream
+    std::optional<fit::KinematicBody> published;  // the body of the newest actor handed out (none: the template)
     std::optional<fit::Actor> result;
   };
   void work();
+  double held_back_residual_mm(const fit::KinematicBody& body, const float* xyz, const std::uint8_t* seen, int frames) const;
 
   const fit::KinematicBody template_;
   const std::vector<std::string> joints_;
