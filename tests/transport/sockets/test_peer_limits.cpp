@@ -178,6 +178,7 @@ TEST(PeerLimits, IdleConnectionsPastTheCapAreCutAndAdmittedPeersStillServed) {
     served = receiver.receive(m, 10ms);
   }
   ASSERT_TRUE(served);
+  (void)pub.take_new_subscriptions();  // the receiver's own
   const int flood = max_connections_per_socket + 24;
   std::vector<int> idle;
   for (int i = 0; i < flood; ++i) {
@@ -185,8 +186,9 @@ TEST(PeerLimits, IdleConnectionsPastTheCapAreCutAndAdmittedPeersStillServed) {
     ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
     idle.push_back(fd);
   }
+  int resubscribed = 0;  // a receiver whose connection was cut reconnects and subscribes again
   for (int i = 0; i < 50; ++i) {  // the owner's loop: the guard is serviced as it sends
-    pub.take_new_subscriptions();
+    resubscribed += pub.take_new_subscriptions();
     std::this_thread::sleep_for(10ms);
   }
   int cut = 0;
@@ -199,6 +201,7 @@ TEST(PeerLimits, IdleConnectionsPastTheCapAreCutAndAdmittedPeersStillServed) {
     served = receiver.receive(m, 10ms);
   }
   EXPECT_TRUE(served) << "the handshaken receiver lost its place";
+  EXPECT_EQ(resubscribed + pub.take_new_subscriptions(), 0) << "the established receiver's connection was cut for the newcomers";
   // Those never handshaken are gone once their handshake time is up.
   std::this_thread::sleep_for(std::chrono::milliseconds(handshake_timeout_ms + 500));
   int open = 0;

@@ -3,7 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 
-#include <atomic>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <string>
@@ -15,9 +15,8 @@
 namespace usolver {
 namespace {
 
-constexpr int watched_events = ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_HANDSHAKE_SUCCEEDED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_CLOSED |
-                               ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
-                               ZMQ_EVENT_HANDSHAKE_FAILED_AUTH;
+// Accepts and closes carry the connection's descriptor (a handshake's events do not).
+constexpr int watched_events = ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_CLOSED;
 
 }  // namespace
 
@@ -25,11 +24,7 @@ struct ConnectionGuard::Impl {
   void* watched = nullptr;  // the socket's handle: its monitor is stopped before it closes
   zmq::socket_t monitor;
   int max_connections;
-  struct Connection {
-    std::uint64_t accepted_ns = 0;
-    bool handshaken = false;
-  };
-  std::map<int, Connection> open;  // by descriptor
+  std::map<int, std::uint64_t> open;  // descriptor -> when it was accepted (monotonic ns)
   std::uint64_t cut = 0;
   std::uint64_t last_warning_ns = 0;
 
@@ -42,24 +37,15 @@ struct ConnectionGuard::Impl {
       std::int32_t fd = 0;
       std::memcpy(&id, event.data(), 2);
       std::memcpy(&fd, static_cast<const char*>(event.data()) + 2, 4);
-      if (id == ZMQ_EVENT_ACCEPTED) open[fd] = {monotonic_ns(), false};
-      else if (id == ZMQ_EVENT_HANDSHAKE_SUCCEEDED) {
-        if (auto it = open.find(fd); it != open.end()) it->second.handshaken = true;
-      } else if (id == ZMQ_EVENT_DISCONNECTED || id == ZMQ_EVENT_CLOSED) {
-        open.erase(fd);
-      }
+      if (id == ZMQ_EVENT_ACCEPTED) open[fd] = monotonic_ns();
+      else open.erase(fd);
     }
   }
 
-  // The connection to give up: the longest waiting for its handshake, else the newest.
-  std::map<int, Connection>::iterator victim() {
-    auto pick = open.end();
-    for (auto it = open.begin(); it != open.end(); ++it)
-      if (!it->second.handshaken && (pick == open.end() || it->second.accepted_ns < pick->second.accepted_ns)) pick = it;
-    if (pick != open.end()) return pick;
-    for (auto it = open.begin(); it != open.end(); ++it)
-      if (pick == open.end() || it->second.accepted_ns > pick->second.accepted_ns) pick = it;
-    return pick;
+  // The connection to give up: the newest. One older than the handshake timeout has finished its
+  // handshake (ZeroMQ drops the others), so established peers keep their place.
+  std::map<int, std::uint64_t>::iterator victim() {
+    return std::max_element(open.begin(), open.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   }
 
   void enforce() {
@@ -76,8 +62,7 @@ struct ConnectionGuard::Impl {
     const auto now = monotonic_ns();
     if (now - last_warning_ns >= 1'000'000'000) {
       last_warning_ns = now;
-      spdlog::warn("more than {} connections on one socket: {} cut so far (those waiting longest for their handshake first)",
-                   max_connections, cut);
+      spdlog::warn("more than {} connections on one socket: {} cut so far (the newest first)", max_connections, cut);
     }
   }
 };
@@ -108,8 +93,5 @@ void ConnectionGuard::service() noexcept {
   } catch (const zmq::error_t&) {  // the context is ending
   }
 }
-
-int ConnectionGuard::open_connections() const noexcept { return static_cast<int>(impl_->open.size()); }
-std::uint64_t ConnectionGuard::cut() const noexcept { return impl_->cut; }
 
 }  // namespace usolver
