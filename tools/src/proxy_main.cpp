@@ -14,6 +14,7 @@
 #include "usolver/core/errors.hpp"
 #include "usolver/tools/curve_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
+#include "usolver/transport/bind_endpoint.hpp"
 #include "usolver/transport/connection_guard.hpp"
 #include "usolver/transport/peer_limits.hpp"
 #include "usolver/transport/socket_security.hpp"
@@ -46,11 +47,7 @@ zmq::socket_t bound(zmq::context_t& context, zmq::socket_type type, const std::s
   s.set(zmq::sockopt::maxmsgsize, max_data_message_bytes);
   s.set(zmq::sockopt::handshake_ivl, handshake_timeout_ms);
   if (guard) *guard = guard_for(context, s, endpoint);
-  try {
-    s.bind(endpoint);
-  } catch (const zmq::error_t& e) {
-    throw BindError("cannot bind " + endpoint + ": " + e.what());
-  }
+  bind_endpoint(s, endpoint);
   return s;
 }
 
@@ -98,17 +95,8 @@ Listening receivers_socket(zmq::context_t& context, const std::string& endpoint,
   s.set(zmq::sockopt::handshake_ivl, handshake_timeout_ms);
   apply_security(s, security);
   auto guard = guard_for(context, s, endpoint);
-  // ZeroMQ releases a closed listener on its I/O thread: a remade one may wait a moment for its port.
-  const auto deadline = monotonic_ns() + 2'000'000'000ull;
-  for (;;) {
-    try {
-      s.bind(endpoint);
-      return {std::move(s), std::move(guard)};
-    } catch (const zmq::error_t& e) {
-      if (monotonic_ns() >= deadline) throw BindError("cannot bind " + endpoint + ": " + e.what());
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
+  bind_endpoint(s, endpoint, std::chrono::seconds(2));  // remade after a revocation: the old listener goes a moment later
+  return {std::move(s), std::move(guard)};
 }
 
 }  // namespace

@@ -1,11 +1,10 @@
 #include "usolver/transport/publisher.hpp"
 
 #include <chrono>
-#include <thread>
 #include <zmq.hpp>
 
-#include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/transport/bind_endpoint.hpp"
 #include "usolver/transport/connection_guard.hpp"
 #include "usolver/transport/peer_limits.hpp"
 
@@ -19,11 +18,12 @@ struct Publisher::Impl {
   zmq::socket_t socket;
   std::unique_ptr<ConnectionGuard> guard;  // a bound TCP socket's cap on connections
 
-  void make(int linger_ms) {
+  // A bind is retried for `bind_retry`: the endpoint of a socket just closed (reopen).
+  void make(std::chrono::milliseconds bind_retry) {
     guard.reset();  // before the socket it watches goes
     socket = zmq::socket_t(context, zmq::socket_type::xpub);
     auto& s = socket;
-    s.set(zmq::sockopt::linger, linger_ms);  // ms to flush on close, then give up: never hang shutdown
+    s.set(zmq::sockopt::linger, 1000);  // ms to flush on close, then give up: never hang shutdown
     s.set(zmq::sockopt::sndhwm, 4096);  // messages per subscriber before drops (~17 s at 240 Hz)
     s.set(zmq::sockopt::xpub_verbose, 1);  // every subscribe reaches us, so each joiner is greeted
     s.set(zmq::sockopt::maxmsgsize, max_subscription_bytes);
@@ -32,20 +32,20 @@ struct Publisher::Impl {
     // old poses follows its return.
     if (attach == Attach::connect) s.set(zmq::sockopt::immediate, 1);
     apply_security(s, security);
-    if (attach == Attach::bind && endpoint.rfind("tcp://", 0) == 0)
-      guard = std::make_unique<ConnectionGuard>(context, s, max_connections_per_socket);
-    if (attach == Attach::bind)
-      s.bind(endpoint);
-    else
+    if (attach == Attach::connect) {
       s.connect(endpoint);
-    if (attach == Attach::bind) endpoint = s.get(zmq::sockopt::last_endpoint);  // the port a "*" picked
+      return;
+    }
+    if (endpoint.rfind("tcp://", 0) == 0) guard = std::make_unique<ConnectionGuard>(context, s, max_connections_per_socket);
+    bind_endpoint(s, endpoint, bind_retry);
+    endpoint = s.get(zmq::sockopt::last_endpoint);  // the port a "*" picked
   }
 };
 
 Publisher::Publisher(zmq::context_t& context, const std::string& endpoint, const SocketSecurity& security, Attach attach)
-    : impl_(std::make_unique<Impl>(Impl{context, security, attach, endpoint, {}})) {
+    : impl_(std::make_unique<Impl>(Impl{context, security, attach, endpoint, {}, nullptr})) {
   try {
-    impl_->make(1000);
+    impl_->make({});
   } catch (const zmq::error_t& e) {
     throw BindError(std::string(attach == Attach::bind ? "cannot bind " : "cannot connect to ") + endpoint + ": " + e.what());
   }
@@ -56,21 +56,7 @@ void Publisher::reopen() {
   i.guard.reset();
   i.socket.set(zmq::sockopt::linger, 0);
   i.socket.close();
-  // ZeroMQ releases the old listener on its I/O thread, a moment after close returns (and an
-  // ipc:// one then removes its file: it must be gone before the new one makes it).
-  if (i.endpoint.rfind("ipc://", 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const auto deadline = monotonic_ns() + 2'000'000'000ull;
-  for (;;) {
-    try {
-      i.make(1000);
-      return;
-    } catch (const zmq::error_t& e) {
-      i.guard.reset();
-      if (i.socket) i.socket.close();
-      if (monotonic_ns() >= deadline) throw BindError("cannot bind " + i.endpoint + " again: " + e.what());
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
+  i.make(std::chrono::seconds(2));
 }
 
 Publisher::~Publisher() = default;
