@@ -23,6 +23,20 @@ namespace {
 // take only try it), so nothing inverts, and an unprivileged thread could not return to nice 0.
 void lower_this_threads_priority() { setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19); }
 
+constexpr double gate_tolerance_mm = 0.1;  // a refit this much worse on the held-back frames still ties
+
+// Mean over `frames` frames of the tracked marker residual (RMS of inliers, mm) of `body`.
+double held_back_residual_mm(const fit::KinematicBody& body, const float* xyz, const std::uint8_t* seen, int frames) {
+  fit::KinematicFitter fitter(body);
+  const std::size_t M = static_cast<std::size_t>(body.markers());
+  std::vector<float> y(static_cast<std::size_t>(body.joints()) * 9);
+  double sum = 0;
+  int n = 0;
+  for (int f = 0; f < frames; ++f)
+    if (fitter.fit(xyz + static_cast<std::size_t>(f) * M * 3, seen + static_cast<std::size_t>(f) * M, y.data())) sum += fitter.last_rms_mm(), ++n;
+  return n ? sum / n : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 OnlineCalibration::OnlineCalibration(fit::KinematicBody templ, std::vector<std::string> joints, std::string skeleton,
@@ -127,20 +141,6 @@ SubjectCalibration OnlineCalibration::state(const std::string& name) const {
   auto it = subjects_.find(name);
   if (it == subjects_.end()) return SubjectCalibration::of(name);
   return it->second.status;
-}
-
-constexpr double gate_tolerance_mm = 0.1;  // a refit this much worse on the held-back frames still ties
-
-// Mean over `frames` frames of the tracked marker residual (RMS of inliers, mm) of `body`.
-double OnlineCalibration::held_back_residual_mm(const fit::KinematicBody& body, const float* xyz, const std::uint8_t* seen, int frames) const {
-  fit::KinematicFitter fitter(body);
-  const std::size_t M = static_cast<std::size_t>(body.markers());
-  std::vector<float> y(static_cast<std::size_t>(body.joints()) * 9);
-  double sum = 0;
-  int n = 0;
-  for (int f = 0; f < frames; ++f)
-    if (fitter.fit(xyz + static_cast<std::size_t>(f) * M * 3, seen + static_cast<std::size_t>(f) * M, y.data())) sum += fitter.last_rms_mm(), ++n;
-  return n ? sum / n : std::numeric_limits<double>::infinity();
 }
 
 void OnlineCalibration::work() {

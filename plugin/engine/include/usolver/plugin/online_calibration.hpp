@@ -74,7 +74,6 @@ class OnlineCalibration {
     std::optional<fit::Actor> result;
   };
   void work();
-  double held_back_residual_mm(const fit::KinematicBody& body, const float* xyz, const std::uint8_t* seen, int frames) const;
 
   const fit::KinematicBody template_;
   const std::vector<std::string> joints_;
