@@ -85,28 +85,30 @@ sockaddr_in loopback(int port) {
 
 }  // namespace
 
-TEST(PeerLimits, APeerDeclaringAHugeFrameToAPublisherIsDisconnectedAndCostsNoMemory) {
-  zmq::context_t ctx(1);
-  Publisher pub(ctx, "tcp://127.0.0.1:*");
+namespace {
+
+// A raw peer of `pub` (speaking `mechanism`) declares a 1 GiB frame: it is cut off, and the
+// publisher does not hold the declared frame's memory.
+void expect_huge_frame_refused(const Publisher& pub, const char* mechanism) {
   const long before_kb = resident_kb();
   const int fd = tcp_socket();
   const auto addr = loopback(port_of(pub.endpoint()));
   ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
-  EXPECT_TRUE(declared_huge_frame_is_cut_off(fd, "NULL", 64u << 20));
+  EXPECT_TRUE(declared_huge_frame_is_cut_off(fd, mechanism, 64u << 20));
   ::close(fd);
   EXPECT_LT(resident_kb() - before_kb, 16 * 1024) << "the publisher held the declared frame's memory";
 }
 
+}  // namespace
+
+TEST(PeerLimits, APeerDeclaringAHugeFrameToAPublisherIsDisconnectedAndCostsNoMemory) {
+  zmq::context_t ctx(1);
+  expect_huge_frame_refused(Publisher(ctx, "tcp://127.0.0.1:*"), "NULL");
+}
+
 TEST(PeerLimits, ACurveServerDisconnectsAHugeFrameBeforeAuthentication) {
   zmq::context_t ctx(1);
-  Publisher pub(ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(generate_curve_key_pair()));
-  const long before_kb = resident_kb();
-  const int fd = tcp_socket();
-  const auto addr = loopback(port_of(pub.endpoint()));
-  ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
-  EXPECT_TRUE(declared_huge_frame_is_cut_off(fd, "CURVE", 64u << 20));
-  ::close(fd);
-  EXPECT_LT(resident_kb() - before_kb, 16 * 1024);
+  expect_huge_frame_refused(Publisher(ctx, "tcp://127.0.0.1:*", SocketSecurity::curve_server(generate_curve_key_pair())), "CURVE");
 }
 
 TEST(PeerLimits, ASourceDeclaringAHugeFrameToASubscriberIsDisconnected) {
