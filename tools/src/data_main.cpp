@@ -8,6 +8,7 @@
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/layout_calibration.hpp"
 #include "usolver/motion/layout_model.hpp"
+#include "usolver/motion/paired_take.hpp"
 #include "usolver/motion/subject_randomizer.hpp"
 #include "usolver/motion/take_comparison.hpp"
 #include "usolver/motion/window_generator.hpp"
@@ -44,8 +45,7 @@ PairedFiles read_paired(const std::string& c3d_path, const std::string& asf_path
   p.profile = load_skeleton_profile(default_skeleton_profile_path());
   p.profile.bind(p.solve.skeleton);
   p.c3d = read_c3d(c3d_path);
-  // Motion frame 0 is AMC frame first_frame, which is C3D frame amc_first_c3d_frame + first_frame - 1.
-  p.shift = static_cast<int>(amc_first_c3d_frame + p.solve.motion.first_frame - 1 - p.c3d.first_frame);
+  p.shift = solve_to_capture_shift(p.solve, p.c3d.first_frame, amc_first_c3d_frame);
   return p;
 }
 

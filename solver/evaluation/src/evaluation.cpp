@@ -112,7 +112,7 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
     SkeletonProfile bound = profile;
     bound.bind(solve.skeleton);
     r.oracle = fit::oracle_actor(solve, bound, {c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid},
-                                 static_cast<int>(s.solve_start + solve.motion.first_frame - 1 - c3d.first_frame), layout_);
+                                 solve_to_capture_shift(solve, c3d.first_frame, s.solve_start), layout_);
     r.oracle.name = "oracle " + r.name;
     real_.push_back(std::move(r));
   }

@@ -8,12 +8,17 @@
 
 namespace usolver::motion {
 
+int solve_to_capture_shift(const Take& solve, std::int64_t capture_first_frame, std::int64_t solve_start) {
+  // Motion frame 0 is the solve's frame first_frame, which is capture frame solve_start + first_frame - 1.
+  return static_cast<int>(solve_start + solve.motion.first_frame - 1 - capture_first_frame);
+}
+
 PairedTake pair_capture_with_solve(const MarkerTrajectories& capture, std::int64_t capture_first_frame,
                                    const Take& solve, SkeletonProfile profile, std::int64_t solve_start) {
   profile.bind(solve.skeleton);
   const ProfileTake truth = to_profile_take(solve, profile);
   PairedTake p;
-  p.first = static_cast<int>(solve_start + truth.first_frame - 1 - capture_first_frame);
+  p.first = solve_to_capture_shift(solve, capture_first_frame, solve_start);
   const int count = std::min(truth.frame_count(), capture.frame_count - p.first);
   if (p.first < 0 || count <= 0)
     throw BadInputError("the solve (its frame 1 at capture frame " + std::to_string(solve_start) +

@@ -17,6 +17,10 @@ struct PairedTake {
   int frames() const { return markers.frame_count; }
 };
 
+/// Solve frame f (0-based) pairs with capture frame f + this (0-based in the capture), when the
+/// solve's frame 1 is capture frame number `solve_start` and the capture starts at `capture_first_frame`.
+int solve_to_capture_shift(const Take& solve, std::int64_t capture_first_frame, std::int64_t solve_start);
+
 /// Pairs capture frames with the solve's frames, reduced to `profile` (bound to the solve's
 /// skeleton here). `solve_start` is the capture frame number of the solve's frame 1 (the CMU
 /// captures: 40); `capture_first_frame` the capture's own first frame number. Throws
