@@ -9,9 +9,9 @@ Actor calibrate_actor(const KinematicBody& templ, const std::vector<std::string>
                       const CalibrationOptions& options, BodyCalibration* report) {
   BodyCalibration cal = calibrate_body(templ, xyz_mm, observed, frames, {}, options);
   if (!cal.frames.empty()) {
-    std::vector<double> marker_rms;  // markers the picked frames never saw: -1, not judged
-    for (const auto& r : cal.residuals) marker_rms.push_back(r.frames > 0 ? r.rms_mm : -1.0);
-    cal.implausible = implausibility(cal.body, templ, joints, marker_rms, xyz_mm, observed, cal.frames);
+    std::vector<double> marker_residual;  // markers the picked frames never saw: -1, not judged
+    for (const auto& r : cal.residuals) marker_residual.push_back(r.frames > 0 ? r.median_mm : -1.0);
+    cal.implausible = implausibility(cal.body, templ, joints, marker_residual, xyz_mm, observed, cal.frames);
   }
   Actor a;
   a.skeleton = skeleton;

@@ -19,7 +19,7 @@ std::string bone_implausibility(const KinematicBody& body, const KinematicBody& 
                                 const PlausibilityLimits& limits) {
   for (int j = 1; j < templ.joints() && j < body.joints(); ++j) {
     const double t = templ.bone_mm[j].norm(), b = body.bone_mm[j].norm();
-    if (t < 30) continue;
+    if (t < limits.min_judged_bone_mm) continue;
     const double ratio = b / t;
     if (!(ratio >= limits.min_bone_ratio && ratio <= limits.max_bone_ratio)) {
       char text[160];
@@ -32,7 +32,7 @@ std::string bone_implausibility(const KinematicBody& body, const KinematicBody& 
 }
 
 std::string implausibility(const KinematicBody& body, const KinematicBody& templ, const std::vector<std::string>& joints,
-                           const std::vector<double>& marker_rms_mm, const float* xyz_mm,
+                           const std::vector<double>& marker_residual_mm, const float* xyz_mm,
                            const std::uint8_t* observed, const std::vector<int>& picked, const PlausibilityLimits& limits) {
   const int M = templ.markers();
   for (int f : picked) {
@@ -50,14 +50,14 @@ std::string implausibility(const KinematicBody& body, const KinematicBody& templ
     if (spread > limits.max_spread_mm) return "markers " + mm(spread) + " apart in one frame: more than one body can reach";
     if (spread < limits.min_spread_mm) return "every marker within " + mm(spread) + " in one frame: not a body's markers";
   }
-  std::vector<double> seen_rms;
-  for (double r : marker_rms_mm)
-    if (r >= 0) seen_rms.push_back(std::isfinite(r) ? r : 1e30);
-  if (!seen_rms.empty()) {
-    std::nth_element(seen_rms.begin(), seen_rms.begin() + static_cast<std::ptrdiff_t>(seen_rms.size() / 2), seen_rms.end());
-    const double median = seen_rms[seen_rms.size() / 2];
-    if (median > limits.max_median_rms_mm)
-      return "median marker residual " + mm(median) + " RMS (at most " + mm(limits.max_median_rms_mm) +
+  std::vector<double> seen;
+  for (double r : marker_residual_mm)
+    if (r >= 0) seen.push_back(std::isfinite(r) ? r : 1e30);
+  if (!seen.empty()) {
+    std::nth_element(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(seen.size() / 2), seen.end());
+    const double median = seen[seen.size() / 2];
+    if (median > limits.max_median_residual_mm)
+      return "median marker residual " + mm(median) + " (at most " + mm(limits.max_median_residual_mm) +
              "): the markers are not this skeleton's";
   }
   return bone_implausibility(body, templ, joints, limits);

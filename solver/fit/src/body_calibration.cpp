@@ -265,11 +265,20 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
   double sq = 0;
   int n = 0;
   Vec3 x;
+  std::vector<double> distances;
   for (int m = 0; m < M; ++m) {
     double msq = 0;
+    distances.clear();
     for (std::size_t f = 0; f < pr.frames.size(); ++f)
-      if (pr.seen(static_cast<int>(f), m, x)) msq += (x - poses[f].marker(out.body, m)).squaredNorm(), ++out.residuals[m].frames;
+      if (pr.seen(static_cast<int>(f), m, x)) {
+        distances.push_back((x - poses[f].marker(out.body, m)).norm());
+        msq += distances.back() * distances.back(), ++out.residuals[m].frames;
+      }
     out.residuals[m].rms_mm = out.residuals[m].frames ? std::sqrt(msq / out.residuals[m].frames) : 0;
+    if (!distances.empty()) {
+      std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2), distances.end());
+      out.residuals[m].median_mm = distances[distances.size() / 2];
+    }
     sq += msq, n += out.residuals[m].frames;
   }
   out.rms_mm = n ? std::sqrt(sq / n) : 0;

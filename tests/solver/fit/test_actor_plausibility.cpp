@@ -47,7 +47,7 @@ TEST(ActorPlausibility, ARealisticActorPasses) {
 TEST(ActorPlausibility, GarbageIsRefusedWithItsReason) {
   {
     const Case c;
-    EXPECT_NE(c.verdict(c.templ, 2200).find("median marker residual 2200 mm RMS"), std::string::npos);
+    EXPECT_NE(c.verdict(c.templ, 2200).find("median marker residual 2200 mm (at most 50 mm)"), std::string::npos);
   }
   {
     Case giant;  // ten times as large about where it stands

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "toy_body.hpp"
+#include "usolver/fit/actor_plausibility.hpp"
 #include "usolver/fit/body_calibration.hpp"
+#include "usolver/motion/corruption.hpp"
 
 using namespace usolver;
 using namespace usolver::fit;
@@ -100,4 +104,32 @@ TEST(BodyCalibration, NoUsableFrameLeavesTheTemplate) {
   const BodyCalibration cal = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames);
   EXPECT_TRUE(cal.frames.empty());
   EXPECT_EQ(cal.body.marker_mm, templ.marker_mm);
+}
+
+// The calibration's plausibility gate judged every marker by its plain RMS residual, so the
+// paper's noise (up to a fifth of each marker's frames shifted by up to 0.3 m) made a good
+// calibration look like garbage (median RMS 133 mm on usolver-eval's synthetic takes) and
+// usolver-eval's calibrated protocol stopped. Each marker's median residual is what it judges.
+TEST(BodyCalibration, ThePapersNoiseLeavesEachMarkersMedianResidualSmall) {
+  const KinematicBody templ = toy::body(), actor = actor_of(templ);
+  Take t = take_of(actor, 400, 1.0);
+  motion::Rng rng(11);
+  std::vector<int> neighbour(static_cast<std::size_t>(actor.markers()));
+  for (int m = 0; m < actor.markers(); ++m) neighbour[m] = m ^ 1;
+  motion::CorruptionConfig paper;  // occlusion and shift 0.1, beta 0.3 m
+  paper.sigma_occlusion = paper.sigma_shift = 0.2;  // the worst window the paper draws, every window
+  for (int w = 0; w + 32 <= t.frames; w += 32)
+    motion::corrupt_markers(paper, rng, 32, actor.markers(), neighbour, &t.xyz[static_cast<std::size_t>(w) * actor.markers() * 3],
+                            &t.seen[static_cast<std::size_t>(w) * actor.markers()]);
+  const BodyCalibration cal = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames, {}, {});
+  std::vector<double> medians, rms;
+  for (const auto& r : cal.residuals) medians.push_back(r.median_mm), rms.push_back(r.rms_mm);
+  std::nth_element(medians.begin(), medians.begin() + medians.size() / 2, medians.end());
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  EXPECT_GT(rms[rms.size() / 2], 50.0) << "the noise no longer shows in the RMS: the test lost its point";
+  EXPECT_LT(medians[medians.size() / 2], 10.0);
+  const std::vector<std::string> joints{"root", "spine", "chest", "hip", "knee", "shoulder", "elbow"};
+  std::vector<double> judged;
+  for (const auto& r : cal.residuals) judged.push_back(r.median_mm);
+  EXPECT_EQ(implausibility(cal.body, templ, joints, judged, t.xyz.data(), t.seen.data(), cal.frames), "");
 }

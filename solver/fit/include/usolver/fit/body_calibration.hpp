@@ -33,8 +33,9 @@ struct Constraint {
 };
 
 struct MarkerResidual {
-  double rms_mm = 0;  ///< RMS over the picked frames where it was seen, robust inliers and outliers alike
-  int frames = 0;     ///< picked frames it was seen in
+  double rms_mm = 0;     ///< RMS over the picked frames where it was seen, robust inliers and outliers alike
+  double median_mm = 0;  ///< median distance over those frames: what shifted or swapped frames do not move
+  int frames = 0;        ///< picked frames it was seen in
 };
 
 struct BodyCalibration {
