@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <random>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
 
@@ -12,6 +13,8 @@
 #include "usolver/fit/actor.hpp"
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
+#include "usolver/motion/skeleton.hpp"
+#include "usolver/motion/world_frame.hpp"
 #include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/skeleton_file.hpp"
@@ -458,12 +461,36 @@ TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
   EXPECT_EQ(read.skeleton.names, joints);
   EXPECT_EQ(read.motion.frame_count(), take.frame_count);
   EXPECT_NEAR(read.motion.rate_hz, 120.0, 0.01);
+  // Issue 28 item 4: the BVH's rotations on its skeleton are the CSV's pose (a network's free
+  // joints once differed from them by 20.5 mm on average, up to 151 mm).
+  const auto in_mm = usolver::motion::read_bvh(dir / "take.bvh", {usolver::motion::asf_to_c3d(1.0).A, 10.0});
+  std::ifstream rows(dir / "take.csv");
+  std::string line;
+  std::getline(rows, line);
+  usolver::motion::GlobalPose pose;
+  double sum = 0, worst = 0;
+  std::size_t n = 0;
+  for (int t = 0; t < in_mm.motion.frame_count(); ++t) {
+    usolver::motion::forward_kinematics(in_mm.skeleton, in_mm.motion.root_mm[t], &in_mm.motion.local[static_cast<std::size_t>(t) * joints.size()], pose);
+    for (std::size_t j = 0; j < joints.size() && std::getline(rows, line); ++j) {
+      std::stringstream fields(line);
+      std::string cell;
+      std::vector<std::string> c;
+      while (std::getline(fields, cell, ',')) c.push_back(cell);
+      ASSERT_EQ(c.size(), 9u);
+      const double miss = (pose.p_WJ[j] - usolver::motion::Vec3(std::stod(c[2]), std::stod(c[3]), std::stod(c[4]))).norm();
+      sum += miss, worst = std::max(worst, miss), ++n;
+    }
+  }
+  ASSERT_EQ(n, static_cast<std::size_t>(take.frame_count) * joints.size());
+  EXPECT_LT(sum / n, 0.5);
+  EXPECT_LT(worst, 2.0);
   EXPECT_EQ(run(dir, "solve", {demo_capture(), "-o", dir / "take.txt"}).rc, 3);
   EXPECT_EQ(run(dir, "solve", {dir / "take.csv", "-o", dir / "x.csv"}).rc, 3);
 }
 
 // usolver-calibrate on a real capture writes an actor that usolver-solve's ik solves with; --calibrate
-// does both in one; a network says it cannot use an actor; a broken actor file is bad input, named.
+// does both in one; a network solves on its bones; a broken actor file is bad input, named.
 // Issue 28 item 1: the actor a take's Vicon solve implies, the reference usolver-calibrate is
 // scored against. It reproduces the solve: the solve's joints carry the oracle's markers onto the
 // capture's to the solve's own residual, and its bones are the ASF's.
@@ -601,9 +628,11 @@ TEST(Tools, CalibrateWritesAnActorThatSolveUses) {
   ASSERT_EQ(self.rc, 0) << self.err;
   EXPECT_NE(self.err.find("calibrated the actor on"), std::string::npos) << self.err;
   EXPECT_LT(check_solved_csv(dir / "b.csv"), 150.0);
+  // A network takes the actor's bones: its pose is forward kinematics on them (issue 28 item 4).
   const auto net = run(dir, "solve", {demo_capture(), "-o", dir / "c.csv", "--solver", "resnet", "--actor", dir / "actor.json"}, 120s);
   ASSERT_EQ(net.rc, 0) << net.err;
-  EXPECT_NE(net.err.find("cannot use an actor"), std::string::npos) << net.err;
+  EXPECT_NE(net.err.find("solving with the actor"), std::string::npos) << net.err;
+  EXPECT_LT(check_solved_csv(dir / "c.csv"), 150.0);
 
   std::ofstream(dir / "broken.json") << "{\"format\": \"usolver-actor\", \"version\": 2}";
   const auto bad = run(dir, "solve", {demo_capture(), "-o", dir / "d.csv", "--solver", "ik", "--actor", dir / "broken.json"});
@@ -630,13 +659,17 @@ TEST(Tools, TheActorModelSolvesWithAndWithoutAnActorFile) {
   const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
   EXPECT_NE(sa, sb);  // a 600-frame calibration and the whole take's are different actors
 
-  // --refine moves each frame onto the markers with the actor's body; only actor models have it.
+  // --refine moves each frame onto the markers with the actor's body: any network on the
+  // shipped layout; ik is a fit to the markers already.
   const auto refined = run(dir, "solve", {demo_capture(), "-o", dir / "r.csv", "--solver", "usolver-actor", "--actor", dir / "actor.json", "--refine"}, 180s);
   ASSERT_EQ(refined.rc, 0) << refined.err;
   EXPECT_LT(check_solved_csv(dir / "r.csv"), 150.0);
-  const auto plain = run(dir, "solve", {demo_capture(), "-o", dir / "p.csv", "--solver", "usolver-stream", "--refine"}, 120s);
+  const auto stream = run(dir, "solve", {demo_capture(), "-o", dir / "s.csv", "--solver", "usolver-stream", "--refine"}, 120s);
+  ASSERT_EQ(stream.rc, 0) << stream.err;
+  EXPECT_LT(check_solved_csv(dir / "s.csv"), 150.0);
+  const auto plain = run(dir, "solve", {demo_capture(), "-o", dir / "p.csv", "--solver", "ik", "--refine"}, 120s);
   EXPECT_EQ(plain.rc, 3);
-  EXPECT_NE(plain.err.find("--refine: the usolver-stream solver has no marker refinement"), std::string::npos) << plain.err;
+  EXPECT_NE(plain.err.find("--refine: the ik solver has no marker refinement"), std::string::npos) << plain.err;
 }
 
 // Online calibration, replay -> live -> listen: the ik solver publishes from the first frame, the
@@ -722,8 +755,8 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
   ASSERT_EQ(compare.rc, 0) << compare.err;
   EXPECT_NE(compare.out.find("| resnet | 621775 | 222016 | real cmu-01_01 | live |"), std::string::npos) << compare.out;
   const auto all = nlohmann::json::parse(std::ifstream(dir / "all.json"));
-  // ik: (synthetic, 2 real) x (offline, live) + 3 calibrated; resnet: no calibrated (takes no actor).
-  EXPECT_EQ(all["table"].size(), 15u);
+  // Each: (synthetic, 2 real) x (offline, live) + 3 calibrated (a network's pose on the actor's bones).
+  EXPECT_EQ(all["table"].size(), 18u);
   EXPECT_EQ(all["robustness"].size(), 30u);  // 3 noises x 5 values x 2 solvers
   std::ifstream svg_in(dir / "curve.svg");
   const std::string svg((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());

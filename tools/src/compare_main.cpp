@@ -100,7 +100,8 @@ int compare(const Options& o) {
     const auto solver = s.make(o.threads);
     auto results = eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", paper, !o.offline_only);
     for (const auto& r : eval.real(*solver, !o.offline_only)) results.push_back(r);
-    for (const auto& r : eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", paper)) results.push_back(r);
+    if (!o.offline_only)
+      for (const auto& r : eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", paper)) results.push_back(r);
     for (const auto& r : results) {
       const bool synthetic = r.noise != "real";
       std::printf("| %s | %lld | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.0f |\n", name.c_str(),
@@ -178,7 +179,7 @@ int main(int argc, char** argv) {
   app.add_option("--solvers", o.solvers,
                  "solvers to compare, each with its shipped model or NAME=MODEL with another file:" + take_solver_help())
       ->delimiter(',')->check(known_solver)->capture_default_str();
-  app.add_flag("--offline", o.offline_only, "the offline protocol alone (live solves a window per frame: minutes per window model)");
+  app.add_flag("--offline", o.offline_only, "the offline protocol alone, no live or calibrated rows (live solves a window per frame: minutes per window model)");
   app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");
   app.add_option("--robustness", o.robustness, "also sweep the noise (the paper's Fig. 8) and draw it into this SVG");

@@ -91,7 +91,7 @@ int evaluate(const Options& o) {
   const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
   if (o.refine && !solver->refine_with_markers(fit::RefineOptions{}))
-    throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (actor models do)");
+    throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (networks on the shipped layout do)");
   Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   eval.turn_limbs(o.limb_rotation);
   if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
@@ -103,12 +103,12 @@ int evaluate(const Options& o) {
 
   std::printf("Solver: %s, model %s (%lld parameters, T = %d)\n\n", o.solver.c_str(), model.c_str(),
               static_cast<long long>(solver->parameter_count()), solver->info().config.frames);
-  std::printf("| data | noise | protocol | frames | MPJPE mm | MPJRE deg | MPMPE mm | accel error mm/frame^2 |\n");
-  std::printf("|---|---|---|---:|---:|---:|---:|---:|\n");
+  std::printf("| data | noise | protocol | frames | MPJPE mm | MPJRE deg | MPMPE mm | accel error mm/frame^2 | bone SD mm (mean, max) |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : results) {
-    std::printf("| %s | %s | %s | %.0f | %.1f | %.1f | %.1f | %.2f |\n", r.data.c_str(), r.noise.c_str(), r.protocol.c_str(),
-                r.frames, r.mpjpe_mm, r.mpjre_deg, r.mpmpe_mm, r.accel_error_mm);
+    std::printf("| %s | %s | %s | %.0f | %.1f | %.1f | %.1f | %.2f | %.2f, %.2f |\n", r.data.c_str(), r.noise.c_str(), r.protocol.c_str(),
+                r.frames, r.mpjpe_mm, r.mpjre_deg, r.mpmpe_mm, r.accel_error_mm, r.bone_sd_mm, r.bone_sd_max_mm);
     rows.push_back(r);
   }
   if (o.per_joint) {
@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
   app.add_option("--limb-rotation", o.limb_rotation, "poses no training take holds: turn each synthetic take's shoulders by a random "
                  "rotation of up to DEG degrees and its hips by half of it")->check(CLI::Range(0.0, 180.0));
-  app.add_flag("--refine", o.refine, "actor models: refine each solved frame against the markers with the actor's body");
+  app.add_flag("--refine", o.refine, "networks: refine each solved frame against the markers with the actor's body");
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "
                  "on their first S s (0: the whole take)")->check(CLI::NonNegativeNumber);

@@ -34,7 +34,9 @@ void write_csv(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
     }
 }
 
-// BVH in the ASF axes (Y up), centimetres; bone lengths are the solve's median joint distances.
+// BVH in the ASF axes (Y up), centimetres. Every solver's pose is rigid (take_solvers.hpp), so
+// each OFFSET is the bone the solve's rotations carry: R_parent^T (p_joint - p_parent), the same
+// in every frame (its per-axis median, against rounding).
 void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& info, const std::vector<float>& y) {
   std::ofstream out(path);
   if (!out) throw BadInputError(path + ": cannot write");
@@ -43,13 +45,15 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   auto values = [&](int t, int j) { return &y[(static_cast<std::size_t>(t) * J + j) * kJointValues]; };
   auto pos = [&](int t, int j) { return joint_position_mm(values(t, j)); };
   std::vector<Vec3> offsets(J, Vec3::Zero());
-  for (int j = 1; j < J; ++j) {
-    std::vector<double> lengths;
-    for (int t = 0; t < F; ++t) lengths.push_back((pos(t, j) - pos(t, info.parents[j])).norm());
-    std::nth_element(lengths.begin(), lengths.begin() + F / 2, lengths.end());
-    const Vec3 rest(info.rest_offsets_mm[j * 3], info.rest_offsets_mm[j * 3 + 1], info.rest_offsets_mm[j * 3 + 2]);
-    offsets[j] = rest.norm() > 1e-6 ? Vec3(At * rest.normalized() * lengths[F / 2] / 10.0) : Vec3::Zero();
-  }
+  std::vector<double> axis(static_cast<std::size_t>(F));
+  for (int j = 1; j < J && F > 0; ++j)
+    for (int k = 0; k < 3; ++k) {
+      for (int t = 0; t < F; ++t)
+        axis[t] = (joint_rotation(values(t, info.parents[j])).transpose() * (pos(t, j) - pos(t, info.parents[j])))[k];
+      std::nth_element(axis.begin(), axis.begin() + F / 2, axis.end());
+      offsets[j][k] = axis[F / 2];
+    }
+  for (int j = 1; j < J; ++j) offsets[j] = At * offsets[j] / 10.0;
   std::vector<std::vector<int>> children(J);
   for (int j = 1; j < J; ++j) children[info.parents[j]].push_back(j);
   std::vector<int> order;  // depth-first, the order channels appear in
@@ -123,10 +127,10 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     if (solver->use_actor(actor))
       spdlog::info("solving with the actor {}", calibrate ? "calibrated on the take" : actor_path);
     else
-      spdlog::warn("solver {} cannot use an actor (it infers the actor from the markers); solving without it", solver_name);
+      spdlog::warn("solver {} cannot use an actor (its marker slots are not the shipped layout's); solving without it", solver_name);
   }
   if (refine && !solver->refine_with_markers(fit::RefineOptions{}))
-    throw BadInputError("--refine: the " + solver_name + " solver has no marker refinement (actor models do)");
+    throw BadInputError("--refine: the " + solver_name + " solver has no marker refinement (networks on the shipped layout do)");
   const auto t0 = std::chrono::steady_clock::now();
   const auto y = solver->solve(slotted, live ? Protocol::live : Protocol::offline, c3d.rate_hz);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -153,14 +157,14 @@ int main(int argc, char** argv) {
   app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
   std::string actor;
   bool calibrate = false, refine = false;
-  auto* actor_opt = app.add_option("--actor", actor, "ACTOR.json from usolver-calibrate: solve with that actor (ik, usolver-actor; the other networks say they cannot)")
+  auto* actor_opt = app.add_option("--actor", actor, "ACTOR.json from usolver-calibrate: solve with that actor (ik: its body; usolver-actor: its actor input; every network: its bones, which the published pose is forward kinematics on)")
                         ->check(CLI::ExistingFile);
   app.add_flag("--calibrate", calibrate, "calibrate the actor on the take itself first (usolver-calibrate's calibration), then solve")
       ->excludes(actor_opt);
   std::string skeleton;
   app.add_option("--skeleton", skeleton, "with --calibrate: the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the "
                  "profile's skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->needs("--calibrate");
-  app.add_flag("--refine", refine, "usolver-actor: refine each solved frame against the markers with the actor's body (a few robust "
+  app.add_flag("--refine", refine, "networks: refine each solved frame against the markers with the actor's body (a few robust "
                "Gauss-Newton steps that keep the network's rotations where the markers say nothing)");
   return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton); });
 }

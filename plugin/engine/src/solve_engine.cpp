@@ -14,6 +14,7 @@
 
 #include "usolver/fit/actor_plausibility.hpp"
 #include "usolver/plugin/marker_mapper.hpp"
+#include "usolver/plugin/rigid_output.hpp"
 #include "usolver/plugin/window_ring.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
@@ -55,6 +56,7 @@ struct SubjectState {
   int pending = 0;                      // frames admitted since the last solve (window solvers)
   std::unique_ptr<SolverStream> stream;  // streaming solvers: fed every frame
   std::uint64_t skeleton_version = 0;   // of the skeleton its poses index into
+  std::unique_ptr<RigidOutput> rigid;   // its poses made FK on that skeleton's bones (null: not yet, or the solver's are)
 };
 
 }  // namespace
@@ -109,14 +111,14 @@ struct SolveEngine::Impl {
   // The solver's own skeleton, for a subject without an actor.
   SkeletonDefinition default_skeleton(const std::string& name) const { return stamped(converter.skeleton(), name); }
 
-  // The solver's skeleton with the actor's bones.
-  SkeletonDefinition skeleton_with(const fit::Actor& actor, const std::string& name) const {
+  // The solver's raw skeleton with the actor's bones.
+  SkeletonDefinition raw_with(const fit::Actor& actor) const {
     SkeletonDefinition raw = solver->skeleton();
     for (std::size_t j = 1; j < raw.rest_offsets.size() && j < actor.body.bone_mm.size(); ++j) {
       const auto& b = actor.body.bone_mm[j];
       raw.rest_offsets[j] = {static_cast<float>(b.x()), static_cast<float>(b.y()), static_cast<float>(b.z())};
     }
-    return stamped(ProfileConverter(options.profile, raw).skeleton(), name);
+    return raw;
   }
 
   // A new actor for `name`: its stream solves with it where it can, its skeleton carries its bones.
@@ -130,7 +132,9 @@ struct SolveEngine::Impl {
         return;
       }
     }
-    SkeletonDefinition d = skeleton_with(actor, name);
+    const SkeletonDefinition raw = raw_with(actor);
+    if (!solver->publishes_rigid_pose()) state.rigid = std::make_unique<RigidOutput>(raw);
+    SkeletonDefinition d = stamped(ProfileConverter(options.profile, raw).skeleton(), name);
     state.skeleton_version = d.version;
     std::lock_guard<std::mutex> lock(skeletons_mutex);
     skeletons[name] = std::move(d);
@@ -280,8 +284,10 @@ struct SolveEngine::Impl {
 
   // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
   // hands it to the takers.
-  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const SubjectState& state, const FrameStamp& own,
+  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, SubjectState& state, const FrameStamp& own,
               const FrameStamp& newest, int k) {
+    if (!state.rigid && !solver->publishes_rigid_pose()) state.rigid = std::make_unique<RigidOutput>(solver->skeleton());
+    if (state.rigid) state.rigid->apply(*pose);
     converter.convert(*pose);
     pose->subject = name;
     pose->skeleton_version = state.skeleton_version;
@@ -366,7 +372,7 @@ struct SolveEngine::Impl {
         }
         auto it = subjects.find(f->subject);
         if (it == subjects.end()) {
-          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version}).first;
+          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, nullptr}).first;
           if (auto given = options.actors.find(f->subject); given != options.actors.end()) {
             apply_actor(f->subject, it->second, given->second);
             if (calibration) calibration->give(f->subject);

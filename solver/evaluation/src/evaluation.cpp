@@ -1,6 +1,7 @@
 #include "usolver/evaluation/evaluation.hpp"
 
 #include "usolver/fit/oracle_actor.hpp"
+#include "usolver/fit/rigid_pose.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -23,10 +24,15 @@ using namespace usolver::motion;
 namespace {
 
 struct Score {
-  double frames = 0, mpjpe = 0, mpjre = 0, mpmpe = 0, accel = 0, seconds = 0;
+  double frames = 0, mpjpe = 0, mpjre = 0, mpmpe = 0, accel = 0, seconds = 0, bone_sd = 0, bone_sd_max = 0;
   std::vector<double> joint;  // per joint: sum over frames of its position error, mm
-  void add(const std::vector<float>& pred, const std::vector<float>& truth, int F, int J, const BoundLayout& layout,
-           const float* offsets) {
+  // pred and truth: F frames of the skeleton `parents` describes.
+  void add(const std::vector<float>& pred, const std::vector<float>& truth, int F, const std::vector<int>& parents,
+           const BoundLayout& layout, const float* offsets) {
+    const int J = static_cast<int>(parents.size());
+    double mean_sd = 0;
+    bone_sd_max = std::max(bone_sd_max, fit::bone_length_sd_mm(pred.data(), F, parents, &mean_sd));
+    bone_sd += mean_sd * F;
     joint.resize(static_cast<std::size_t>(J), 0.0);
     for (int t = 0; t < F; ++t)
       for (int j = 0; j < J; ++j) {
@@ -46,8 +52,8 @@ struct Score {
     const double n = std::max(frames, 1.0);
     std::vector<double> per_joint;
     for (double s : joint) per_joint.push_back(s / n);
-    return {std::move(data), std::move(noise), std::move(protocol), frames, mpjpe / n, mpjre / n, mpmpe / n, accel / n, seconds,
-            std::move(per_joint)};
+    return {std::move(data), std::move(noise), std::move(protocol), frames, mpjpe / n, mpjre / n, mpmpe / n, accel / n, bone_sd / n,
+            bone_sd_max, seconds, std::move(per_joint)};
   }
 };
 
@@ -75,7 +81,8 @@ void both_protocols(TakeSolver& solver, const MarkerTrajectories& slotted, doubl
 void to_json(nlohmann::json& j, const EvalResult& r) {
   j = {{"data", r.data},           {"noise", r.noise},         {"protocol", r.protocol},
        {"frames", r.frames},       {"mpjpe_mm", r.mpjpe_mm},   {"mpjre_deg", r.mpjre_deg},
-       {"mpmpe_mm", r.mpmpe_mm},   {"accel_error_mm", r.accel_error_mm}, {"solve_seconds", r.solve_seconds},
+       {"mpmpe_mm", r.mpmpe_mm},   {"accel_error_mm", r.accel_error_mm}, {"bone_sd_mm", r.bone_sd_mm},
+       {"bone_sd_max_mm", r.bone_sd_max_mm}, {"solve_seconds", r.solve_seconds},
        {"joint_mpjpe_mm", r.joint_mpjpe_mm}};
 }
 
@@ -137,13 +144,12 @@ std::string Evaluation::synthetic_label(int takes) const {
 std::vector<EvalResult> Evaluation::synthetic(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
                                               bool live, int takes) const {
   check(solver);
-  const int J = test_.profile.size();
   Score scores[2];
   for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     both_protocols(solver, slotted, test_.takes[k].rate_hz, scores, [&](Score& sc, const std::vector<float>& y) {
-      sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
+      sc.add(y, s.y, s.frames, test_.profile.parents, bound_, s.marker_offsets_mm.data());
     }, live);
   }
   std::vector<EvalResult> out{scores[0].result(synthetic_label(takes), noise_name, Protocol::offline)};
@@ -159,7 +165,7 @@ std::vector<EvalResult> Evaluation::real(TakeSolver& solver, bool live) const {
     solver.use_layout(r.held_out);
     Score scores[2];
     both_protocols(solver, r.slotted, r.rate_hz, scores, [&](Score& sc, const std::vector<float>& y) {
-      sc.add(y, r.paired.truth, r.paired.frames(), test_.profile.size(), bound_, offsets.data());
+      sc.add(y, r.paired.truth, r.paired.frames(), test_.profile.parents, bound_, offsets.data());
     }, live);
     out.push_back(scores[0].result(r.label(), "real", Protocol::offline));
     if (live) out.push_back(scores[1].result(r.label(), "real", Protocol::live));
@@ -205,7 +211,6 @@ Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info
 std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
                                                int takes) const {
   check(solver);
-  const int J = test_.profile.size();
   // Calibrates on the take's own markers, then solves it with that actor; a solver that streams
   // an actor (an actor model) also as usolver-live would: the template, then the actor
   // calibrated on the stream so far after 3 s and every 10 s (OnlineCalibrationOptions' defaults).
@@ -235,7 +240,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     if (!solve(layout_, slotted, test_.takes[k].rate_hz, synthetic, synthetic_live, [&](Score& sc, const std::vector<float>& y) {
-          sc.add(y, s.y, s.frames, J, bound_, s.marker_offsets_mm.data());
+          sc.add(y, s.y, s.frames, test_.profile.parents, bound_, s.marker_offsets_mm.data());
         }))
       return {};
   }
@@ -246,7 +251,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   for (const RealTake& r : real_) {
     Score score, live;
     solve(r.held_out, r.slotted, r.rate_hz, score, live, [&](Score& sc, const std::vector<float>& y) {
-      sc.add(y, r.paired.truth, r.paired.frames(), J, bound_, offsets.data());
+      sc.add(y, r.paired.truth, r.paired.frames(), test_.profile.parents, bound_, offsets.data());
     });
     out.push_back(score.result(r.label(), "real", "calibrated"));
     if (scheduled) out.push_back(live.result(r.label(), "real", live_protocol));
@@ -258,11 +263,10 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
 std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) const {
   check(ik);
   const ModelInfo& info = ik.info();
-  const int J = test_.profile.size();
   const std::vector<float> offsets = flat_offsets_mm(bound_);
   auto mpjpe = [&](const RealTake& r) {
     Score s;
-    s.add(ik.solve(r.slotted, Protocol::offline, r.rate_hz), r.paired.truth, r.paired.frames(), J, bound_, offsets.data());
+    s.add(ik.solve(r.slotted, Protocol::offline, r.rate_hz), r.paired.truth, r.paired.frames(), test_.profile.parents, bound_, offsets.data());
     return s.result(r.label(), "real", Protocol::offline).mpjpe_mm;
   };
   // Mean over the pairs of |a - b|, each into `each` when given.

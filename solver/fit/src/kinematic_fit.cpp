@@ -25,7 +25,7 @@ constexpr std::size_t kMaxChain = 32;  // joints from a marker's joint to the ro
 }  // namespace
 
 KinematicFitter::KinematicFitter(KinematicBody body, FitOptions options)
-    : body_(std::move(body)), options_(options), pose_(body_.joints()), saved_(body_.joints()) {
+    : body_(std::move(body)), options_(options), pose_(body_.joints()), saved_(body_.joints()), tracked_(body_.joints()) {
   const int J = body_.joints(), M = body_.markers();
   if (J == 0 || static_cast<int>(body_.bone_mm.size()) != J || static_cast<int>(body_.marker_mm.size()) != M)
     throw BadInputError("kinematic fit: the body's bones or marker offsets do not match its joints and markers");
@@ -148,7 +148,7 @@ int KinematicFitter::see(const float* xyz_mm, const std::uint8_t* observed) {
 
 bool KinematicFitter::refine(const float* xyz_mm, const std::uint8_t* observed, float* y, const RefineOptions& options) {
   if (see(xyz_mm, observed) < options_.min_markers) return false;
-  const detail::BodyPose tracked = pose_;
+  tracked_ = pose_;  // assigned, not constructed: no allocation once sized
   const int J = body_.joints();
   for (int j = 0; j < J; ++j) {
     pose_.R[j] = motion::joint_rotation(y + j * motion::kJointValues);
@@ -160,7 +160,7 @@ bool KinematicFitter::refine(const float* xyz_mm, const std::uint8_t* observed, 
   hold_ = options.hold;
   solve(xyz_mm, options.iterations, false);
   for (int j = 0; j < J; ++j) motion::write_joint_values(pose_.R[j], pose_.p[j], y + j * motion::kJointValues);
-  pose_ = tracked;
+  pose_ = tracked_;
   return true;
 }
 

@@ -7,6 +7,7 @@
 #include "usolver/network/model_metadata.hpp"
 #include "usolver/fit/actor_calibration.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
+#include "usolver/fit/rigid_pose.hpp"
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/savitzky_golay.hpp"
 #include "usolver/network/safetensors.hpp"
@@ -59,7 +60,11 @@ class NetworkTakeSolver final : public TakeSolver {
                     const AblationSolver* ablation = nullptr)
       : model_(UsolverModel::load(path)), smooth_(smooth), batch_(batch), threads_(threads), path_(path) {
     const NetworkConfig& c = model_.info().config;
-    if (c.actor) use_layout(motion::load_marker_layout(motion::default_marker_layout_path()));
+    // The bones poses are made rigid on until an actor is given: the model's reference skeleton.
+    body_.parents = model_.info().parents;
+    for (std::size_t j = 0; j < model_.info().parents.size(); ++j)
+      body_.bone_mm.emplace_back(model_.info().rest_offsets_mm[j * 3], model_.info().rest_offsets_mm[j * 3 + 1], model_.info().rest_offsets_mm[j * 3 + 2]);
+    use_layout(motion::load_marker_layout(motion::default_marker_layout_path()));
     if (c.architecture != architecture)
       throw BadInputError(path + ": a " + c.architecture + " model, not the " + architecture + " this solver runs");
     if (ablation && c.ablation != ablation->config_ablation)
@@ -74,16 +79,17 @@ class NetworkTakeSolver final : public TakeSolver {
                                       model_.info().config.actor ? &actor_ : nullptr);
     if (smooth_)
       motion::savitzky_golay({15, 2, protocol == Protocol::live}, slotted.frame_count, model_.info().config.joints * motion::kJointValues, y);
-    if (refine_) fit::refine_take(body_, slotted.positions_mm.data(), slotted.valid.data(), slotted.frame_count, y.data(), *refine_);
+    make_rigid(body_, slotted, 0, slotted.frame_count, y);
     return y;
   }
   bool causal() const override { return model_.info().config.causal || (model_.info().config.resnet() && !smooth_); }
   std::int64_t parameter_count() const override { return model_.parameter_count(); }
   bool conditioned_on_actor() const override { return model_.info().config.actor; }
-  // An actor model solves as the actor given, else as the template of the layout model in use.
+  // An actor model solves as the actor given, else as the template of the layout model in use;
+  // every network's poses are made rigid on the actor's bones.
   bool use_actor(const fit::Actor& actor) override {
-    if (!model_.info().config.actor) return false;
     const ModelInfo& i = model_.info();
+    if (template_.markers() == 0) return false;  // slots not the shipped layout's: its actors do not fit
     body_ = fit::body_for(actor, i.joints, i.parents, i.markers, template_, fit::actor_label(actor));
     actor_ = offsets_of(body_);
     return true;
@@ -100,9 +106,7 @@ class NetworkTakeSolver final : public TakeSolver {
     std::size_t next = 0;
     int stretch = 0;  // first frame solved with `body`
     auto finish_stretch = [&](int end) {
-      if (refine_ && end > stretch)
-        fit::refine_take(body, &s.positions_mm[static_cast<std::size_t>(stretch) * M * 3], &s.valid[static_cast<std::size_t>(stretch) * M],
-                         end - stretch, &y[static_cast<std::size_t>(stretch) * J * 9], *refine_);
+      make_rigid(body, s, stretch, end, y);
       stretch = end;
     };
     set_stream_actor(*stream, state, offsets_of(body));
@@ -119,20 +123,32 @@ class NetworkTakeSolver final : public TakeSolver {
     return y;
   }
   bool refine_with_markers(const fit::RefineOptions& options) override {
-    if (!model_.info().config.actor) return false;
+    if (template_.markers() == 0) return false;
     refine_ = options;
     return true;
   }
   void use_layout(const motion::MarkerLayout& layout) override {
     const ModelInfo& i = model_.info();
-    if (!i.config.actor) return;
-    if (layout.names() != i.markers)
+    if (layout.names() != i.markers) {
+      if (!i.config.actor) return;  // the reference bones alone, for the rigid output
       throw BadInputError(path_ + ": its marker slots are not those of layout " + layout.name + ", its template actor's");
+    }
     body_ = template_ = fit::template_body(i.joints, i.parents, i.rest_offsets_mm, layout);
     actor_ = offsets_of(template_);
   }
 
  private:
+  // Frames [first, end) of y made one rigid skeleton on `body`'s bones: refined against the
+  // markers when refine_with_markers is on (already forward kinematics), else fitted to the
+  // network's own joints (fit::rigid_take).
+  void make_rigid(const fit::KinematicBody& body, const motion::MarkerTrajectories& s, int first, int end, std::vector<float>& y) const {
+    if (end <= first) return;
+    const std::size_t M = static_cast<std::size_t>(s.marker_count()), J = body.parents.size(), t = static_cast<std::size_t>(first);
+    float* frames = &y[t * J * motion::kJointValues];
+    if (refine_) fit::refine_take(body, &s.positions_mm[t * M * 3], &s.valid[t * M], end - first, frames, *refine_);
+    else fit::rigid_take(body.parents, body.bone_mm, end - first, frames);
+  }
+
   UsolverModel model_;
   bool smooth_;
   int batch_, threads_;

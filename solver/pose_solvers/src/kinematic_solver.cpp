@@ -51,6 +51,7 @@ class KinematicSolver final : public PoseSolver {
   int window_frames() const override { return info_.config.frames; }
   const SkeletonDefinition& skeleton() const override { return skeleton_; }
   std::unique_ptr<SolverStream> open_stream() const override { return std::make_unique<KinematicStream>(body_, info_, skeleton_); }
+  bool publishes_rigid_pose() const override { return true; }
   // A window: tracked from its first frame to the target with a fresh stream.
   bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
     if (w.markers != static_cast<int>(info_.markers.size()) || target < 0 || target >= w.frames) return false;

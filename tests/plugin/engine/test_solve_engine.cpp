@@ -9,6 +9,8 @@
 
 #include "counting_stream_solver.hpp"
 #include "mean_solver.hpp"
+#include "usolver/fit/actor.hpp"
+#include "usolver/wire/output_profile.hpp"
 
 using namespace usolver;
 using usolver::test::MeanSolver;
@@ -306,4 +308,110 @@ TEST(SolveEngine, OwnSkipsUnderOverloadAreSkippedNotDroppedOrRestarts) {
   EXPECT_EQ(c.source_restarts, 0u);
   EXPECT_EQ(c.dropped, 0u);
   EXPECT_EQ(c.poses_solved + c.skipped, 2000u);
+}
+
+namespace {
+
+// A window solver like a network: a five-joint chain whose joints are free points, each bone
+// stretched differently in every frame, and rotations that are not quite the bones' directions.
+class StretchySolver final : public PoseSolver {
+ public:
+  StretchySolver() : info_{"stretchy", "test double", "test double"} {
+    skeleton_.joint_names = {"root", "a", "b", "c", "d"};
+    skeleton_.parents = {-1, 0, 1, 2, 1};
+    skeleton_.rest_offsets = {{0, 0, 0}, {0, 0, 300}, {0, 0, 250}, {0, 0, 200}, {150, 0, 0}};
+  }
+  const SolverInfo& info() const override { return info_; }
+  const std::vector<std::string>& marker_slots() const override { return slots_; }
+  int window_frames() const override { return 8; }
+  const SkeletonDefinition& skeleton() const override { return skeleton_; }
+  bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
+    const float x = w.position(target, 0)[0];
+    out.joints.assign(5, JointPose{});
+    out.confidence.assign(5, 1.f);
+    out.quality = 1.f;
+    const float s = std::sin(0.37f * x);
+    const float tilt = 0.1f * s;  // about X, every joint
+    for (int j = 0; j < 5; ++j) {
+      out.joints[j].global_rotation = {std::cos(tilt / 2), std::sin(tilt / 2), 0, 0};
+      const Vec3f r = skeleton_.rest_offsets[j];
+      const int P = skeleton_.parents[j];
+      const Vec3f base = P < 0 ? Vec3f{x, 0, 1000} : out.joints[P].global_translation;
+      const float stretch = 1 + 0.08f * std::sin(1.3f * j + x);
+      out.joints[j].global_translation = {base.x + r.x * stretch + 5 * s, base.y + r.y * stretch, base.z + r.z * stretch};
+    }
+    return true;
+  }
+
+ private:
+  SolverInfo info_;
+  std::vector<std::string> slots_{"A", "B"};
+  SkeletonDefinition skeleton_;
+};
+
+Vec3f rotate(const Quatf& q, const Vec3f& v) {
+  // v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
+  const Vec3f u{q.x, q.y, q.z};
+  auto cross = [](const Vec3f& a, const Vec3f& b) { return Vec3f{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; };
+  const Vec3f t = cross(u, v), c = cross(u, t);
+  return {v.x + 2 * q.w * t.x + 2 * c.x, v.y + 2 * q.w * t.y + 2 * c.y, v.z + 2 * q.w * t.z + 2 * c.z};
+}
+
+// The largest distance (profile units) between a published joint and forward kinematics of the
+// published local rotations on the published skeleton's rest offsets, from the root's place.
+double worst_fk_miss(const PoseFrame& p, const SkeletonDefinition& s) {
+  std::vector<Quatf> R(p.joints.size());
+  std::vector<Vec3f> x(p.joints.size());
+  double worst = 0;
+  for (std::size_t j = 0; j < p.joints.size(); ++j) {
+    const int P = s.parents[j];
+    if (P < 0) {
+      R[j] = p.joints[j].local_rotation, x[j] = p.joints[j].global_translation;
+      continue;
+    }
+    const Quatf &a = R[P], &b = p.joints[j].local_rotation;
+    R[j] = {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+            a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+    const Vec3f o = rotate(R[P], s.rest_offsets[j]);
+    x[j] = {x[P].x + o.x, x[P].y + o.y, x[P].z + o.z};
+    const Vec3f& g = p.joints[j].global_translation;
+    worst = std::max(worst, static_cast<double>(std::hypot(g.x - x[j].x, g.y - x[j].y, g.z - x[j].z)));
+  }
+  return worst;
+}
+
+}  // namespace
+
+// Issue 28, item 4: a receiver that drives a character with the local rotations on the
+// skeleton it was sent must land on the positions it was sent, for every profile, and on an
+// actor's bones once the subject has one.
+TEST(SolveEngine, EveryPublishedPoseIsForwardKinematicsOnThePublishedSkeleton) {
+  for (OutputProfile profile : {OutputProfile::raw, OutputProfile::unity}) {
+    SolveEngine engine(std::make_unique<StretchySolver>(), options(profile));
+    const double unit = axes_of(profile).scale;  // profile units per mm
+    for (int n = 1; n <= 20; ++n) {
+      engine.push(frame(n, 10.f * n), 1);
+      PoseFrame p;
+      ASSERT_TRUE(engine.take_next(p, 2000ms));
+      EXPECT_LT(worst_fk_miss(p, engine.skeleton("Bastian")), 0.1 * unit) << to_string(profile) << " frame " << n;
+    }
+  }
+  SolveEngine engine(std::make_unique<StretchySolver>(), options());
+  engine.push(frame(1, 10.f), 1);
+  PoseFrame p;
+  ASSERT_TRUE(engine.take_next(p, 2000ms));
+  fit::Actor actor;
+  actor.joints = {"root", "a", "b", "c", "d"};
+  actor.body.parents = {-1, 0, 1, 2, 1};
+  actor.body.bone_mm = {{0, 0, 0}, {0, 0, 330}, {0, 0, 240}, {0, 0, 210}, {160, 0, 0}};
+  engine.set_actor("Bastian", actor);
+  for (int n = 2; n <= 10; ++n) {
+    engine.push(frame(n, 10.f * n), 1);
+    ASSERT_TRUE(engine.take_next(p, 2000ms));
+  }
+  const SkeletonDefinition s = engine.skeleton("Bastian");
+  EXPECT_FLOAT_EQ(s.rest_offsets[1].z, 330.f);
+  EXPECT_EQ(p.skeleton_version, s.version);
+  EXPECT_LT(worst_fk_miss(p, s), 0.1);
+  EXPECT_NEAR(p.joints[1].local_translation.z, 330.f, 0.01f);
 }

@@ -8,6 +8,8 @@
 #include "test_paths.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/network/network_config.hpp"
+#include "usolver/fit/rigid_pose.hpp"
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/core/errors.hpp"
 
 using namespace usolver;
@@ -16,6 +18,28 @@ using namespace usolver::network;
 namespace {
 
 std::string shipped(const std::string& file) { return (test::source_dir() / "solver/models" / file).string(); }
+
+// F frames of 41 markers drifting along +X: not a person, but every solver solves it.
+motion::MarkerTrajectories drifting_take(const std::vector<std::string>& markers, int F) {
+  const int M = static_cast<int>(markers.size());
+  motion::MarkerTrajectories take{markers, F, std::vector<float>(static_cast<std::size_t>(F) * M * 3),
+                                  std::vector<std::uint8_t>(static_cast<std::size_t>(F) * M, 1)};
+  for (int t = 0; t < F; ++t)
+    for (int m = 0; m < M; ++m)
+      for (int k = 0; k < 3; ++k)
+        take.positions_mm[(t * M + m) * 3 + k] = static_cast<float>((k == 2 ? 1000 : 0) + 300 * std::sin(0.7 * m + 1.3 * k) + (k == 0 ? 8.0 * t : 0.0));
+  return take;
+}
+
+// An actor 1.2 times the reference skeleton, with the layout model's markers.
+fit::Actor tall_actor(const ModelInfo& info) {
+  const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
+  fit::Actor tall;
+  tall.name = "tall", tall.skeleton = info.skeleton_profile, tall.layout = layout.name, tall.joints = info.joints, tall.markers = info.markers;
+  tall.body = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
+  for (auto& b : tall.body.bone_mm) b *= 1.2;
+  return tall;
+}
 
 }  // namespace
 
@@ -80,18 +104,8 @@ TEST(TakeSolvers, EveryAblationHasANameThatChecksItsFile) {
 TEST(TakeSolvers, AnActorScheduleSolvesAsUsolverLiveWould) {
   const auto solver = make_take_solver("usolver-actor", {}, 16, 1);
   const ModelInfo& info = solver->info();
-  const int M = 41, F = 40;
-  motion::MarkerTrajectories take{info.markers, F, std::vector<float>(static_cast<std::size_t>(F) * M * 3),
-                                  std::vector<std::uint8_t>(static_cast<std::size_t>(F) * M, 1)};
-  for (int t = 0; t < F; ++t)
-    for (int m = 0; m < M; ++m)
-      for (int k = 0; k < 3; ++k)
-        take.positions_mm[(t * M + m) * 3 + k] = static_cast<float>((k == 2 ? 1000 : 0) + 300 * std::sin(0.7 * m + 1.3 * k) + (k == 0 ? 8.0 * t : 0.0));
-  const motion::MarkerLayout layout = motion::load_marker_layout(motion::default_marker_layout_path());
-  fit::Actor tall;
-  tall.name = "tall", tall.skeleton = info.skeleton_profile, tall.layout = layout.name, tall.joints = info.joints, tall.markers = info.markers;
-  tall.body = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout);
-  for (auto& b : tall.body.bone_mm) b *= 1.2;
+  const motion::MarkerTrajectories take = drifting_take(info.markers, 40);
+  const fit::Actor tall = tall_actor(info);
 
   const std::vector<float> templ = solver->solve(take, Protocol::live, 120);
   EXPECT_EQ(solver->solve_with_actor_schedule(take, {}), templ);
@@ -104,4 +118,37 @@ TEST(TakeSolvers, AnActorScheduleSolvesAsUsolverLiveWould) {
   EXPECT_TRUE(std::equal(switched.begin(), switched.begin() + half, templ.begin()));
   EXPECT_FALSE(std::equal(switched.begin() + half, switched.end(), templ.begin() + half));
   EXPECT_TRUE(make_take_solver("usolver-stream")->solve_with_actor_schedule(take, {{0, tall}}).empty());
+}
+
+// Issue 28, item 4: what every solver publishes is one rigid skeleton, the reference one until
+// it is given an actor and the actor's after: each joint is its parent's plus the parent's
+// rotation of the bone, in every frame.
+TEST(TakeSolvers, EverySolversPoseIsForwardKinematicsOnTheSubjectsBones) {
+  for (const std::string name : {"ik", "usolver", "usolver-stream", "usolver-actor", "resnet", "resnet-sg", "usolver-no-man"}) {
+    SCOPED_TRACE(name);
+    const auto solver = make_take_solver(name);
+    const ModelInfo& info = solver->info();
+    const motion::MarkerTrajectories take = drifting_take(info.markers, 48);
+    const fit::Actor tall = tall_actor(info);
+    for (const fit::Actor* actor : {static_cast<const fit::Actor*>(nullptr), &tall}) {
+      if (actor) ASSERT_TRUE(solver->use_actor(*actor));
+      for (Protocol p : {Protocol::offline, Protocol::live}) {
+        const std::vector<float> y = solver->solve(take, p, 120);
+        EXPECT_LT(fit::bone_length_sd_mm(y.data(), take.frame_count, info.parents), 0.1);
+        if (name == "ik" && !actor) continue;  // its own calibration's bones
+        double worst = 0;
+        for (int t = 0; t < take.frame_count; ++t)
+          for (int j = 1; j < 23; ++j) {
+            const float* f = &y[static_cast<std::size_t>(t) * 23 * motion::kJointValues];
+            const int P = info.parents[j];
+            const motion::Vec3 bone = motion::joint_rotation(f + P * motion::kJointValues).transpose() *
+                                      (motion::joint_position_mm(f + j * motion::kJointValues) - motion::joint_position_mm(f + P * motion::kJointValues));
+            const motion::Vec3 expected = actor ? actor->body.bone_mm[j]
+                                                : motion::Vec3(info.rest_offsets_mm[j * 3], info.rest_offsets_mm[j * 3 + 1], info.rest_offsets_mm[j * 3 + 2]);
+            worst = std::max(worst, (bone - expected).norm());
+          }
+        EXPECT_LT(worst, 0.1) << (actor ? "the actor's bones" : "the reference bones");
+      }
+    }
+  }
 }

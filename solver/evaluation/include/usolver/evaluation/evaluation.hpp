@@ -19,6 +19,10 @@ namespace usolver::network {
 struct EvalResult {
   std::string data, noise, protocol;
   double frames = 0, mpjpe_mm = 0, mpjre_deg = 0, mpmpe_mm = 0, accel_error_mm = 0;
+  /// Bone-length variation of what the solver published: per take the standard deviation over
+  /// frames of each bone's length, its mean over bones (weighted by frames) and its largest, mm.
+  /// 0 for a rigid skeleton.
+  double bone_sd_mm = 0, bone_sd_max_mm = 0;
   double solve_seconds = 0;  ///< time spent in the solver, this protocol
   std::vector<double> joint_mpjpe_mm;  ///< per joint of the skeleton profile, in its order
 };

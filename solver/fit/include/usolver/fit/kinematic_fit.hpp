@@ -63,7 +63,7 @@ class KinematicFitter {
   FitOptions options_;
   std::vector<std::vector<int>> chain_;  // per joint: itself and its ancestors
   bool tracking_ = false;
-  detail::BodyPose pose_, saved_;
+  detail::BodyPose pose_, saved_, tracked_;  // tracked_: the fit's own pose while refine() runs
   std::vector<Mat3> held_;  // the local rotations the frame started from
   Eigen::MatrixXd H_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;

@@ -20,19 +20,22 @@ class TakeSolver {
   /// Marker slots, joints, parents and reference skeleton of what it outputs.
   virtual const ModelInfo& info() const = 0;
   /// Every frame of `slotted` (in info().markers order) as frames * J * 9 (6D of R_WJ, p_WJ mm);
-  /// rate_hz is the capture's frame rate.
+  /// rate_hz is the capture's frame rate. Every frame is one rigid skeleton: p_WJ is forward
+  /// kinematics of the rotations on the subject's bones (the actor's once use_actor was given
+  /// one, else the reference skeleton's), a network's own joints being the fit's targets
+  /// (fit::rigid_take).
   virtual std::vector<float> solve(const motion::MarkerTrajectories& slotted, Protocol protocol, double rate_hz) = 0;
   /// True when each frame depends on earlier frames only, so offline and live are one solve.
   virtual bool causal() const = 0;
   virtual std::int64_t parameter_count() const = 0;  ///< learnt parameters (0 for a fit)
   /// Solves every later take with this actor (ik: its body, no calibration of its own; an actor
-  /// model: its actor input). False when the solver cannot use an actor (the other networks infer
-  /// the actor from the markers); the caller says so. Throws BadInputError when the actor is not
-  /// in the solver's skeleton.
+  /// model: its actor input; every network: its bones for the rigid output). False when the
+  /// solver cannot use an actor (a model whose slots are not the shipped layout's); the caller
+  /// says so. Throws BadInputError when the actor is not in the solver's skeleton.
   virtual bool use_actor(const fit::Actor&) { return false; }
   /// Refines every solved frame against the markers with the actor's body (fit::refine_take):
-  /// actor models only (false: the others). The network's rotations are held, so what the
-  /// markers do not show stays the network's.
+  /// networks on the shipped layout (false: the others, and ik). The network's rotations are
+  /// held, so what the markers do not show stays the network's.
   virtual bool refine_with_markers(const fit::RefineOptions&) { return false; }
   /// As usolver-live solves an actor model's stream: the template until schedule[0]'s frame,
   /// then each actor from its frame on (the online calibration's estimates as they arrive), in one

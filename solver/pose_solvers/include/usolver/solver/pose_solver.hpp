@@ -37,6 +37,10 @@ class PoseSolver {
   /// A streaming solver (a causal model) returns one subject's stream here, and the pipeline then
   /// feeds it every frame instead of solving windows; window solvers return nullptr.
   virtual std::unique_ptr<SolverStream> open_stream() const { return nullptr; }
+  /// True when every pose it writes is already forward kinematics of its rotations on its
+  /// skeleton's bones (or, once given one, its actor's): a kinematic fit. The engine fits the
+  /// others' poses onto those bones before publishing them (RigidOutput).
+  virtual bool publishes_rigid_pose() const { return false; }
 };
 
 }  // namespace usolver
