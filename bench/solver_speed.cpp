@@ -7,6 +7,7 @@
 #include "usolver/replay/demo_capture.hpp"
 
 #include "usolver.h"
+#include "usolver/fit/rigid_pose.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solver.hpp"
 #include "usolver/network/usolver_model.hpp"
@@ -82,6 +83,31 @@ void StreamingFrame(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(StreamingFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// One rigid skeleton out (issue 28 item 4): the streaming model's frame made forward kinematics
+// on the reference bones (fit::RigidPoseFitter), as the engine does to every pose it publishes
+// from a network. Compare with StreamingFrame, the solve it follows.
+void RigidPoseFrame(benchmark::State& state) {
+  auto& c = capture();
+  const network::StreamingModel model = network::StreamingModel::load(default_streaming_model_path());
+  const network::ModelInfo& info = model.info();
+  network::StreamState stream(model);
+  const int J = info.config.joints, F = 240;
+  std::vector<float> solved(static_cast<std::size_t>(F) * J * 9), y(static_cast<std::size_t>(J) * 9);
+  for (int t = 0; t < F; ++t) network::solve_next_frame(model, stream, c.positions(t), c.observed(t), &solved[static_cast<std::size_t>(t) * J * 9]);
+  std::vector<motion::Vec3> bones;
+  for (int j = 0; j < J; ++j) bones.emplace_back(info.rest_offsets_mm[j * 3], info.rest_offsets_mm[j * 3 + 1], info.rest_offsets_mm[j * 3 + 2]);
+  fit::RigidPoseFitter fitter(info.parents, bones);
+  int t = 0;
+  for (auto _ : state) {
+    std::copy_n(&solved[static_cast<std::size_t>(t) * J * 9], J * 9, y.data());
+    fitter.fit(y.data());
+    benchmark::DoNotOptimize(y.data());
+    t = (t + 1) % F;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(RigidPoseFrame)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // The FLOP-bound reference: a 512 x 512 matrix product through LibTorch's BLAS, one thread.
 void MatmulPeak(benchmark::State& state) {
