@@ -542,7 +542,7 @@ TEST(Tools, OracleActorReproducesTheViconSolve) {
 }
 
 // Issue 28 item 1: the calibration's scoreboard. With the oracle actor, ik lands near the Vicon
-// solve's own residual (the issue measured 13.9 and 25.4 mm); the table says how far
+// solve's own residual (the issue measured 13.9, 25.4 and 9.6 mm); the table says how far
 // usolver-calibrate's actor is from it.
 TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
   USOLVER_REQUIRE_SHARED();
@@ -552,7 +552,7 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
   EXPECT_NE(eval.out.find("| take | joints mean mm | markers mean mm |"), std::string::npos) << eval.out;
   std::ifstream in(dir / "actor_error.json");
   const auto j = nlohmann::json::parse(in);
-  ASSERT_EQ(j["actor_error"].size(), 2u);
+  ASSERT_EQ(j["actor_error"].size(), 3u);
   for (const auto& r : j["actor_error"]) {
     EXPECT_EQ(r["joint_mm"].size(), j["joints"].size());
     EXPECT_EQ(r["marker_mm"].size(), j["markers"].size());
@@ -561,6 +561,7 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
   }
   EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
   EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13
+  EXPECT_NEAR(j["actor_error"][2]["ik_oracle_mpjpe_mm"].get<double>(), 9.6, 1.5);   // cmu-02_01
 }
 
 // Issue 28 item 3: skeleton given. The stage's own skeleton (the take's ASF, or a BVH of the
@@ -744,8 +745,8 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
   ASSERT_EQ(eval.rc, 0) << eval.err;
   EXPECT_NE(eval.out.find("| real cmu-01_01 (Vicon markers vs Vicon solve) | real | live |"), std::string::npos) << eval.out;
   const auto scores = nlohmann::json::parse(std::ifstream(dir / "ik.json"));
-  // clean and paper noise x (offline, live), two real takes x (offline, live), calibrated x 3.
-  ASSERT_EQ(scores["results"].size(), 11u);
+  // clean and paper noise x (offline, live), three real takes x (offline, live), calibrated x 4.
+  ASSERT_EQ(scores["results"].size(), 14u);
   EXPECT_LT(scores["results"][4]["mpjpe_mm"].get<double>(), 50.0);  // the fit on a real take, cross-actor
   EXPECT_EQ(scores["results"][10]["protocol"], "calibrated");
   EXPECT_NE(eval.out.find("| real cmu-05_13 (Vicon markers vs Vicon solve) | real | calibrated |"), std::string::npos) << eval.out;
@@ -755,8 +756,8 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
   ASSERT_EQ(compare.rc, 0) << compare.err;
   EXPECT_NE(compare.out.find("| resnet | 621775 | 222016 | real cmu-01_01 | live |"), std::string::npos) << compare.out;
   const auto all = nlohmann::json::parse(std::ifstream(dir / "all.json"));
-  // Each: (synthetic, 2 real) x (offline, live) + 3 calibrated (a network's pose on the actor's bones).
-  EXPECT_EQ(all["table"].size(), 18u);
+  // Each: (synthetic, 3 real) x (offline, live) + 4 calibrated (a network's pose on the actor's bones).
+  EXPECT_EQ(all["table"].size(), 24u);
   EXPECT_EQ(all["robustness"].size(), 30u);  // 3 noises x 5 values x 2 solvers
   std::ifstream svg_in(dir / "curve.svg");
   const std::string svg((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
@@ -770,7 +771,7 @@ TEST(Tools, EvalAndCompareScoreTheBaselines) {
                                             "--data", data, "--json", dir / "offline.json"}, 300s);
   ASSERT_EQ(offline.rc, 0) << offline.err;
   EXPECT_NE(offline.out.find("| resnet (resnet-cmu41) | 621775 | 222016 | real cmu-01_01 | offline |"), std::string::npos) << offline.out;
-  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "offline.json"))["table"].size(), 6u);  // 2 solvers x 3 data, offline
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "offline.json"))["table"].size(), 8u);  // 2 solvers x 4 data, offline
   const auto unknown = run(dir, "compare", {"--solvers", "holden=" + resnet});
   EXPECT_EQ(unknown.rc, 2);
   EXPECT_NE(unknown.err.find("no solver named 'holden'"), std::string::npos) << unknown.err;

@@ -1,5 +1,5 @@
 // usolver-eval: MPJPE / MPJRE / MPMPE / acceleration error of a solver on the held-out synthetic
-// test split (clean and at the paper's noise) and on the real paired takes cmu-01_01 and cmu-05_13;
+// test split (clean and at the paper's noise) and on the real paired takes cmu-01_01, cmu-05_13 and cmu-02_01;
 // offline, live and (for a solver that takes an actor) calibrated on the take itself.
 #include <cstdio>
 #include <fstream>

@@ -98,13 +98,18 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
   bound_ = bind_layout(layout_, profile.joints);
   test_ = MotionLibrary::load(data_dir, profile, load_data_split(default_data_split_path()), {Split::test}, 2);
   if (max_takes > 0 && static_cast<int>(test_.takes.size()) > max_takes) test_.takes.resize(static_cast<std::size_t>(max_takes));
-  // (take, files, C3D frame of AMC frame 1), as ../shared/data/README.md gives them.
+  // (take, files under data_dir, C3D frame of AMC frame 1), as ../shared/data/README.md gives
+  // them, and whether the shipped layout model was fitted with the take's calibration (then a
+  // cross-actor figure takes profiles/layouts/cmu41-without-<take>.json; cmu-02_01's never was).
   struct Source {
     const char *name, *c3d, *asf, *amc;
     int solve_start;
+    bool in_layout_model;
   };
-  for (const Source& s : {Source{"cmu-01_01", "01_01.c3d", "01.asf", "01_01.amc", 40}, Source{"cmu-05_13", "05_13.c3d", "05.asf", "05_13.amc", 20}}) {
-    const std::string dir = data_dir + "/real/" + s.name + "/";
+  for (const Source& s : {Source{"cmu-01_01", "real/cmu-01_01/01_01.c3d", "real/cmu-01_01/01.asf", "real/cmu-01_01/01_01.amc", 40, true},
+                          Source{"cmu-05_13", "real/cmu-05_13/05_13.c3d", "real/cmu-05_13/05.asf", "real/cmu-05_13/05_13.amc", 20, true},
+                          Source{"cmu-02_01", "real/cmu-02_01/02_01.c3d", "motion/cmu/02/02.asf", "motion/cmu/02/02_01.amc", 50, false}}) {
+    const std::string dir = data_dir + "/";
     const C3dTake c3d = read_c3d(dir + s.c3d);
     const Take solve = read_amc(read_asf(dir + s.asf), dir + s.amc);
     RealTake r;
@@ -115,7 +120,7 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
     r.slotted = to_model_slots(r.paired.markers, layout_.names(), &missing);
     for (const auto& m : missing) missing_.push_back(r.name + ":" + m);
     r.rate_hz = c3d.rate_hz;
-    r.held_out = hold_out ? load_marker_layout(data_path("profiles/layouts/cmu41-without-" + r.name + ".json")) : layout_;
+    r.held_out = hold_out && s.in_layout_model ? load_marker_layout(data_path("profiles/layouts/cmu41-without-" + r.name + ".json")) : layout_;
     SkeletonProfile bound = profile;
     bound.bind(solve.skeleton);
     r.oracle = fit::oracle_actor(solve, bound, {c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid},

@@ -1,6 +1,6 @@
 #pragma once
 // usolver-eval's and usolver-compare's scoring: a take solver on the held-out synthetic test split
-// (at a given noise) and on the real paired takes cmu-01_01 and cmu-05_13, in the protocols
+// (at a given noise) and on the real paired takes cmu-01_01, cmu-05_13 and cmu-02_01, in the protocols
 // offline, live and calibrated (docs/network.md, docs/baselines.md).
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
