@@ -680,8 +680,8 @@ TEST(Tools, TheActorModelSolvesWithAndWithoutAnActorFile) {
 TEST(Tools, LiveCalibratesEachSubjectOnlineAndPublishesItsSkeleton) {
   test::ScratchDir dir;
   const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  auto stream = [&](std::vector<std::string> live_args, const char* name) {
-    live_args.insert(live_args.begin(), {"--in", in, "--out", out, "--solver", "ik"});
+  auto stream = [&](std::vector<std::string> live_args, const char* name, const char* solver = "ik") {
+    live_args.insert(live_args.begin(), {"--in", in, "--out", out, "--solver", solver});
     test::Process live(tool("live"), live_args, dir / (std::string(name) + ".live.out"), dir / (std::string(name) + ".live.err"));
     test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"},
                          dir / (std::string(name) + ".listen.out"), dir / (std::string(name) + ".listen.err"));
@@ -703,6 +703,12 @@ TEST(Tools, LiveCalibratesEachSubjectOnlineAndPublishesItsSkeleton) {
   EXPECT_LT(cal["rms_mm"].get<double>(), 15.0);
   EXPECT_EQ(cal["skeleton_version"], online["skeletons"]["cmu_01_01"]["version"]);
   EXPECT_NE(online_log.find("subject 'cmu_01_01': actor calibrated on"), std::string::npos) << online_log;
+
+  // The actor model (issue 29 item 4): every frame, the template first, then the actor it is told.
+  const auto [actor_model, actor_log] = stream({}, "actor-model", "usolver-actor");
+  EXPECT_EQ(actor_model["frames"].get<int>(), 1200) << actor_model.dump();
+  EXPECT_EQ(actor_model["calibrations"]["cmu_01_01"]["state"], "calibrated") << actor_model.dump();
+  EXPECT_NE(actor_log.find("usolver-cmu41-actor"), std::string::npos) << actor_log;
 
   const auto made = run(dir, "calibrate", {demo_capture(), "-o", dir / "actor.json", "--end", "1600"}, 120s);
   ASSERT_EQ(made.rc, 0) << made.err;

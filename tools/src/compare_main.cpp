@@ -106,7 +106,8 @@ int compare(const Options& o) {
       const bool synthetic = r.noise != "real";
       std::printf("| %s | %lld | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.0f |\n", name.c_str(),
                   static_cast<long long>(solver->parameter_count()), training_windows(*solver).c_str(),
-                  synthetic ? "synthetic test, paper noise" : r.data.substr(0, r.data.find(" (")).c_str(), r.protocol.c_str(), r.mpjpe_mm, r.mpjre_deg,
+                  synthetic ? "synthetic test, paper noise" : r.data.substr(0, r.data.find(" (")).c_str(),
+                  (r.protocol + (r.calibrations_refused ? " (" + std::to_string(r.calibrations_refused) + " refused)" : "")).c_str(), r.mpjpe_mm, r.mpjre_deg,
                   r.mpmpe_mm, r.accel_error_mm, r.frames / std::max(r.solve_seconds, 1e-9));
       std::fflush(stdout);
       nlohmann::json row = r;

@@ -111,6 +111,10 @@ int evaluate(const Options& o) {
                 r.frames, r.mpjpe_mm, r.mpjre_deg, r.mpmpe_mm, r.accel_error_mm, r.bone_sd_mm, r.bone_sd_max_mm);
     rows.push_back(r);
   }
+  for (const auto& r : results)
+    if (r.calibrations_refused > 0)
+      std::printf("\n%s, %s: %d calibration(s) refused as implausible, solved as without an actor\n", r.data.c_str(), r.protocol.c_str(),
+                  r.calibrations_refused);
   if (o.per_joint) {
     const auto& joints = solver->info().joints;
     std::printf("\nMPJPE per joint, mm (rows as above)\n\n| data | protocol |");

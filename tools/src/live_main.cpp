@@ -76,9 +76,10 @@ int main(int argc, char** argv) {
   bool json = false;
   app.add_option("--in", options.in_endpoint, "endpoint to connect for MarkerFrames")->capture_default_str();
   app.add_option("--out", options.out_endpoint, "endpoint to bind for poses")->capture_default_str();
-  app.add_option("--solver", engine.solver, "usolver (the network), ik (the kinematic fit, solving with each subject's actor) "
-                 "or cluster (classical, approximate)")
-      ->check(CLI::IsMember({"usolver", "ik", "cluster"}))->capture_default_str();
+  app.add_option("--solver", engine.solver, "usolver (the network), usolver-actor (the streaming network conditioned on each "
+                 "subject's actor, the template's until it has one; default model usolver-cmu41-actor), ik (the kinematic fit, "
+                 "solving with each subject's actor) or cluster (classical, approximate)")
+      ->check(CLI::IsMember({"usolver", "usolver-actor", "ik", "cluster"}))->capture_default_str();
   std::vector<std::string> actors;
   app.add_option("--actor", actors, "SUBJECT=ACTOR.json (repeatable): solve that subject with an actor from usolver-calibrate")
       ->check([](const std::string& v) {

@@ -58,8 +58,10 @@ typedef struct usolver_engine usolver_engine; /* opaque */
 
 typedef struct usolver_options {
   uint32_t struct_size;          /* sizeof(usolver_options); default_options sets it */
-  const char* solver;            /* "usolver" (the network, default), "ik" (the kinematic fit; model_path:
-                                    a model file whose skeleton and markers it uses) or "cluster" */
+  const char* solver;            /* "usolver" (the network, default), "usolver-actor" (the streaming model
+                                    conditioned on each subject's actor; model_path NULL = the shipped
+                                    usolver-cmu41-actor), "ik" (the kinematic fit; model_path: a model
+                                    file whose skeleton and markers it uses) or "cluster" */
   const char* marker_profile;    /* the cluster solver's marker profile JSON; NULL = shipped */
   int32_t threads;               /* LibTorch threads of a window network solver, 1..64; default 1 */
   int32_t lookahead_frames;      /* solve frame newest - k; default 0 (causal); a streaming

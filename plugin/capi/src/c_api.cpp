@@ -100,12 +100,14 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     std::unique_ptr<PoseSolver> solver;
     if (solver_name == "usolver") {
       solver = make_network_solver(model_path ? model_path : default_streaming_model_path(), o.threads);
+    } else if (solver_name == "usolver-actor") {
+      solver = make_actor_network_solver(model_path ? model_path : default_actor_model_path());
     } else if (solver_name == "ik") {
       solver = make_kinematic_solver(model_path ? model_path : default_model_path(), motion::default_marker_layout_path());
     } else if (solver_name == "cluster") {
       solver = make_cluster_solver(load_marker_profile(o.marker_profile ? o.marker_profile : default_profile_path()));
     } else {
-      return fail(USOLVER_ERROR_ARGUMENT, "create: unknown solver '" + solver_name + "' (expected usolver, ik or cluster)");
+      return fail(USOLVER_ERROR_ARGUMENT, "create: unknown solver '" + solver_name + "' (expected usolver, usolver-actor, ik or cluster)");
     }
     if (o.lookahead_frames < 0 || o.lookahead_frames >= solver->window_frames())
       return fail(USOLVER_ERROR_ARGUMENT, "create: lookahead_frames " + std::to_string(o.lookahead_frames) +

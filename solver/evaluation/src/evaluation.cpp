@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "usolver/motion/asf_amc.hpp"
@@ -25,6 +26,7 @@ namespace {
 
 struct Score {
   double frames = 0, mpjpe = 0, mpjre = 0, mpmpe = 0, accel = 0, seconds = 0, bone_sd = 0, bone_sd_max = 0;
+  int refused = 0;  // calibrations the plausibility gate refused
   std::vector<double> joint;  // per joint: sum over frames of its position error, mm
   // pred and truth: F frames of the skeleton `parents` describes.
   void add(const std::vector<float>& pred, const std::vector<float>& truth, int F, const std::vector<int>& parents,
@@ -53,7 +55,7 @@ struct Score {
     std::vector<double> per_joint;
     for (double s : joint) per_joint.push_back(s / n);
     return {std::move(data), std::move(noise), std::move(protocol), frames, mpjpe / n, mpjre / n, mpmpe / n, accel / n, bone_sd / n,
-            bone_sd_max, seconds, std::move(per_joint)};
+            bone_sd_max, refused, seconds, std::move(per_joint)};
   }
 };
 
@@ -82,7 +84,7 @@ void to_json(nlohmann::json& j, const EvalResult& r) {
   j = {{"data", r.data},           {"noise", r.noise},         {"protocol", r.protocol},
        {"frames", r.frames},       {"mpjpe_mm", r.mpjpe_mm},   {"mpjre_deg", r.mpjre_deg},
        {"mpmpe_mm", r.mpmpe_mm},   {"accel_error_mm", r.accel_error_mm}, {"bone_sd_mm", r.bone_sd_mm},
-       {"bone_sd_max_mm", r.bone_sd_max_mm}, {"solve_seconds", r.solve_seconds},
+       {"bone_sd_max_mm", r.bone_sd_max_mm}, {"calibrations_refused", r.calibrations_refused}, {"solve_seconds", r.solve_seconds},
        {"joint_mpjpe_mm", r.joint_mpjpe_mm}};
 }
 
@@ -220,10 +222,21 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   // an actor (an actor model) also as usolver-live would: the template, then the actor
   // calibrated on the stream so far after 3 s and every 10 s (OnlineCalibrationOptions' defaults).
   bool scheduled = false;
+  // A calibration the plausibility gate refuses (actor_plausibility.hpp) leaves the take to the
+  // template, as usolver-live keeps a subject's current actor; it is counted.
+  auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, int count, Score& score) -> std::optional<fit::Actor> {
+    try {
+      return calibrate_take(solver.info(), prior, slotted, 0, count);
+    } catch (const BadInputError&) {
+      ++score.refused;
+      return std::nullopt;
+    }
+  };
   auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, double rate_hz, Score& score, Score& live,
                    const std::function<void(Score&, const std::vector<float>&)>& add) {
-    const fit::Actor actor = calibrate_take(solver.info(), prior, slotted);
-    if (!solver.use_actor(actor)) return false;
+    const std::optional<fit::Actor> actor = calibrate(prior, slotted, -1, score);
+    solver.use_layout(prior);  // the template, unless the actor below replaces it
+    if (actor && !solver.use_actor(*actor)) return false;
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<float> y = solver.solve(slotted, Protocol::offline, rate_hz);
     score.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -232,7 +245,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     std::vector<std::pair<int, fit::Actor>> schedule;
     for (double at_s = 3; at_s * rate_hz < slotted.frame_count; at_s += 10) {
       const int frame = static_cast<int>(at_s * rate_hz);
-      schedule.emplace_back(frame, calibrate_take(solver.info(), prior, slotted, 0, frame));
+      if (auto a = calibrate(prior, slotted, frame, live)) schedule.emplace_back(frame, std::move(*a));
     }
     solver.use_layout(prior);  // the template again, as a stream starts
     const std::vector<float> streamed = solver.solve_with_actor_schedule(slotted, schedule);

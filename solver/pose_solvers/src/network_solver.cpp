@@ -96,7 +96,17 @@ std::unique_ptr<PoseSolver> make_network_solver(const std::string& model_path, i
   return load_window_solver(model_path, threads);  // LibTorch, in its own module
 }
 
+std::unique_ptr<PoseSolver> make_actor_network_solver(const std::string& model_path) {
+  if (!network::StreamingModel::is_causal_model(model_path))
+    throw BadInputError(model_path + ": not a causal model, which the usolver-actor solver runs (usolver-train --causal --actor)");
+  network::StreamingModel model = network::StreamingModel::load(model_path);
+  if (!model.info().config.actor)
+    throw BadInputError(model_path + ": not conditioned on the actor (usolver-train --actor), which the usolver-actor solver runs");
+  return std::make_unique<StreamingNetworkSolver>(std::move(model), model_path);
+}
+
 std::string default_model_path() { return data_path("models/usolver-cmu41.safetensors"); }
 std::string default_streaming_model_path() { return data_path("models/usolver-cmu41-stream.safetensors"); }
+std::string default_actor_model_path() { return data_path("models/usolver-cmu41-actor.safetensors"); }
 
 }  // namespace usolver

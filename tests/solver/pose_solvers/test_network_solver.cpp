@@ -98,3 +98,17 @@ TEST(NetworkSolver, AnActorModelsStreamTakesTheActor) {
 
   EXPECT_FALSE(make_network_solver(models + "/usolver-cmu41-stream.safetensors")->open_stream()->use_actor(tall));
 }
+
+// usolver-live --solver usolver-actor (issue 29 item 4): the shipped actor model by default, and
+// any model not conditioned on the actor refused by name.
+TEST(NetworkSolver, TheActorSolverRunsOnlyAnActorModel) {
+  const std::string models = (test::source_dir() / "solver/models").string();
+  EXPECT_NE(make_actor_network_solver(default_actor_model_path())->open_stream(), nullptr);
+  try {
+    make_actor_network_solver(models + "/usolver-cmu41-stream.safetensors");
+    ADD_FAILURE() << "the unconditioned streaming model was taken";
+  } catch (const BadInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("usolver-cmu41-stream.safetensors: not conditioned on the actor"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_actor_network_solver(models + "/usolver-cmu41.safetensors"), BadInputError);  // a window model
+}

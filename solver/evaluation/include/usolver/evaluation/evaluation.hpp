@@ -23,6 +23,10 @@ struct EvalResult {
   /// frames of each bone's length, its mean over bones (weighted by frames) and its largest, mm.
   /// 0 for a rigid skeleton.
   double bone_sd_mm = 0, bone_sd_max_mm = 0;
+  /// Calibrated protocols: calibrations the plausibility gate refused (fit::implausibility); such
+  /// a take is solved as without an actor (a network: the template), as usolver-live keeps a
+  /// subject on its current actor.
+  int calibrations_refused = 0;
   double solve_seconds = 0;  ///< time spent in the solver, this protocol
   std::vector<double> joint_mpjpe_mm;  ///< per joint of the skeleton profile, in its order
 };
