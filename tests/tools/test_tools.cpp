@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -148,6 +149,20 @@ TEST(Tools, RecordThenReplayIsMessageIdentical) {
   MarkerFrame f;
   ASSERT_EQ(decode({m1.payload.data(), m1.payload.size()}, f), DecodeError::none);
   EXPECT_EQ(f.frame_number, 339);  // original C3D frame numbers
+
+  // A recording as a load test's actors (issue 29 item 4): each frame as SUBJECT-1 and SUBJECT-2.
+  test::Process rec3(tool("record"), {"--from", a, "-o", dir / "two.urec", "--idle", "2"}, dir / "r3.out", dir / "r3.err");
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(run(dir, "replay", {dir / "first.urec", "--to", a, "--rate", "8", "--subjects", "2"}).rc, 0);
+  ASSERT_EQ(rec3.wait(30s), 0) << rec3.err();
+  RecordingReader two(dir / "two.urec");
+  std::map<std::string, int> per_subject;
+  while (two.next(m2)) {
+    ASSERT_EQ(decode({m2.payload.data(), m2.payload.size()}, f), DecodeError::none);
+    EXPECT_EQ(m2.topic, topic(MessageKind::marker_frame, f.subject));
+    ++per_subject[f.subject];
+  }
+  EXPECT_EQ(per_subject, (std::map<std::string, int>{{"cmu_01_01-1", 300}, {"cmu_01_01-2", 300}}));
 }
 
 TEST(Tools, BadInputFilesGetExitCode3AndTheirName) {
@@ -958,10 +973,12 @@ TEST(Tools, ShardedWorkersBehindOneProxyDeliverEveryFrame) {
   while (subject_shard(base + "-1", 2) == subject_shard(base + "-2", 2)) base += "x";
   test::Process proxy(tool("proxy"), {"--workers", workers, "--out", out, "--json"}, dir / "proxy.out", dir / "proxy.err");
   std::vector<std::unique_ptr<test::Process>> live;
-  for (int i = 0; i < 2; ++i)
-    live.push_back(std::make_unique<test::Process>(
-        tool("live"), std::vector<std::string>{"--in", in, "--out", workers, "--out-connect", "--shard", std::to_string(i) + "/2", "--json"},
-        dir / ("live" + std::to_string(i) + ".out"), dir / ("live" + std::to_string(i) + ".err")));
+  for (int i = 0; i < 2; ++i) {
+    std::vector<std::string> args{"--in", in, "--out", workers, "--out-connect", "--shard", std::to_string(i) + "/2", "--json"};
+    if (i == 1) args.insert(args.end(), {"--name", "stage-b"});  // named (issue 29 item 4); worker 0 keeps live-0
+    live.push_back(std::make_unique<test::Process>(tool("live"), args, dir / ("live" + std::to_string(i) + ".out"),
+                                                   dir / ("live" + std::to_string(i) + ".err")));
+  }
   test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"}, dir / "listen.out", dir / "listen.err");
   std::this_thread::sleep_for(2s);
   const auto replay = run(dir, "replay", {demo_capture(), "--to", in, "--start", "40", "--end", "279", "--subjects", "2", "--subject", base});
@@ -975,7 +992,7 @@ TEST(Tools, ShardedWorkersBehindOneProxyDeliverEveryFrame) {
   EXPECT_EQ(summary["frames"], 480) << listen.out();
   EXPECT_EQ(summary["dropped"], 0);
   EXPECT_EQ(summary["publisher_restarts"], 0) << "two workers' start times are not a restart";
-  EXPECT_EQ(summary["publishers"], nlohmann::json::array({"live-0", "live-1"}));
+  EXPECT_EQ(summary["publishers"], nlohmann::json::array({"live-0", "stage-b"}));
   EXPECT_EQ(summary["subjects"], nlohmann::json::array({base + "-1", base + "-2"}));
   EXPECT_EQ(summary["skeletons"].size(), 2u);
   for (int i = 0; i < 2; ++i) {

@@ -104,11 +104,13 @@ int compare(const Options& o) {
       for (const auto& r : eval.calibrated(*solver, "paper (0.1, 0.1, 0.3 m)", paper)) results.push_back(r);
     for (const auto& r : results) {
       const bool synthetic = r.noise != "real";
-      std::printf("| %s | %lld | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.0f |\n", name.c_str(),
+      // A row scored from another row's solve (an actor schedule) has no time of its own.
+      const std::string rate = r.solve_seconds > 0 ? std::to_string(std::lround(r.frames / r.solve_seconds)) : "-";
+      std::printf("| %s | %lld | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %s |\n", name.c_str(),
                   static_cast<long long>(solver->parameter_count()), training_windows(*solver).c_str(),
                   synthetic ? "synthetic test, paper noise" : r.data.substr(0, r.data.find(" (")).c_str(),
                   (r.protocol + (r.calibrations_refused ? " (" + std::to_string(r.calibrations_refused) + " refused)" : "")).c_str(), r.mpjpe_mm, r.mpjre_deg,
-                  r.mpmpe_mm, r.accel_error_mm, r.frames / std::max(r.solve_seconds, 1e-9));
+                  r.mpmpe_mm, r.accel_error_mm, rate.c_str());
       std::fflush(stdout);
       nlohmann::json row = r;
       row["solver"] = name;

@@ -112,8 +112,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   std::string shard = "0/1";
   app.add_option("--shard", shard, "I/N: this worker of N solves the subjects whose name hashes to I (FNV-1a mod N); "
-                 "frames of the others are left to their workers. Its Status is 'status/live-I'")
+                 "frames of the others are left to their workers. Its Status is 'status/live-I' unless --name says otherwise")
       ->check([&](const std::string& v) { int i = 0, n = 1; return parse_shard(v, i, n); })->capture_default_str();
+  std::string name;
+  app.add_option("--name", name, "the name this process's Status is published under ('status/NAME'; default 'live', a sharded "
+                 "worker's 'live-I'): tell workers or stages apart in usolver-listen")
+      ->check([](const std::string& v) {
+        return v.empty() || v.size() > 64 || v.find_first_of(" /\t\n") != std::string::npos ? "expected 1-64 characters, no spaces or '/'"
+                                                                                            : std::string();
+      });
   app.add_flag("--out-connect", options.out_connect, "connect to --out (a usolver-proxy's worker side) instead of binding it");
   CurveFlags curve;
   curve.add_server_flags(app);
@@ -123,6 +130,7 @@ int main(int argc, char** argv) {
     engine.online_calibration = !no_calibration;
     parse_shard(shard, options.shard, options.shards);
     if (options.shards > 1) options.status_name = "live-" + std::to_string(options.shard);
+    if (!name.empty()) options.status_name = name;
     options.security = curve.security();
     options.curve_clients_dir = curve.clients_dir;
     options.subject_timeout_ns = static_cast<std::uint64_t>(engine.subject_timeout_s * 1e9);

@@ -111,6 +111,28 @@ std::optional<std::int64_t> frame_number_of(const RecordedMessage& m) {
   return std::nullopt;
 }
 
+// --subjects N on a recording: each MarkerFrame sent as subjects NAME-1..NAME-N (its own subject's
+// name, numbered), in place of the one; every other message as it was.
+std::vector<RecordedMessage> copied_per_subject(const std::vector<RecordedMessage>& messages, int n) {
+  std::vector<RecordedMessage> out;
+  Encoder encoder;
+  MarkerFrame f;
+  for (const auto& m : messages) {
+    const ByteView bytes{m.payload.data(), m.payload.size()};
+    if (identify(bytes.data, bytes.size) != MessageKind::marker_frame || decode(bytes, f) != DecodeError::none) {
+      out.push_back(m);
+      continue;
+    }
+    const std::string subject = f.subject;
+    for (int k = 1; k <= n; ++k) {
+      f.subject = subject + "-" + std::to_string(k);
+      const ByteView encoded = encoder.encode(f);
+      out.push_back({m.receive_time_ns, topic(MessageKind::marker_frame, f.subject), {encoded.data, encoded.data + encoded.size}});
+    }
+  }
+  return out;
+}
+
 std::uint64_t replay_recording(const Options& o, Publisher& pub) {
   std::vector<RecordedMessage> messages;
   {
@@ -123,6 +145,7 @@ std::uint64_t replay_recording(const Options& o, Publisher& pub) {
     if (reader.truncated_tail()) spdlog::warn("{}: the last message is cut off; replaying the rest", o.file);
   }
   if (messages.empty()) throw BadInputError(o.file + ": no messages to replay");
+  if (o.subjects > 1) messages = copied_per_subject(messages, o.subjects);
   spdlog::info("{}: recording of {} messages over {:.1f} s", o.file, messages.size(),
                static_cast<double>(messages.back().receive_time_ns - messages.front().receive_time_ns) / 1e9);
   Pacer pacer(o.speed);
@@ -152,8 +175,8 @@ int main(int argc, char** argv) {
   app.add_option("--end", o.end, "last frame number to send");
   app.add_option("--subject", o.subject, "subject name (default: the labels' prefix, else the file name)");
   app.add_option("--wait", o.wait_s, "seconds to wait for a first subscriber (0 = none)")->capture_default_str();
-  app.add_option("--subjects", o.subjects, "send each frame of a C3D take as this many subjects, SUBJECT-1..SUBJECT-N "
-                 "(a load test's actors)")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--subjects", o.subjects, "send each frame as this many subjects, SUBJECT-1..SUBJECT-N (a C3D take; a "
+                 "recording's MarkerFrames each as their own subject numbered): a load test's actors")->check(CLI::Range(1, 1024))->capture_default_str();
   CurveFlags curve;
   curve.add_client_flags(app);
   return tool_main(app, argc, argv, [&] {
@@ -161,7 +184,6 @@ int main(int argc, char** argv) {
     const bool recording = is_recording(o.file);
     std::optional<C3dTake> take;
     if (!recording) take = read_c3d(o.file);  // a broken file is reported before anything binds
-    if (recording && o.subjects > 1) throw BadInputError(o.file + ": --subjects copies C3D takes; a recording is sent as it was");
     zmq::context_t context(1);
     Publisher pub(context, o.endpoint, curve.security());
     wait_for_subscriber(pub, o.wait_s);

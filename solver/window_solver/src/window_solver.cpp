@@ -6,6 +6,7 @@
 #include <new>
 
 #include "usolver/core/errors.hpp"
+#include "usolver/core/rate_limited_log.hpp"
 #include "usolver/network/usolver_model.hpp"
 #include "usolver/solver/detail/network_pose.hpp"
 #include "usolver/solver/window_solver_module.hpp"
@@ -32,7 +33,15 @@ class NetworkSolver final : public PoseSolver {
 
   bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
     const int J = model_.info().config.joints, T = model_.frames();
-    if (w.frames != T || w.markers != static_cast<int>(marker_slots().size()) || target < 0 || target >= T) return false;
+    if (w.frames != T || w.markers != static_cast<int>(marker_slots().size()) || target < 0 || target >= T) {
+      try {  // the engine never builds such a window; another host might
+        wrong_size_.warn("window solver: refused a window of " + std::to_string(w.frames) + " frames x " + std::to_string(w.markers) +
+                         " markers, target " + std::to_string(target) + "; " + model_.info().config.architecture + " model " +
+                         info_.model + " takes " + std::to_string(T) + " x " + std::to_string(marker_slots().size()));
+      } catch (...) {
+      }
+      return false;
+    }
     try {
       model_.solve(1, w.positions_mm, w.observed, y_.data());
     } catch (...) {
@@ -48,6 +57,7 @@ class NetworkSolver final : public PoseSolver {
   SkeletonDefinition skeleton_;
   PoseWriter writer_;
   std::vector<float> y_;
+  RateLimitedLog wrong_size_;
 };
 
 }  // namespace

@@ -131,7 +131,9 @@ TEST(TakeSolvers, EverySolversPoseIsForwardKinematicsOnTheSubjectsBones) {
     const motion::MarkerTrajectories take = drifting_take(info.markers, 48);
     const fit::Actor tall = tall_actor(info);
     for (const fit::Actor* actor : {static_cast<const fit::Actor*>(nullptr), &tall}) {
-      if (actor) ASSERT_TRUE(solver->use_actor(*actor));
+      if (actor) {
+        ASSERT_TRUE(solver->use_actor(*actor));
+      }
       for (Protocol p : {Protocol::offline, Protocol::live}) {
         const std::vector<float> y = solver->solve(take, p, 120);
         EXPECT_LT(fit::bone_length_sd_mm(y.data(), take.frame_count, info.parents), 0.1);

@@ -112,3 +112,19 @@ TEST(NetworkSolver, TheActorSolverRunsOnlyAnActorModel) {
   }
   EXPECT_THROW(make_actor_network_solver(models + "/usolver-cmu41.safetensors"), BadInputError);  // a window model
 }
+
+// Issue 29 item 4: a window model given a window of another size says so (rate-limited), and the
+// solve fails, instead of a bare false.
+TEST(NetworkSolver, AWindowOfTheWrongSizeIsRefusedWithAnError) {
+  test::ScratchDir dir;
+  const auto solver = make_network_solver(write_model(dir, false));
+  std::vector<float> x(4 * 4 * 3, 100.f);
+  std::vector<std::uint8_t> observed(4 * 4, 1);
+  MarkerWindow w{4, 4, x.data(), observed.data()};  // the model takes 8 frames
+  PoseFrame pose;
+  testing::internal::CaptureStdout();  // spdlog's console logger
+  EXPECT_FALSE(solver->solve(w, 3, pose));
+  const std::string err = testing::internal::GetCapturedStdout();
+  EXPECT_NE(err.find("window solver: refused a window of 4 frames x 4 markers, target 3"), std::string::npos) << err;
+  EXPECT_NE(err.find("takes 8 x 4"), std::string::npos) << err;
+}
