@@ -221,7 +221,7 @@ TEST(Tools, DataSynthWritesAC3dThatReplaysThroughLive) {
   EXPECT_EQ(run(dir, "data", {"synth", "--asf", motion / "16.asf", "--amc", motion / "16_15.amc", "-o", c3d, "--noise", "0.1,x"}).rc, 2);
 
   const std::string in = "ipc://" + (dir / "in.ipc"), out = "ipc://" + (dir / "out.ipc");
-  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster"}, dir / "live.out", dir / "live.err");
+  test::Process live(tool("live"), {"--in", in, "--out", out, "--solver", "cluster", "--json"}, dir / "live.out", dir / "live.err");
   test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "3", "--duration", "60"}, dir / "listen.out",
                        dir / "listen.err");
   std::this_thread::sleep_for(1s);
@@ -230,9 +230,15 @@ TEST(Tools, DataSynthWritesAC3dThatReplaysThroughLive) {
   ASSERT_EQ(listen.wait(30s), 0) << listen.err();
   live.signal(SIGINT);
   EXPECT_EQ(live.wait(10s), 0) << live.err();
+  // Every frame reached live and was solved or skipped by latest wins (which a busy machine may
+  // do to any frame, the first and last included, so the receiver's gaps do not count them all);
+  // every pose live published reached the receiver. A real loss breaks one of the three.
+  const auto served = nlohmann::json::parse(live.out());
+  EXPECT_EQ(served["frames_in"].get<int>(), 471) << live.out();
+  EXPECT_EQ(served["poses_out"].get<int>() + served["skipped"].get<int>(), 471) << live.out();
   const auto summary = nlohmann::json::parse(listen.out());
-  EXPECT_GE(summary["frames"].get<int>(), 235);  // latest wins may skip frames under load
-  EXPECT_EQ(summary["frames"].get<int>() + summary["dropped"].get<int>(), 471);
+  EXPECT_EQ(summary["frames"].get<int>(), served["poses_out"].get<int>()) << listen.out();
+  EXPECT_GE(summary["frames"].get<int>(), 235);  // the cluster solver keeps up with most of 240 Hz
   EXPECT_EQ(summary["subjects"][0], "synth");
 }
 
