@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/motion/data_split.hpp"
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/motion_library.hpp"
@@ -68,7 +69,7 @@ std::vector<WindowBatch> make_batches(const WindowGenerator& gen, int size, int 
 int main(int argc, char** argv) {
   CLI::App app{"Training throughput of the shipped configurations: today's path against the fast one.", "usolver-bench-train"};
   int steps = 8, replicas = static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), fast_batch = 0, threads = replicas;
-  std::string json_path, data = USOLVER_SOURCE_DIR "/../shared/data";
+  std::string json_path, data = shared_data_dir();
   std::vector<std::string> only;
   std::string ablation;
   bool fast_only = false;

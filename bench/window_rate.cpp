@@ -5,13 +5,14 @@
 #include <cstdio>
 #include <string>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/motion/window_stream.hpp"
 
 using namespace usolver::motion;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  const std::string data = argc > 1 ? argv[1] : USOLVER_SOURCE_DIR "/../shared/data";
+  const std::string data = argc > 1 ? argv[1] : usolver::shared_data_dir();
   const int count = argc > 2 ? std::stoi(argv[2]) : 4000;
   const auto lib = MotionLibrary::load(data, load_skeleton_profile(default_skeleton_profile_path()),
                                        load_data_split(default_data_split_path()), {Split::train}, 2);

@@ -11,7 +11,6 @@ set_source_files_properties(src/cpu_check_at_start.cpp PROPERTIES COMPILE_OPTION
 function(usolver_tool name)
   add_executable(usolver-${name} src/${name}_main.cpp)
   target_link_libraries(usolver-${name} PRIVATE usolver::tool_frame ${ARGN})
-  target_compile_definitions(usolver-${name} PRIVATE USOLVER_SOURCE_DIR="${USOLVER_SOURCE_DIR}")
 endfunction()
 
 usolver_tool(train usolver::network nlohmann_json::nlohmann_json)

@@ -44,4 +44,16 @@ std::string data_dir() {
 
 std::string data_path(const std::string& relative) { return data_dir() + "/" + relative; }
 
+std::string shared_data_dir() {
+  if (const char* env = std::getenv("USOLVER_SHARED_DIR"); env && *env) return std::string(env) + "/data";
+  std::string at = binary_dir(), fallback;
+  for (int up = 0; up < 4 && at != "/" && at != "."; ++up) {
+    at = parent(at);
+    const std::string candidate = (at == "/" ? "" : at) + "/shared/data";
+    if (access(candidate.c_str(), F_OK) == 0) return candidate;
+    if (up == 2) fallback = candidate;  // <repo>/build/bin -> <repo>/../shared/data
+  }
+  return fallback.empty() ? "../shared/data" : fallback;
+}
+
 }  // namespace usolver

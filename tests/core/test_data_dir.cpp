@@ -27,3 +27,14 @@ TEST(DataDir, TheEnvironmentOverridesIt) {
   EXPECT_EQ(data_path("models/m.safetensors"), "/somewhere/else/models/m.safetensors");
   unsetenv("USOLVER_DATA_DIR");
 }
+
+// Issue 29 item 3: the developer tools' --data default is found at run time, not compiled in.
+TEST(DataDir, SharedDataIsTheEnvironmentsElseBesideTheBuildTree) {
+  setenv("USOLVER_SHARED_DIR", "/stage/shared", 1);
+  EXPECT_EQ(shared_data_dir(), "/stage/shared/data");
+  unsetenv("USOLVER_SHARED_DIR");
+  const fs::path shared = test::shared_dir() / "data";
+  if (!fs::exists(shared)) GTEST_SKIP() << "shared data not found at " << shared << " (CI has it)";
+  // This test runs from <repo>/build/bin; the data sits at <repo>/../shared/data.
+  EXPECT_EQ(fs::canonical(shared_data_dir()), fs::canonical(shared));
+}

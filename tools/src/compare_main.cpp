@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/evaluation/evaluation.hpp"
 #include "usolver/tools/tool_main.hpp"
 
@@ -18,7 +19,7 @@ using namespace usolver::network;
 
 struct Options {
   std::vector<std::string> solvers{"usolver", "usolver-stream", "resnet", "resnet-sg", "ik"};
-  std::string data = USOLVER_SOURCE_DIR "/../shared/data", json, robustness;
+  std::string data = shared_data_dir(), json, robustness;
   int max_takes = 0, curve_takes = 12, threads = 2;
   bool offline_only = false;
 };
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
                  "solvers to compare, each with its shipped model or NAME=MODEL with another file:" + take_solver_help())
       ->delimiter(',')->check(known_solver)->capture_default_str();
   app.add_flag("--offline", o.offline_only, "the offline protocol alone, no live or calibrated rows (live solves a window per frame: minutes per window model)");
-  app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
+  app.add_option("--data", o.data, kSharedDataHelp)->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");
   app.add_option("--robustness", o.robustness, "also sweep the noise (the paper's Fig. 8) and draw it into this SVG");
   app.add_option("--curve-takes", o.curve_takes, "synthetic test takes per point of the curve")->check(CLI::Range(1, 1000))->capture_default_str();

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/fit/oracle_actor.hpp"
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
@@ -297,9 +298,9 @@ int main(int argc, char** argv) {
   cc->add_option("--shift", shift, "BVH frame of AMC frame 1, minus 1 (1 when the BVH starts with a T-pose)");
 
   auto* sum = app.add_subcommand("summary", "print the motion data and its train / validation / test split");
-  std::string data_dir = USOLVER_SOURCE_DIR "/../shared/data", split_path = default_data_split_path();
+  std::string data_dir = shared_data_dir(), split_path = default_data_split_path();
   int frames = 64, stride = 8;
-  sum->add_option("--data", data_dir, "the shared data folder")->check(CLI::ExistingDirectory);
+  sum->add_option("--data", data_dir, kSharedDataHelp)->check(CLI::ExistingDirectory);
   sum->add_option("--split", split_path, "split file")->check(CLI::ExistingFile);
   sum->add_option("--frames", frames, "window length T")->check(CLI::Range(2, 100000));
   sum->add_option("--stride", stride, "window stride")->check(CLI::Range(1, 100000));

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/evaluation/evaluation.hpp"
 #include "usolver/tools/tool_main.hpp"
 
@@ -14,7 +15,7 @@ using namespace usolver;
 using namespace usolver::network;
 
 struct Options {
-  std::string solver = "usolver", model, data = USOLVER_SOURCE_DIR "/../shared/data", json;
+  std::string solver = "usolver", model, data = shared_data_dir(), json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
   bool per_joint = false, no_hold_out = false, refine = false, actor_error = false;
@@ -148,7 +149,7 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--solver", o.solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
   app.add_option("--model", o.model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
-  app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
+  app.add_option("--data", o.data, kSharedDataHelp)->check(CLI::ExistingDirectory);
   app.add_option("--json", o.json, "also write the results here");
   app.add_option("--seed", o.seed, "seed of the synthetic subjects and noise");
   app.add_option("--max-takes", o.max_takes, "score only the first N test takes (0 = all)");

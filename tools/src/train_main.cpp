@@ -8,6 +8,7 @@
 
 #include <fmt/ranges.h>
 
+#include "usolver/core/data_dir.hpp"
 #include "usolver/motion/metrics.hpp"
 #include "usolver/network/trainer.hpp"
 #include "usolver/network/usolver_model.hpp"
@@ -22,7 +23,7 @@ using namespace usolver::network;
 using Clock = std::chrono::steady_clock;
 
 struct Options {
-  std::string output, data = USOLVER_SOURCE_DIR "/../shared/data", checkpoint, csv, device = "cpu", init_from;
+  std::string output, data = shared_data_dir(), checkpoint, csv, device = "cpu", init_from;
   bool resume = false, fast = false;
   std::int64_t steps = 2000;
   double minutes = 0;
@@ -186,7 +187,7 @@ int main(int argc, char** argv) {
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(i ? argv[i] : "usolver-train");
   app.add_option("-o,--output", o.output, "model file to write (safetensors)")->required();
-  app.add_option("--data", o.data, "the shared data folder")->check(CLI::ExistingDirectory);
+  app.add_option("--data", o.data, kSharedDataHelp)->check(CLI::ExistingDirectory);
   app.add_option("--checkpoint", o.checkpoint, "checkpoint folder (written every --checkpoint-every steps)");
   app.add_flag("--resume", o.resume, "continue from --checkpoint when it holds one");
   app.add_option("--steps", o.steps, "total optimiser steps")->check(CLI::PositiveNumber);
