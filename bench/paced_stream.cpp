@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   const C3dTake take = read_c3d(demo_capture_path());
   const auto model = network::StreamingModel::load(default_streaming_model_path());
   std::vector<std::string> missing;
-  const auto slotted = network::to_model_slots({take.labels, static_cast<int>(take.frame_count), take.positions_mm, take.valid},
+  const auto slotted = motion::to_model_slots({take.labels, static_cast<int>(take.frame_count), take.positions_mm, take.valid},
                                                model.info().markers, &missing);
   network::StreamState stream(model);
   std::vector<float> y(static_cast<std::size_t>(model.info().config.joints) * 9);

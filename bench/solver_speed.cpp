@@ -26,7 +26,7 @@ struct Capture {
   motion::MarkerTrajectories slotted;
   Capture() {
     std::vector<std::string> missing;
-    slotted = network::to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid},
+    slotted = motion::to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid},
                                       model.info().markers, &missing);
   }
   int markers() const { return slotted.marker_count(); }
@@ -123,7 +123,7 @@ void PoseSolverPose(benchmark::State& state, bool network_solver) {
   auto& c = capture();
   auto solver = network_solver ? make_network_solver(default_model_path(), 1) : make_cluster_solver(load_marker_profile(default_profile_path()));
   std::vector<std::string> missing;
-  const auto slotted = network::to_model_slots({c.c3d.labels, static_cast<int>(c.c3d.frame_count), c.c3d.positions_mm, c.c3d.valid},
+  const auto slotted = motion::to_model_slots({c.c3d.labels, static_cast<int>(c.c3d.frame_count), c.c3d.positions_mm, c.c3d.valid},
                                                solver->marker_slots(), &missing);
   const int T = solver->window_frames(), M = slotted.marker_count();
   PoseFrame pose;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix, moves the prefix, then checks what a user of the
-# package relies on: libusolver.so links no LibTorch; a C host (pkg-config) and a CMake consumer
+# package relies on: libusolver.so and the tools that run no LibTorch network link none; a C host (pkg-config) and a CMake consumer
 # (find_package(usolver)) build and run against it with the default model; the installed tools
 # find their models; `cpack -G DEB` makes a package holding it all.
 # Usage: test_install.sh BUILD_DIR SOURCE_DIR
@@ -15,6 +15,15 @@ if ldd "$p/lib/libusolver.so" | grep -i torch; then
   echo "FAIL: libusolver.so links LibTorch"; exit 1
 fi
 echo "ldd libusolver.so: $(ldd "$p/lib/libusolver.so" | awk '{print $1}' | tr '\n' ' ')"
+# Everything that never runs a LibTorch network links none (issue 29 item 1): only train, eval,
+# compare, solve and report (and libusolver_window.so, loaded for a window model) may.
+for tool in live replay record listen proxy keygen calibrate data; do
+  [ -x "$p/bin/usolver-$tool" ] || { echo "FAIL: usolver-$tool not installed"; exit 1; }
+  if ldd "$p/bin/usolver-$tool" | grep -i torch; then
+    echo "FAIL: usolver-$tool links LibTorch"; exit 1
+  fi
+done
+echo "torch-free: libusolver.so, usolver-{live,replay,record,listen,proxy,keygen,calibrate,data}"
 cc -std=c99 -Wall -Werror -o "$work/host" "$src/tests/install/host.c" \
   $(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs usolver) -Wl,-rpath,"$p/lib"
 "$work/host" "$p/"

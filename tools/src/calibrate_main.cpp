@@ -2,10 +2,10 @@
 // alone (a range of motion is best), written as ACTOR.json for every later take of that actor.
 #include <cstdio>
 
+#include "usolver/fit/take_calibration.hpp"
 #include "usolver/network/model_metadata.hpp"
 #include "usolver/network/safetensors.hpp"
-#include "usolver/network/take_solver.hpp"
-#include "usolver/network/take_solvers.hpp"
+#include "usolver/network/shipped_models.hpp"
 #include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/tools/tool_main.hpp"
@@ -22,7 +22,7 @@ struct Options {
 };
 
 int calibrate(const Options& o, const std::string& command) {
-  const std::string model = o.model.empty() ? network::default_take_solver_model("ik") : o.model;
+  const std::string model = o.model.empty() ? network::shipped_model(network::kWindowModel) : o.model;
   const network::ModelInfo info = network::read_model_info(model, network::read_safetensors(model));
   const MarkerLayout layout = load_marker_layout(o.layout);
   if (layout.names() != info.markers)
@@ -37,7 +37,7 @@ int calibrate(const Options& o, const std::string& command) {
                         o.in + "'s " + std::to_string(first) + ".." + std::to_string(last));
   std::vector<std::string> missing;
   const MarkerTrajectories slotted =
-      network::to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, info.markers, &missing);
+      motion::to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, info.markers, &missing);
   if (missing.size() == info.markers.size()) throw BadInputError(o.in + ": none of the layout's markers is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; its offset stays the layout model's", o.in, m);
 
@@ -45,7 +45,7 @@ int calibrate(const Options& o, const std::string& command) {
   fit::BodyCalibration report;
   std::vector<Vec3> bones;
   if (!o.skeleton.empty()) bones = profile_bones_of_file(o.skeleton, load_skeleton_profile(default_skeleton_profile_path()));
-  fit::Actor actor = network::calibrate_take(info, layout, slotted, static_cast<int>(start - first), static_cast<int>(end - start + 1),
+  fit::Actor actor = fit::calibrate_take(info, layout, slotted, static_cast<int>(start - first), static_cast<int>(end - start + 1),
                                              o.frames, &report, o.skeleton.empty() ? nullptr : &bones);
   if (!o.skeleton.empty()) spdlog::info("bones from {} (the stage's skeleton); only the markers were calibrated", o.skeleton);
   if (report.frames.empty()) throw BadInputError(o.in + ": no frame in " + std::to_string(start) + ".." + std::to_string(end) + " sees enough markers to calibrate on");

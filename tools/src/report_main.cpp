@@ -77,7 +77,7 @@ int write_report(Options o) {
   std::string actor_fact;
   if (info.config.actor) {
     const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
-    const fit::Actor a = o.actor.empty() ? calibrate_take(info, layout, slotted) : fit::load_actor(o.actor);
+    const fit::Actor a = o.actor.empty() ? fit::calibrate_take(info, layout, slotted) : fit::load_actor(o.actor);
     const fit::KinematicBody body = fit::body_for(a, info.joints, info.parents, info.markers,
                                                   fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout),
                                                   o.actor.empty() ? fit::actor_label(a) : o.actor);

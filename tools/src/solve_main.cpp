@@ -118,7 +118,7 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
   if (!actor_path.empty() || calibrate) {
     std::vector<Vec3> bones;
     if (!skeleton.empty()) bones = profile_bones_of_file(skeleton, load_skeleton_profile(default_skeleton_profile_path()));
-    const fit::Actor actor = calibrate ? calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted, 0, -1, 60, nullptr,
+    const fit::Actor actor = calibrate ? fit::calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted, 0, -1, 60, nullptr,
                                                         skeleton.empty() ? nullptr : &bones)
                                        : fit::load_actor(actor_path);
     if (calibrate)

@@ -205,7 +205,7 @@ Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     const int count = seconds > 0 ? std::min(s.frames, static_cast<int>(seconds * test_.takes[k].rate_hz)) : -1;
-    calibrated.add(calibrate_take(info, layout_, slotted, 0, count).body, s);
+    calibrated.add(fit::calibrate_take(info, layout_, slotted, 0, count).body, s);
     templ.add(template_body, s);
     ++e.takes;
   }
@@ -226,7 +226,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   // template, as usolver-live keeps a subject's current actor; it is counted.
   auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, int count, Score& score) -> std::optional<fit::Actor> {
     try {
-      return calibrate_take(solver.info(), prior, slotted, 0, count);
+      return fit::calibrate_take(solver.info(), prior, slotted, 0, count);
     } catch (const BadInputError&) {
       ++score.refused;
       return std::nullopt;
@@ -303,7 +303,7 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.take = r.name;
     e.oracle_rms_mm = r.oracle.rms_mm;
     const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, r.held_out);
-    const fit::Actor calibrated = calibrate_take(info, r.held_out, r.slotted);
+    const fit::Actor calibrated = fit::calibrate_take(info, r.held_out, r.slotted);
     const fit::KinematicBody oracle = fit::body_for(r.oracle, info.joints, info.parents, info.markers, templ, fit::actor_label(r.oracle));
     const fit::RestPose want = fit::centred_rest_pose(oracle), got = fit::centred_rest_pose(calibrated.body),
                         start = fit::centred_rest_pose(templ);
@@ -316,7 +316,7 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.ik_calibrated_mpjpe_mm = mpjpe(r);
     ik.use_actor(r.oracle);
     e.ik_oracle_mpjpe_mm = mpjpe(r);
-    const fit::Actor on_bones = calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, &oracle.bone_mm);
+    const fit::Actor on_bones = fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, &oracle.bone_mm);
     e.skeleton_mean_marker_mm = distances(fit::centred_rest_pose(on_bones.body).markers, want.markers, nullptr);
     ik.use_actor(on_bones);
     e.ik_skeleton_mpjpe_mm = mpjpe(r);

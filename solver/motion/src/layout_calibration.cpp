@@ -5,16 +5,8 @@
 #include <limits>
 
 #include "usolver/core/errors.hpp"
-#include "usolver/core/marker_label.hpp"
 
 namespace usolver::motion {
-
-int MarkerTrajectories::find(const std::string& label) const {
-  const std::string want = canonical_marker_label(label);
-  for (int i = 0; i < marker_count(); ++i)
-    if (canonical_marker_label(labels[i]) == want) return i;
-  return -1;
-}
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include "usolver/core/data_dir.hpp"
 
 #include "usolver/network/model_metadata.hpp"
+#include "usolver/network/shipped_models.hpp"
 #include "usolver/fit/actor_calibration.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/fit/rigid_pose.hpp"
@@ -192,29 +193,6 @@ class KinematicTakeSolver final : public TakeSolver {
 
 }  // namespace
 
-fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
-                          int first, int count, int picks, fit::BodyCalibration* report,
-                          const std::vector<motion::Vec3>* skeleton_bones_mm) {
-  if (layout.names() != info.markers) throw BadInputError("calibration: layout " + layout.name + "'s markers are not the model's slots");
-  if (skeleton_bones_mm && skeleton_bones_mm->size() != info.joints.size())
-    throw BadInputError("calibration: the given skeleton has " + std::to_string(skeleton_bones_mm->size()) + " of the profile's joints, expected " +
-                        std::to_string(info.joints.size()));
-  const fit::KinematicBody templ =
-      fit::template_body(info.joints, info.parents, skeleton_bones_mm ? fit::flattened(*skeleton_bones_mm) : info.rest_offsets_mm, layout);
-  if (count < 0) count = slotted.frame_count - first;
-  const std::size_t M = info.markers.size(), skip = static_cast<std::size_t>(first);
-  fit::CalibrationOptions options;
-  options.max_frames = picks;
-  options.fixed_bones = skeleton_bones_mm != nullptr;
-  fit::BodyCalibration own;
-  if (!report) report = &own;
-  fit::Actor actor = fit::calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,
-                                          slotted.valid.data() + skip * M, count, options, report);
-  if (!report->implausible.empty())
-    throw BadInputError("calibration: this take's markers give no plausible actor: " + report->implausible);
-  return actor;
-}
-
 const std::vector<std::pair<std::string, std::string>>& take_solver_names() {
   static const std::vector<std::pair<std::string, std::string>> names = [] {
     std::vector<std::pair<std::string, std::string>> out{
@@ -248,11 +226,10 @@ std::string take_solver_help() {
 
 std::string default_take_solver_model(const std::string& name) {
   if (const auto* ablation = ablation_of(name)) return data_path("models/ablations/" + ablation->name + ".safetensors");
-  const std::string file = name.rfind("resnet", 0) == 0 ? "resnet-cmu41"
-                           : name == "usolver-stream"  ? "usolver-cmu41-stream"
-                           : name == "usolver-actor"   ? "usolver-cmu41-actor"
-                                                       : "usolver-cmu41";
-  return data_path("models/" + file + ".safetensors");
+  return shipped_model(name.rfind("resnet", 0) == 0 ? kResnetModel
+                       : name == "usolver-stream"  ? kStreamingModel
+                       : name == "usolver-actor"   ? kActorModel
+                                                   : kWindowModel);
 }
 
 std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {

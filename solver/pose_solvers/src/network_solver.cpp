@@ -1,9 +1,9 @@
 #include "usolver/solver/network_solver.hpp"
 
-#include "usolver/core/data_dir.hpp"
 #include "usolver/core/errors.hpp"
 #include "usolver/fit/actor.hpp"
 #include "usolver/motion/marker_layout.hpp"
+#include "usolver/network/shipped_models.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/solver/detail/network_pose.hpp"
 #include "usolver/solver/window_solver_module.hpp"
@@ -105,8 +105,8 @@ std::unique_ptr<PoseSolver> make_actor_network_solver(const std::string& model_p
   return std::make_unique<StreamingNetworkSolver>(std::move(model), model_path);
 }
 
-std::string default_model_path() { return data_path("models/usolver-cmu41.safetensors"); }
-std::string default_streaming_model_path() { return data_path("models/usolver-cmu41-stream.safetensors"); }
-std::string default_actor_model_path() { return data_path("models/usolver-cmu41-actor.safetensors"); }
+std::string default_model_path() { return network::shipped_model(network::kWindowModel); }
+std::string default_streaming_model_path() { return network::shipped_model(network::kStreamingModel); }
+std::string default_actor_model_path() { return network::shipped_model(network::kActorModel); }
 
 }  // namespace usolver

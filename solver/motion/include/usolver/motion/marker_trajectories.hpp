@@ -17,4 +17,9 @@ struct MarkerTrajectories {
   int find(const std::string& label) const;
 };
 
+/// The capture's markers in the model's slot order (labels matched ignoring case and any
+/// "subject:" prefix). Slots the capture lacks are never observed; their names go to `missing`.
+MarkerTrajectories to_model_slots(const MarkerTrajectories& capture,
+                                      const std::vector<std::string>& slots, std::vector<std::string>* missing);
+
 }  // namespace usolver::motion

@@ -14,11 +14,6 @@ enum class Protocol {
   live,     ///< frame t from the window of frames t-T+1 .. t, as the live pipeline sees it
 };
 
-/// The capture's markers in the model's slot order (labels matched ignoring case and any
-/// "subject:" prefix). Slots the capture lacks are never observed; their names go to `missing`.
-motion::MarkerTrajectories to_model_slots(const motion::MarkerTrajectories& capture,
-                                          const std::vector<std::string>& slots, std::vector<std::string>* missing);
-
 /// Solves every frame of `slotted` (already in the model's slot order): frames * J * 9 in the
 /// window Y layout (6D of R_WJ, p_WJ in mm). Window models: frames before the first full window
 /// are padded with unobserved frames; `batch` windows go through the network at once. Causal

@@ -10,6 +10,7 @@
 #include "usolver/fit/actor.hpp"
 #include "usolver/fit/body_calibration.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
+#include "usolver/fit/take_calibration.hpp"
 #include "usolver/network/take_solver.hpp"
 
 namespace usolver::network {
@@ -52,16 +53,6 @@ class TakeSolver {
   /// model solves as until it is given an actor; the others ignore it. Forgets the last actor.
   virtual void use_layout(const motion::MarkerLayout&) {}
 };
-
-/// usolver-calibrate's calibration of the actor in frames [first, first + count) of `slotted`
-/// (info.markers order; count < 0: to the end), with `layout` (a layout model) as the prior on
-/// marker offsets and info's reference skeleton as the template; `picks` frames for pose variety.
-/// `skeleton_bones_mm` (the profile's bones, J of them, as motion::profile_bones_of_file gives a
-/// stage's own skeleton): those bones are the actor's, and only its markers are calibrated.
-/// Throws BadInputError saying why when the markers give no plausible actor (actor_plausibility.hpp).
-fit::Actor calibrate_take(const ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
-                          int first = 0, int count = -1, int picks = 60, fit::BodyCalibration* report = nullptr,
-                          const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr);
 
 /// (name, what it is) of every solver make_take_solver knows.
 const std::vector<std::pair<std::string, std::string>>& take_solver_names();

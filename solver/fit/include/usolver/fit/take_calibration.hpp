@@ -1,0 +1,24 @@
+#pragma once
+// usolver-calibrate's calibration of a take's actor, in a model's skeleton and slots: what
+// usolver-calibrate, usolver-solve --calibrate and usolver-eval run (no LibTorch).
+#include <vector>
+
+#include "usolver/fit/actor.hpp"
+#include "usolver/fit/body_calibration.hpp"
+#include "usolver/motion/marker_layout.hpp"
+#include "usolver/motion/marker_trajectories.hpp"
+#include "usolver/network/model_info.hpp"
+
+namespace usolver::fit {
+
+/// usolver-calibrate's calibration of the actor in frames [first, first + count) of `slotted`
+/// (info.markers order; count < 0: to the end), with `layout` (a layout model) as the prior on
+/// marker offsets and info's reference skeleton as the template; `picks` frames for pose variety.
+/// `skeleton_bones_mm` (the profile's bones, J of them, as motion::profile_bones_of_file gives a
+/// stage's own skeleton): those bones are the actor's, and only its markers are calibrated.
+/// Throws BadInputError saying why when the markers give no plausible actor (actor_plausibility.hpp).
+Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
+                    int first = 0, int count = -1, int picks = 60, BodyCalibration* report = nullptr,
+                    const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr);
+
+}  // namespace usolver::fit

@@ -1,0 +1,31 @@
+#include "usolver/fit/take_calibration.hpp"
+
+#include "usolver/core/errors.hpp"
+#include "usolver/fit/actor_calibration.hpp"
+
+namespace usolver::fit {
+
+Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
+                          int first, int count, int picks, BodyCalibration* report,
+                          const std::vector<motion::Vec3>* skeleton_bones_mm) {
+  if (layout.names() != info.markers) throw BadInputError("calibration: layout " + layout.name + "'s markers are not the model's slots");
+  if (skeleton_bones_mm && skeleton_bones_mm->size() != info.joints.size())
+    throw BadInputError("calibration: the given skeleton has " + std::to_string(skeleton_bones_mm->size()) + " of the profile's joints, expected " +
+                        std::to_string(info.joints.size()));
+  const KinematicBody templ =
+      template_body(info.joints, info.parents, skeleton_bones_mm ? flattened(*skeleton_bones_mm) : info.rest_offsets_mm, layout);
+  if (count < 0) count = slotted.frame_count - first;
+  const std::size_t M = info.markers.size(), skip = static_cast<std::size_t>(first);
+  CalibrationOptions options;
+  options.max_frames = picks;
+  options.fixed_bones = skeleton_bones_mm != nullptr;
+  BodyCalibration own;
+  if (!report) report = &own;
+  Actor actor = calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,
+                                          slotted.valid.data() + skip * M, count, options, report);
+  if (!report->implausible.empty())
+    throw BadInputError("calibration: this take's markers give no plausible actor: " + report->implausible);
+  return actor;
+}
+
+}  // namespace usolver::fit
