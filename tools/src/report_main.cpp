@@ -2,7 +2,6 @@
 // stick figures over the markers, a joint's trajectory, and, given a ground-truth solve (ASF/AMC),
 // the metrics and the error per joint.
 #include <algorithm>
-#include "usolver/network/take_solvers.hpp"
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -12,7 +11,7 @@
 #include "usolver/motion/metrics.hpp"
 #include "usolver/motion/paired_take.hpp"
 #include "usolver/motion/skeleton_profile.hpp"
-#include "usolver/network/take_solver.hpp"
+#include "usolver/network/take_solvers.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/report/html_report.hpp"
 #include "usolver/tools/tool_main.hpp"
@@ -35,8 +34,8 @@ struct Options {
 int write_report(Options o) {
   if (o.model.empty()) o.model = default_take_solver_model(o.live ? "usolver-stream" : "usolver");
   configure_torch(o.threads);
-  UsolverModel model = UsolverModel::load(o.model);
-  const ModelInfo& info = model.info();
+  const std::unique_ptr<TakeSolver> solver = make_take_solver("usolver", o.model, 16, o.threads);
+  const ModelInfo& info = solver->info();
   const C3dTake c3d = read_c3d(o.in);
   MarkerTrajectories capture{c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid};
   report::SolvedTake take;
@@ -72,22 +71,17 @@ int write_report(Options o) {
   std::vector<std::string> missing;
   const auto slotted = to_model_slots(capture, info.markers, &missing);
   if (missing.size() == info.markers.size()) throw BadInputError(o.in + ": none of the model's markers is in the capture");
-  // An actor model solves as --actor's actor, else as the one calibrated on this take.
-  ActorOffsets actor;
+  // An actor model solves as --actor's actor, else as the one calibrated on this take; any
+  // network's pose is drawn as published, on the actor's bones when there is one (take_solvers.hpp).
   std::string actor_fact;
-  if (info.config.actor) {
-    const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
-    const fit::Actor a = o.actor.empty() ? fit::calibrate_take(info, layout, slotted) : fit::load_actor(o.actor);
-    const fit::KinematicBody body = fit::body_for(a, info.joints, info.parents, info.markers,
-                                                  fit::template_body(info.joints, info.parents, info.rest_offsets_mm, layout),
-                                                  o.actor.empty() ? fit::actor_label(a) : o.actor);
-    actor = {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)};
+  if (info.config.actor || !o.actor.empty()) {
+    const fit::Actor a = o.actor.empty() ? fit::calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted)
+                                         : fit::load_actor(o.actor);
+    if (!solver->use_actor(a)) throw BadInputError(o.model + ": its marker slots are not the shipped layout's, so it cannot use an actor");
     actor_fact = o.actor.empty() ? "calibrated on this take (RMS " + std::to_string(a.rms_mm).substr(0, 4) + " mm)" : o.actor;
-  } else if (!o.actor.empty()) {
-    spdlog::warn("{} is not conditioned on the actor; --actor ignored", o.model);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  take.solved = solve_take(model, slotted, o.live ? Protocol::live : Protocol::offline, 16, o.threads, info.config.actor ? &actor : nullptr);
+  take.solved = solver->solve(slotted, o.live ? Protocol::live : Protocol::offline, c3d.rate_hz);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   take.facts = {{"capture", o.in + " (" + std::to_string(c3d.frame_count) + " frames at " + std::to_string(static_cast<int>(c3d.rate_hz)) + " Hz)"},
@@ -150,7 +144,8 @@ int main(int argc, char** argv) {
   app.add_option("--truth-start", o.truth_start, "C3D frame number of the AMC's frame 1 (CMU captures: 40; default: the capture's first)");
   app.add_option("--frames", o.frames, "C3D frame numbers for the stick figures (default: four spread over the take)")->delimiter(',');
   app.add_option("--joint", o.joint, "joint whose trajectory is plotted")->capture_default_str();
-  app.add_option("--actor", o.actor, "an actor model's actor (usolver-calibrate's ACTOR.json; default: calibrated on the take)")
+  app.add_option("--actor", o.actor, "the actor (usolver-calibrate's ACTOR.json): an actor model's input, every model's bones "
+                 "(default: an actor model calibrates the take)")
       ->check(CLI::ExistingFile);
   app.add_flag("--live", o.live, "solve each frame from the window that ends at it, as usolver-live does");
   app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 64))->capture_default_str();

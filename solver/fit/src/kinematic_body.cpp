@@ -33,4 +33,6 @@ std::vector<float> flattened(const std::vector<Vec3>& v) {
   return out;
 }
 
+network::ActorOffsets actor_offsets(const KinematicBody& body) { return {flattened(body.marker_mm), flattened(body.bone_mm)}; }
+
 }  // namespace usolver::fit

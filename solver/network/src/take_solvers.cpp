@@ -18,10 +18,6 @@ namespace usolver::network {
 
 namespace {
 
-// A body as an actor model's input: its marker offsets (mm, in each joint's frame) and bone
-// offsets (mm, in each parent's frame), flattened.
-ActorOffsets offsets_of(const fit::KinematicBody& body) { return {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)}; }
-
 // The Table 5 ablations (docs/baselines.md), each run as "usolver-" + its name, and the
 // NetworkConfig::ablation its file must have: "no-acc" is U-Solver trained without L_acc, a
 // training option rather than a network config.
@@ -92,7 +88,7 @@ class NetworkTakeSolver final : public TakeSolver {
     const ModelInfo& i = model_.info();
     if (template_.markers() == 0) return false;  // slots not the shipped layout's: its actors do not fit
     body_ = fit::body_for(actor, i.joints, i.parents, i.markers, template_, fit::actor_label(actor));
-    actor_ = offsets_of(body_);
+    actor_ = fit::actor_offsets(body_);
     return true;
   }
   std::vector<float> solve_with_actor_schedule(const motion::MarkerTrajectories& s,
@@ -110,12 +106,12 @@ class NetworkTakeSolver final : public TakeSolver {
       make_rigid(body, s, stretch, end, y);
       stretch = end;
     };
-    set_stream_actor(*stream, state, offsets_of(body));
+    set_stream_actor(*stream, state, fit::actor_offsets(body));
     for (int t = 0; t < F; ++t) {
       for (; next < schedule.size() && schedule[next].first <= t; ++next) {
         finish_stretch(t);
         body = fit::body_for(schedule[next].second, i.joints, i.parents, i.markers, template_, fit::actor_label(schedule[next].second));
-        set_stream_actor(*stream, state, offsets_of(body));
+        set_stream_actor(*stream, state, fit::actor_offsets(body));
       }
       solve_next_frame(*stream, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
                        &y[static_cast<std::size_t>(t) * J * 9]);
@@ -135,7 +131,7 @@ class NetworkTakeSolver final : public TakeSolver {
       throw BadInputError(path_ + ": its marker slots are not those of layout " + layout.name + ", its template actor's");
     }
     body_ = template_ = fit::template_body(i.joints, i.parents, i.rest_offsets_mm, layout);
-    actor_ = offsets_of(template_);
+    actor_ = fit::actor_offsets(template_);
   }
 
  private:

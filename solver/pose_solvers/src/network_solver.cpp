@@ -43,7 +43,7 @@ class NetworkStream final : public SolverStream {
     if (!info.config.actor) return false;
     if (!template_) throw BadInputError("this actor model's markers are not the shipped layout's, so it cannot place an actor's");
     const fit::KinematicBody body = fit::body_for(actor, info.joints, info.parents, info.markers, *template_, fit::actor_label(actor));
-    network::set_stream_actor(*model_, state_, {fit::flattened(body.marker_mm), fit::flattened(body.bone_mm)});
+    network::set_stream_actor(*model_, state_, fit::actor_offsets(body));
     return true;
   }
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "usolver/motion/marker_layout.hpp"
+#include "usolver/network/actor_input.hpp"
 
 namespace usolver::fit {
 
@@ -24,6 +25,10 @@ struct KinematicBody {
 
 /// x, y, z of each vector as floats (a body's offsets as an actor model takes them, in mm).
 std::vector<float> flattened(const std::vector<Vec3>& v);
+
+/// A body as an actor model's input: its marker offsets (mm, in each joint's frame) and bone
+/// offsets (mm, in each parent's frame), flattened.
+network::ActorOffsets actor_offsets(const KinematicBody& body);
 
 /// The template body: a reference skeleton (`rest_offsets_mm`, J * 3, parent frame) and a layout
 /// whose markers ride `joints`. Throws BadInputError naming what does not fit together.
