@@ -21,7 +21,7 @@ struct Options {
   std::vector<std::string> solvers{"usolver", "usolver-stream", "resnet", "resnet-sg", "ik"};
   std::string data = shared_data_dir(), json, robustness;
   int max_takes = 0, curve_takes = 12, threads = 2;
-  bool offline_only = false;
+  bool offline_only = false, free_joints = false;
 };
 
 // "NAME" or "NAME=MODEL": a solver and the model file it runs (empty: its shipped one).
@@ -99,6 +99,7 @@ int compare(const Options& o) {
     const SolverSpec s(spec);
     const std::string name = s.label();
     const auto solver = s.make(o.threads);
+    if (o.free_joints && !solver->publish_free_joints()) spdlog::info("{}: no free joints to score (its pose is a fit)", name);
     auto results = eval.synthetic(*solver, "paper (0.1, 0.1, 0.3 m)", paper, !o.offline_only);
     for (const auto& r : eval.real(*solver, !o.offline_only)) results.push_back(r);
     if (!o.offline_only)
@@ -183,6 +184,8 @@ int main(int argc, char** argv) {
   app.add_option("--solvers", o.solvers,
                  "solvers to compare, each with its shipped model or NAME=MODEL with another file:" + take_solver_help())
       ->delimiter(',')->check(known_solver)->capture_default_str();
+  app.add_flag("--free-joints", o.free_joints, "for comparison: score the networks' own joints (free points, what usolver published "
+               "before one rigid skeleton out) instead of the published rigid pose");
   app.add_flag("--offline", o.offline_only, "the offline protocol alone, no live or calibrated rows (live solves a window per frame: minutes per window model)");
   app.add_option("--data", o.data, kSharedDataHelp)->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");

@@ -18,7 +18,7 @@ struct Options {
   std::string solver = "usolver", model, data = shared_data_dir(), json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
-  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false;
+  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false, free_joints = false;
   int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
   double limb_rotation = 0;    // degrees, RandomizationConfig::limb_rotation_deg
 };
@@ -91,6 +91,7 @@ int evaluate(const Options& o) {
   configure_torch(o.threads);
   const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
+  if (o.free_joints && !solver->publish_free_joints()) throw BadInputError("--free-joints: the " + o.solver + " solver's pose is a fit: it has no free joints");
   if (o.refine && !solver->refine_with_markers(fit::RefineOptions{}))
     throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (networks on the shipped layout do)");
   Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
@@ -156,6 +157,8 @@ int main(int argc, char** argv) {
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
   app.add_option("--limb-rotation", o.limb_rotation, "poses no training take holds: turn each synthetic take's shoulders by a random "
                  "rotation of up to DEG degrees and its hips by half of it")->check(CLI::Range(0.0, 180.0));
+  app.add_flag("--free-joints", o.free_joints, "for comparison: score the network's own joints (free points, what usolver published "
+               "before one rigid skeleton out) instead of the published rigid pose");
   app.add_flag("--refine", o.refine, "networks: refine each solved frame against the markers with the actor's body");
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "

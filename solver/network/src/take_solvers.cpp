@@ -119,6 +119,10 @@ class NetworkTakeSolver final : public TakeSolver {
     finish_stretch(F);
     return y;
   }
+  bool publish_free_joints() override {
+    free_joints_ = true;
+    return true;
+  }
   bool refine_with_markers(const fit::RefineOptions& options) override {
     if (template_.markers() == 0) return false;
     refine_ = options;
@@ -143,7 +147,7 @@ class NetworkTakeSolver final : public TakeSolver {
     const std::size_t M = static_cast<std::size_t>(s.marker_count()), J = body.parents.size(), t = static_cast<std::size_t>(first);
     float* frames = &y[t * J * motion::kJointValues];
     if (refine_) fit::refine_take(body, &s.positions_mm[t * M * 3], &s.valid[t * M], end - first, frames, *refine_);
-    else fit::rigid_take(body.parents, body.bone_mm, end - first, frames);
+    else if (!free_joints_) fit::rigid_take(body.parents, body.bone_mm, end - first, frames);
   }
 
   UsolverModel model_;
@@ -153,6 +157,7 @@ class NetworkTakeSolver final : public TakeSolver {
   fit::KinematicBody template_, body_;  // actor models: the layout model's template body, the actor's body
   ActorOffsets actor_;                  // and its offsets, the network's actor input
   std::optional<fit::RefineOptions> refine_;
+  bool free_joints_ = false;  // publish_free_joints: the network's joints as they are
 };
 
 class KinematicTakeSolver final : public TakeSolver {

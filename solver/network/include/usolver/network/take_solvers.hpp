@@ -46,6 +46,10 @@ class TakeSolver {
                                                        const std::vector<std::pair<int, fit::Actor>>&) {
     return {};
   }
+  /// For comparison only: a network's own joints (free points whose bones stretch from frame to
+  /// frame, what usolver published before one rigid skeleton out) instead of the rigid pose;
+  /// false where the solver has no such joints (ik). --refine's pose stays rigid.
+  virtual bool publish_free_joints() { return false; }
   /// True for a model conditioned on the actor (config.actor): without an actor it solves as
   /// the template, so a tool with no actor file calibrates the take first.
   virtual bool conditioned_on_actor() const { return false; }
