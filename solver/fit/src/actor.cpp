@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "usolver/core/errors.hpp"
+#include "usolver/motion/json_vec3.hpp"
 
 namespace usolver::fit {
 
@@ -18,12 +19,9 @@ namespace {
 constexpr double kMaxOffsetMm = 1500;
 
 Vec3 read_vec3(const nlohmann::json& v, const std::string& what) {
-  const auto a = v.get<std::vector<double>>();
-  if (a.size() != 3) throw BadInputError(what + ": expected [x, y, z] in mm, got " + std::to_string(a.size()) + " numbers");
-  const Vec3 out(a[0], a[1], a[2]);
-  if (!out.allFinite() || out.norm() > kMaxOffsetMm)
-    throw BadInputError(what + ": expected a finite offset under " + std::to_string(static_cast<int>(kMaxOffsetMm)) + " mm, got [" +
-                        std::to_string(a[0]) + ", " + std::to_string(a[1]) + ", " + std::to_string(a[2]) + "]");
+  const Vec3 out = motion::read_vec3(v, what);
+  if (out.norm() > kMaxOffsetMm)
+    throw BadInputError(what + ": expected a finite offset under " + std::to_string(static_cast<int>(kMaxOffsetMm)) + " mm, got " + v.dump());
   return out;
 }
 

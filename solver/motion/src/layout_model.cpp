@@ -1,5 +1,7 @@
 #include "usolver/motion/layout_model.hpp"
 
+#include "usolver/motion/json_vec3.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -18,10 +20,9 @@ PopulationSpread load_population_spread(const std::string& path) {
   PopulationSpread p;
   std::string where = "the header";
   auto vec3 = [&](const nlohmann::json& v) {
-    const auto a = v.get<std::vector<double>>();
-    if (a.size() != 3 || !std::all_of(a.begin(), a.end(), [](double x) { return std::isfinite(x) && x >= 0; }))
-      throw BadInputError(path + ": " + where + ": expected three finite, non-negative numbers");
-    return Vec3(a[0], a[1], a[2]);
+    const Vec3 a = read_vec3(v, path + ": " + where);
+    if (a.minCoeff() < 0) throw BadInputError(path + ": " + where + ": expected non-negative numbers, got " + v.dump());
+    return a;
   };
   try {
     const auto j = nlohmann::json::parse(in);

@@ -1,4 +1,6 @@
 #include "usolver/motion/marker_layout.hpp"
+
+#include "usolver/motion/json_vec3.hpp"
 #include "usolver/core/data_dir.hpp"
 
 #include <algorithm>
@@ -28,9 +30,7 @@ namespace {
 // [x, y, z], or one number for all three axes (the isotropic spread of older files).
 Vec3 read_axes(const nlohmann::json& v, const std::string& what) {
   if (v.is_number()) return Vec3::Constant(v.get<double>());
-  const auto a = v.get<std::vector<double>>();
-  if (a.size() != 3) throw BadInputError("expected " + what + " [x, y, z], got " + std::to_string(a.size()) + " numbers");
-  return {a[0], a[1], a[2]};
+  return read_vec3(v, what);
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 #include "usolver/solver/marker_profile.hpp"
+
+#include "usolver/motion/json_vec3.hpp"
 #include "usolver/core/data_dir.hpp"
 
 #include <cmath>
@@ -69,11 +71,10 @@ MarkerProfile load_marker_profile(const std::string& path) {
       }
       if (!joints.emplace(name, static_cast<int>(p.skeleton.joint_names.size())).second)
         fail(path, where + ": duplicate joint name");
-      const auto& o = j.at("rest_offset_mm");
-      if (!o.is_array() || o.size() != 3) fail(path, where + ": rest_offset_mm must be [x, y, z]");
+      const motion::Vec3 o = motion::read_vec3(j.at("rest_offset_mm"), path + ": " + where + ": rest_offset_mm");
       p.skeleton.joint_names.push_back(name);
       p.skeleton.parents.push_back(parent);
-      p.skeleton.rest_offsets.push_back({o[0].get<float>(), o[1].get<float>(), o[2].get<float>()});
+      p.skeleton.rest_offsets.push_back({static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())});
       const auto& lat = j.at("lateral");
       if (!lat.is_array() || lat.size() != 2) fail(path, where + ": lateral must be [from, to]");
       p.cluster.push_back({read_blend(path, where + " position", j.at("position"), slots),

@@ -64,7 +64,7 @@ TEST(MarkerLayout, BadLayoutsNameTheEntry) {
     load_marker_layout(dir / "a.json");
     FAIL();
   } catch (const BadInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("marker M1: expected offset_mm [x, y, z], got 2 numbers"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("marker M1: offset_mm: expected [x, y, z] (three finite numbers), got 2 numbers"), std::string::npos) << e.what();
   }
   std::ofstream(dir / "b.json") << "{ not json";
   EXPECT_THROW(load_marker_layout(dir / "b.json"), BadInputError);
