@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "usolver/fit/rigid_pose.hpp"
+#include "usolver/solver/detail/network_pose.hpp"
 #include "usolver/wire/pose_frame.hpp"
 #include "usolver/wire/skeleton_definition.hpp"
 
@@ -21,9 +22,9 @@ class RigidOutput {
   void apply(PoseFrame& pose) noexcept;
 
  private:
-  std::vector<int> parents_;
   fit::RigidPoseFitter fitter_;
-  std::vector<float> y_;  // joints * 9, the window Y layout
+  detail::PoseWriter writer_;  // the fitted y back into the pose, as the network solvers write theirs
+  std::vector<float> y_;       // joints * 9, the window Y layout
 };
 
 }  // namespace usolver

@@ -1,6 +1,7 @@
 #pragma once
 // What the streaming solver (libusolver.so) and the window solver (libusolver_window.so) share:
-// network output -> PoseFrame, the model's skeleton, a one-line description. Internal.
+// network output -> PoseFrame (also the engine's RigidOutput), the model's skeleton, a one-line
+// description. Internal.
 #include <string>
 #include <vector>
 
@@ -27,10 +28,14 @@ class PoseWriter {
       : parents_(std::move(parents)), R_(parents_.size()), p_(parents_.size()) {}
   /// observed_fraction: the share of the frame's markers that were measured (0..1).
   void write(const float* y, float observed_fraction, PoseFrame& out) {
+    write_joints(y, out);
+    out.confidence.assign(parents_.size(), observed_fraction);
+    out.quality = observed_fraction;
+  }
+  /// The joints alone (all four fields of each), confidence and quality left as they are.
+  void write_joints(const float* y, PoseFrame& out) {
     const int J = static_cast<int>(parents_.size());
     out.joints.resize(J);
-    out.confidence.assign(J, observed_fraction);
-    out.quality = observed_fraction;
     for (int j = 0; j < J; ++j) {
       const float* v = y + static_cast<std::size_t>(j) * motion::kJointValues;
       R_[j] = motion::joint_rotation(v);
