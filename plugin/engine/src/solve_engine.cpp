@@ -56,7 +56,7 @@ struct SubjectState {
   int pending = 0;                      // frames admitted since the last solve (window solvers)
   std::unique_ptr<SolverStream> stream;  // streaming solvers: fed every frame
   std::uint64_t skeleton_version = 0;   // of the skeleton its poses index into
-  std::unique_ptr<RigidOutput> rigid;   // its poses made FK on that skeleton's bones (null: not yet, or the solver's are)
+  std::unique_ptr<RigidOutput> rigid;   // its poses made FK on that skeleton's bones (null: the solver's are)
 };
 
 }  // namespace
@@ -121,6 +121,11 @@ struct SolveEngine::Impl {
     return raw;
   }
 
+  // What makes a subject's poses FK on `raw`'s bones; none for a solver whose poses already are.
+  std::unique_ptr<RigidOutput> rigid_output(const SkeletonDefinition& raw) const {
+    return solver->publishes_rigid_pose() ? nullptr : std::make_unique<RigidOutput>(raw);
+  }
+
   // A new actor for `name`: its stream solves with it where it can, its skeleton carries its bones.
   void apply_actor(const std::string& name, SubjectState& state, const fit::Actor& actor) {
     if (streaming) {
@@ -133,7 +138,7 @@ struct SolveEngine::Impl {
       }
     }
     const SkeletonDefinition raw = raw_with(actor);
-    if (!solver->publishes_rigid_pose()) state.rigid = std::make_unique<RigidOutput>(raw);
+    state.rigid = rigid_output(raw);
     SkeletonDefinition d = stamped(ProfileConverter(options.profile, raw).skeleton(), name);
     state.skeleton_version = d.version;
     std::lock_guard<std::mutex> lock(skeletons_mutex);
@@ -284,9 +289,8 @@ struct SolveEngine::Impl {
 
   // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
   // hands it to the takers.
-  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, SubjectState& state, const FrameStamp& own,
+  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const SubjectState& state, const FrameStamp& own,
               const FrameStamp& newest, int k) {
-    if (!state.rigid && !solver->publishes_rigid_pose()) state.rigid = std::make_unique<RigidOutput>(solver->skeleton());
     if (state.rigid) state.rigid->apply(*pose);
     converter.convert(*pose);
     pose->subject = name;
@@ -372,7 +376,7 @@ struct SolveEngine::Impl {
         }
         auto it = subjects.find(f->subject);
         if (it == subjects.end()) {
-          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, nullptr}).first;
+          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, rigid_output(solver->skeleton())}).first;
           if (auto given = options.actors.find(f->subject); given != options.actors.end()) {
             apply_actor(f->subject, it->second, given->second);
             if (calibration) calibration->give(f->subject);
