@@ -8,6 +8,8 @@
 #include "usolver/replay/c3d_marker_frame.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/replay/c3d_writer.hpp"
+#include "usolver/capture/natnet_message.hpp"
+#include "usolver/capture/qtm_packet.hpp"
 #include "usolver/replay/demo_capture.hpp"
 #include "usolver/replay/recording.hpp"
 #include "usolver/core/data_dir.hpp"
@@ -26,7 +28,7 @@ void write(const fs::path& path, ByteView bytes) {
 int main(int argc, char** argv) {
   if (argc < 2) return 2;
   const fs::path dir = argv[1];
-  for (const char* t : {"c3d", "recording", "wire", "model", "actor"}) fs::create_directories(dir / t);
+  for (const char* t : {"c3d", "recording", "wire", "model", "actor", "natnet", "qtm"}) fs::create_directories(dir / t);
   // An actor file as usolver-calibrate writes them, cut to three joints and two markers.
   std::ofstream(dir / "actor/three-joints.json")
       << R"({"format": "usolver-actor", "version": 1, "units": "mm", "name": "seed", "skeleton": "cmu-asf-23", "layout": "cmu41",)"
@@ -68,5 +70,40 @@ int main(int argc, char** argv) {
   write(dir / "wire/status.bin", enc.encode(status));
   fs::copy_file(data_path("models/usolver-cmu41-stream.safetensors"), dir / "model/usolver-cmu41-stream.safetensors",
                 fs::copy_options::overwrite_existing);
+  // NatNet and QTM RT: a frame of the demo capture's first subject frame in each bitstream, a model
+  // definition, a server info; a QTM greeting, parameters and data packet in one stream.
+  auto raw = [](const std::vector<std::uint8_t>& b) { return ByteView{b.data(), b.size()}; };
+  NatNetFrame nf;
+  nf.frame = 40;
+  NatNetMarkerSet set{"cmu_01_01", {}};
+  NatNetModelDef model;
+  model.marker_sets.push_back({"cmu_01_01", {}});
+  QtmFrame qf;
+  qf.frame = 40;
+  qf.residuals = true;
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < 8 && k < frame.names.size(); ++k) {
+    const auto& p = frame.positions_mm[k];
+    set.markers.push_back({p.x / 1000.f, p.z / 1000.f, -p.y / 1000.f});
+    model.marker_sets[0].markers.push_back(frame.names[k]);
+    nf.labeled.push_back({1, static_cast<std::uint16_t>(k + 1), set.markers.back(), 0.014f, 0x0a, 0.f});
+    qf.markers.push_back({p.x, p.y, p.z});
+    qf.residual.push_back(0.5f);
+    labels.push_back("cmu_01_01:" + frame.names[k]);
+  }
+  nf.marker_sets.push_back(set);
+  model.rigid_bodies.push_back({"cmu_01_01", 1, -1, {}, {}, {}, {}});
+  for (const auto& [v, name] : {std::pair{NatNetVersion{3, 0}, "3.0"}, {NatNetVersion{4, 1}, "4.1"}}) {
+    write(dir / (std::string("natnet/frame-") + name + ".bin"), raw(encode_natnet(nf, v)));
+    write(dir / (std::string("natnet/modeldef-") + name + ".bin"), raw(encode_natnet(model, v)));
+  }
+  NatNetServerInfo info;
+  info.application = "usolver-replay";
+  info.natnet_version = {4, 1, 0, 0};
+  write(dir / "natnet/serverinfo.bin", raw(encode_natnet(info)));
+  std::vector<std::uint8_t> qtm = encode_qtm(QtmType::command, "QTM RT Interface connected");
+  for (const auto& p : {encode_qtm(QtmType::xml, qtm_parameters_xml(labels, 120, true, true)), encode_qtm_frame(qf)})
+    qtm.insert(qtm.end(), p.begin(), p.end());
+  write(dir / "qtm/stream.bin", raw(qtm));
   return 0;
 }

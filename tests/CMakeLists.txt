@@ -51,6 +51,9 @@ usolver_test(transport/sockets/test_curve_keys usolver::transport)
 usolver_test(transport/sockets/test_zap_authenticator usolver::transport)
 usolver_test(transport/sockets/test_peer_limits usolver::transport)
 usolver_test(transport/receiver/test_receiver usolver::receiver usolver::transport)
+foreach(t natnet_message natnet_client qtm_client label_map packet_capture)
+  usolver_test(transport/capture/test_${t} usolver::capture usolver::core)
+endforeach()
 
 # replay/
 usolver_test(replay/test_c3d_reader usolver::replay)

@@ -32,6 +32,7 @@ struct PublisherTotals {
   std::vector<usolver::CalibrationReport> calibrations;
   std::vector<std::string> names;
   std::string solver;
+  std::vector<std::string> silent_sources;  // capture systems a publisher hears nothing from: "URL (silent 3.2 s)"
 };
 
 PublisherTotals publisher_totals(const usolver::Receiver& receiver) {
@@ -44,6 +45,9 @@ PublisherTotals publisher_totals(const usolver::Receiver& receiver) {
     t.calibrations.insert(t.calibrations.end(), s.calibrations.begin(), s.calibrations.end());
     t.names.push_back(name);
     t.solver = s.solver;
+    if (!s.source_state.empty() && s.source_state != "streaming")
+      t.silent_sources.push_back(s.source + " (" + s.source_state +
+                                 (s.source_state == "silent" ? fmt::format(" {:.1f} s", static_cast<double>(s.source_silent_ms) / 1e3) : "") + ")");
   }
   return t;
 }
@@ -93,6 +97,7 @@ int main(int argc, char** argv) {
             : "";
         if (status.refused) behind += " | refused " + std::to_string(status.refused) + " (limits)";
         if (status.names.size() > 1) behind += " | " + std::to_string(status.names.size()) + " workers";
+        for (const auto& s : status.silent_sources) behind += " | capture " + s;
         for (const auto& cal : status.calibrations)
             behind += " | " + cal.subject + ": " + cal.state +
                       (cal.updates ? " (" + std::to_string(cal.updates) + "x, " + std::to_string(static_cast<int>(cal.rms_mm + 0.5f)) + " mm)" : "");
@@ -174,6 +179,7 @@ int main(int argc, char** argv) {
         {"publisher_refused", status.refused},  // frames past the publishers' limits
         {"publisher_subjects_dropped", status.subjects_dropped},  // subjects silent past the timeout
         {"publishers", status.names},           // "live", or one "live-I" per sharded worker
+        {"silent_sources", status.silent_sources},  // capture systems not streaming at the end: "URL (silent 3.2 s)"
         {"subjects", receiver.subjects()},
         {"skeletons", skeletons},
         {"calibrations", calibrations},

@@ -74,7 +74,13 @@ int main(int argc, char** argv) {
   PluginEngineOptions engine;
   double duration_s = 0;
   bool json = false;
-  app.add_option("--in", options.in_endpoint, "endpoint to connect for MarkerFrames")->capture_default_str();
+  app.add_option("--in", options.in_endpoint, "where marker frames come from: a ZeroMQ endpoint to connect for MarkerFrames, "
+                 "natnet://HOST[:PORT][?local=IP&multicast=GROUP&data_port=N&up=y|z&version=X.Y] (OptiTrack Motive) or "
+                 "qtm://HOST[:PORT] (Qualisys QTM); docs/capture-systems.md")->capture_default_str();
+  std::string labels;
+  app.add_option("--labels", labels, "MAP.json: rename the capture's subjects and markers onto the model's "
+                 "({\"subjects\": {...}, \"markers\": {...}}); a name it does not know is reported once");
+  app.add_option("--subject", options.capture.subject, "qtm://: the subject of labels without a 'Subject:' prefix (default qtm)");
   app.add_option("--out", options.out_endpoint, "endpoint to bind for poses")->capture_default_str();
   app.add_option("--solver", engine.solver, "usolver (the network), usolver-actor (the streaming network conditioned on each "
                  "subject's actor, the template's until it has one; default model usolver-cmu41-actor), ik (the kinematic fit, "
@@ -131,6 +137,7 @@ int main(int argc, char** argv) {
     parse_shard(shard, options.shard, options.shards);
     if (options.shards > 1) options.status_name = "live-" + std::to_string(options.shard);
     if (!name.empty()) options.status_name = name;
+    if (!labels.empty()) options.labels = LabelMap::load(labels);
     options.security = curve.security();
     options.curve_clients_dir = curve.clients_dir;
     options.subject_timeout_ns = static_cast<std::uint64_t>(engine.subject_timeout_s * 1e9);

@@ -10,6 +10,7 @@
 #include "usolver/network/take_solvers.hpp"
 #include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
+#include "usolver/capture/label_map.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -93,7 +94,8 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
 }
 
 int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
-          int threads, int batch, const std::string& actor_path, bool calibrate, bool refine, const std::string& skeleton) {
+          int threads, int batch, const std::string& actor_path, bool calibrate, bool refine, const std::string& skeleton,
+          const std::string& labels_path) {
   configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
@@ -102,8 +104,9 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
   const ModelInfo& info = solver->info();
   spdlog::info("solver {} on {}{}", solver_name, model_path.empty() ? default_take_solver_model(solver_name) : model_path,
                model_path.empty() ? " (its shipped model)" : "");
-  const C3dTake c3d = read_c3d(in);
+  C3dTake c3d = read_c3d(in);
   for (const auto& w : c3d.warnings) spdlog::warn("{}: {}", in, w);
+  if (!labels_path.empty()) LabelMap::load(labels_path).apply(c3d.labels);
   std::vector<std::string> missing;
   const MarkerTrajectories slotted =
       to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, info.markers, &missing);
@@ -149,6 +152,9 @@ int main(int argc, char** argv) {
   bool live = false;
   int threads = 2, batch = 32;
   app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
+  std::string labels;
+  app.add_option("--labels", labels, "MAP.json: rename the take's markers onto the model's ({\"markers\": {...}}); "
+                 "a name it does not know is reported once")->check(CLI::ExistingFile);
   app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
   app.add_option("--solver", solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
   app.add_option("--model", model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
@@ -166,5 +172,5 @@ int main(int argc, char** argv) {
                  "profile's skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->needs("--calibrate");
   app.add_flag("--refine", refine, "networks: refine each solved frame against the markers with the actor's body (a few robust "
                "Gauss-Newton steps that keep the network's rotations where the markers say nothing)");
-  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton); });
+  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton, labels); });
 }

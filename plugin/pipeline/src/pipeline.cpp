@@ -49,6 +49,7 @@ struct Pipeline::Impl {
   std::atomic<bool> stop_ingest{false}, stop_publish{false}, failed{false};
   bool running = false;
   std::atomic<std::uint64_t> rejected{0}, published{0}, publish_failures{0}, other_shards{0};
+  std::unique_ptr<CaptureSource> capture;  // natnet:// or qtm://: read by the ingest thread, counted by all
 
   mutable std::mutex latency_mutex;
   LatencyHistogram latencies_us;  // the whole run, in constant memory
@@ -106,9 +107,30 @@ struct Pipeline::Impl {
                                  printable(msg.topic), problem));
         continue;
       }
+      if (options.labels) options.labels->apply(frame);
       engine->push(frame, msg.receive_time_ns);
     }
   }
+
+  // A capture system's own protocol: its client decodes, answers and reconnects; frames go to the
+  // engine as they come, one per subject.
+  void run_capture_ingest(CaptureSource& source) {
+    std::vector<MarkerFrame> frames;
+    while (!stop_ingest.load(std::memory_order_relaxed)) {
+      frames.clear();
+      source.poll(frames, milliseconds(20));
+      for (auto& f : frames) {
+        if (options.shards > 1 && subject_shard(f.subject, options.shards) != options.shard) {
+          ++other_shards;
+          continue;
+        }
+        if (options.labels) options.labels->apply(f);
+        engine->push(f, f.capture_time_ns);
+      }
+    }
+  }
+
+  std::uint64_t capture_malformed() const noexcept { return capture ? capture->counters().malformed : 0; }
 
   void run_publish(Publisher& pub) {
     Encoder encoder;
@@ -190,11 +212,18 @@ struct Pipeline::Impl {
         s.rate_out_hz = static_cast<float>((s.frames_out - last_out) / seconds);
         s.dropped = c.dropped;
         s.skipped = c.skipped;
-        s.rejected = rejected + c.rejected;
+        s.rejected = rejected + c.rejected + capture_malformed();
         s.duplicates = c.duplicates;
         s.source_restarts = c.source_restarts;
         s.refused = c.subjects_refused;
         s.subjects_dropped = c.subjects_dropped;
+        s.source = options.in_endpoint;
+        if (capture) {
+          s.source_state = std::string(to_string(capture->state()));
+          s.source_silent_ms = capture->silent_ms();
+          s.source_packets = capture->counters().packets;
+          s.source_malformed = capture->counters().malformed;
+        }
         s.latency_p50_us = static_cast<float>(summary.p50);
         s.latency_p99_us = static_cast<float>(summary.p99);
         for (const auto& [subject, p] : subjects) {
@@ -226,11 +255,14 @@ void Pipeline::start() {
   auto pub = i.options.out_connect
                  ? std::make_unique<Publisher>(i.context, i.options.out_endpoint, SocketSecurity{}, Publisher::Attach::connect)
                  : std::make_unique<Publisher>(i.context, i.options.out_endpoint, i.options.security);
-  auto sub = std::make_unique<Subscriber>(i.context, i.options.in_endpoint,
+  std::unique_ptr<Subscriber> sub;
+  if (is_capture_url(i.options.in_endpoint)) i.capture = open_capture_source(i.options.in_endpoint, i.options.capture);
+  else sub = std::make_unique<Subscriber>(i.context, i.options.in_endpoint,
                                           std::vector<std::string>{topic_prefix(MessageKind::marker_frame)}, i.options.security);
   i.running = true;
   i.publish = std::thread([&i, p = std::move(pub)] { i.guarded("publish", [&] { i.run_publish(*p); }); });
-  i.ingest = std::thread([&i, s = std::move(sub)] { i.guarded("ingest", [&] { i.run_ingest(*s); }); });
+  if (sub) i.ingest = std::thread([&i, s = std::move(sub)] { i.guarded("ingest", [&] { i.run_ingest(*s); }); });
+  else i.ingest = std::thread([&i] { i.guarded("ingest", [&] { i.run_capture_ingest(*i.capture); }); });
 }
 
 void Pipeline::stop() {
@@ -254,7 +286,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   PipelineCounters p;
   p.frames_in = c.frames_in;
   p.frames_out = i.published;
-  p.rejected = i.rejected + c.rejected;
+  p.rejected = i.rejected + c.rejected + i.capture_malformed();
   p.duplicates = c.duplicates;
   p.dropped = c.dropped;
   p.skipped = c.skipped + c.poses_unread;

@@ -174,10 +174,13 @@ ByteView Encoder::encode(const StatusReport& s) {
     cals.push_back(wire::CreateSubjectCalibration(fbb, fbb.CreateString(c.subject), fbb.CreateString(c.state), c.updates, c.rms_mm,
                                                   c.skeleton_version, fbb.CreateString(c.reason)));
   auto calibrations = fbb.CreateVector(cals);
+  auto source = fbb.CreateString(s.source);
+  auto source_state = fbb.CreateString(s.source_state);
   fbb.Finish(wire::CreateStatus(fbb, schema_version, s.time_ns, solver, model, s.rate_in_hz,
                                 s.rate_out_hz, s.frames_in, s.frames_out, s.dropped, s.skipped,
                                 s.rejected, s.duplicates, s.latency_p50_us, s.latency_p99_us,
-                                s.started_ns, s.source_restarts, s.refused, calibrations, s.subjects_dropped),
+                                s.started_ns, s.source_restarts, s.refused, calibrations, s.subjects_dropped,
+                                source, source_state, s.source_silent_ms, s.source_packets, s.source_malformed),
              wire::StatusIdentifier());
   return view(fbb);
 }
@@ -283,6 +286,11 @@ DecodeError decode(ByteView bytes, StatusReport& out) {
   out.source_restarts = s->source_restarts();
   out.refused = s->refused();
   out.subjects_dropped = s->subjects_dropped();
+  out.source = to_string(s->source());
+  out.source_state = to_string(s->source_state());
+  out.source_silent_ms = s->source_silent_ms();
+  out.source_packets = s->source_packets();
+  out.source_malformed = s->source_malformed();
   out.calibrations.clear();
   if (s->calibrations())
     for (const auto* c : *s->calibrations())

@@ -1,8 +1,11 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "usolver/capture/capture_source.hpp"
+#include "usolver/capture/label_map.hpp"
 #include "usolver/plugin/pipeline_counters.hpp"
 #include "usolver/plugin/engine.hpp"
 #include "usolver/core/latency_summary.hpp"
@@ -11,7 +14,12 @@
 namespace usolver {
 
 struct PipelineOptions {
-  std::string in_endpoint = "tcp://127.0.0.1:5550";   ///< connects a SUB here for MarkerFrames
+  /// Connects a SUB here for MarkerFrames; or a capture system's own protocol, natnet://HOST or
+  /// qtm://HOST (usolver/capture/capture_source.hpp), read in the ingest thread with no extra hop.
+  std::string in_endpoint = "tcp://127.0.0.1:5550";
+  CaptureOptions capture;
+  /// --labels: every frame's subject and markers renamed before the engine sees them.
+  std::optional<LabelMap> labels;
   std::string out_endpoint = "tcp://127.0.0.1:5551";  ///< binds an XPUB here for poses
   /// A worker of several: connect the XPUB to a proxy's XSUB (usolver-proxy) instead of binding.
   bool out_connect = false;
@@ -32,7 +40,7 @@ struct PipelineOptions {
   std::uint64_t subject_timeout_ns = 5'000'000'000;
 };
 
-/// The live pipeline around an engine: ingest thread (SUB; verify, decode, push) -> engine (its
+/// The live pipeline around an engine: ingest thread (SUB or capture client; verify, decode, push) -> engine (its
 /// solve thread) -> publish thread (XPUB). Each thread owns its socket. Nothing on the hot path
 /// throws; bad buffers are counted and logged, rate-limited.
 class Pipeline {

@@ -29,6 +29,10 @@ struct StatusReport {
   std::uint64_t refused = 0;          ///< frames past a limit (subjects beyond the engine's maximum)
   std::vector<CalibrationReport> calibrations;  ///< per subject published so far
   std::uint64_t subjects_dropped = 0;  ///< subjects silent for the subject timeout, dropped (slots given back)
+  std::string source;                  ///< a natnet:// or qtm:// URL, or the ZeroMQ endpoint
+  std::string source_state;            ///< connecting, streaming or silent (a capture system's); "" for ZeroMQ
+  std::uint64_t source_silent_ms = 0;  ///< since the capture system last sent anything
+  std::uint64_t source_packets = 0, source_malformed = 0;
 };
 
 }  // namespace usolver
