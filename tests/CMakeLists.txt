@@ -110,8 +110,10 @@ find_package(ZLIB REQUIRED)  # to read back the PNG Chromium renders of usolver-
 add_test(NAME TrainGpuScript.DryRunsOnTheCpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_train_gpu.sh ${USOLVER_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(TrainGpuScript.DryRunsOnTheCpu PROPERTIES RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
 usolver_test(tools/test_tools SERIAL usolver::replay usolver::motion usolver::fit usolver::transport nlohmann_json::nlohmann_json ZLIB::ZLIB)
+usolver_test(tools/test_capture_systems SERIAL usolver::replay nlohmann_json::nlohmann_json)
 add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-listen usolver-data
   usolver-train usolver-eval usolver-solve usolver-calibrate usolver-report usolver-example-receiver)
+add_dependencies(test_capture_systems usolver-live usolver-replay usolver-listen usolver-ingest)
 
 # install/: the package as a user gets it (cmake --install to a prefix that is then moved; a C
 # host and a CMake consumer against it; cpack -G DEB).

@@ -165,7 +165,8 @@ TEST(NatNetClient, FollowsAServerRestartAndAChangedModel) {
   // A new marker set while streaming: frames say "models changed", the client asks again.
   server->set_subjects({{"Dancer", names_of(4, "N")}});
   out.clear();
-  for (std::int64_t n = 2; n < 200 && client.counters().model_changes < 3; ++n) {
+  const auto deadline = monotonic_ns() + 3'000'000'000ull;
+  for (std::int64_t n = 2; monotonic_ns() < deadline && client.counters().model_changes < 3; ++n) {
     server->send_frame({subject_frame("Dancer", n, 4)}, n / 120.0);
     client.poll(out, 5ms);
     server->serve(0ms);

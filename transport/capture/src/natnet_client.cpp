@@ -20,6 +20,7 @@ using namespace capture_detail;
 namespace {
 
 constexpr std::uint64_t retry_ns = 1'000'000'000;  // CONNECT, REQUEST_MODELDEF and KEEPALIVE: once a second
+constexpr std::uint64_t model_retry_ns = 250'000'000;  // REQUEST_MODELDEF after "models changed": soon, not on every frame
 constexpr int max_datagrams_per_poll = 512;
 
 NatNetVersion parse_version(const std::string& text, const std::string& url) {
@@ -67,6 +68,7 @@ struct NatNetClient::Impl {
   std::optional<NatNetSubjects> subjects;
   std::vector<std::uint8_t> model_bytes;  // the model definition in use, to tell a changed one
   bool have_server_info = false, session_lost = false, bitstream_pending = false;
+  bool model_wanted = false;  // a frame said the models changed (Motive may say it on one frame only)
   std::uint64_t last_connect_ns = 0, last_keep_alive_ns = 0, last_modeldef_request_ns = 0;
   std::int32_t last_frame = 0;
   double last_timestamp_s = 0, rate_hz = 0;
@@ -96,9 +98,11 @@ struct NatNetClient::Impl {
   }
 
   void request_modeldef(std::uint64_t now, bool force = false) {
-    if (!force && now - last_modeldef_request_ns < retry_ns) return;
+    model_wanted = true;
+    if (!force && now - last_modeldef_request_ns < model_retry_ns) return;
     send(encode_natnet(NatNetId::request_modeldef));
     last_modeldef_request_ns = now;
+    model_wanted = false;
   }
 
   void tick(std::uint64_t now) {
@@ -113,7 +117,7 @@ struct NatNetClient::Impl {
       send(encode_natnet(NatNetId::connect, c));
       last_connect_ns = now;
     }
-    if (have_server_info && !subjects) request_modeldef(now);
+    if ((have_server_info && !subjects && now - last_modeldef_request_ns >= retry_ns) || model_wanted) request_modeldef(now);
     if (options.multicast.empty() && have_server_info && now - last_keep_alive_ns >= retry_ns) {
       send(encode_natnet(NatNetId::keep_alive));
       last_keep_alive_ns = now;
