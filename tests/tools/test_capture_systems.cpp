@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -11,6 +12,7 @@
 #include "process.hpp"
 #include "test_paths.hpp"
 #include "usolver/replay/c3d_reader.hpp"
+#include "usolver/replay/c3d_writer.hpp"
 
 using namespace usolver;
 using namespace std::chrono_literals;
@@ -161,4 +163,50 @@ TEST(CaptureSystems, ASilentCaptureSystemShowsInStatusAndListen) {
   const auto j = nlohmann::json::parse(listen.out);
   ASSERT_EQ(j["silent_sources"].size(), 1u) << j.dump();
   EXPECT_EQ(j["silent_sources"][0].get<std::string>(), url + " (connecting)");
+}
+
+// --labels: a capture whose names are not the model's, mapped back. Live renames the subject (and
+// its markers) before solving; solve renames the take's markers, so both solve what they would
+// have solved with the model's own names.
+TEST(CaptureSystems, LabelMapsRenameSubjectsAndMarkersForLiveAndSolve) {
+  test::ScratchDir dir;
+  auto take = read_c3d(demo_capture());
+  nlohmann::json markers = nlohmann::json::object();
+  for (auto& l : take.labels) {
+    const auto bare = l.substr(l.rfind(':') + 1);
+    markers["Stage_" + bare] = bare;
+    l = "Stage_" + bare;  // what a stage's own naming might be
+  }
+  write_c3d(dir / "renamed.c3d", take);
+  std::ofstream(dir / "map.json") << nlohmann::json{{"subjects", {{"renamed", "stage-actor"}}}, {"markers", markers}}.dump();
+  const auto plain = test::run_to_end(tool("solve"), {demo_capture(), "-o", dir / "plain.csv", "--solver", "usolver-stream"}, dir / "s1.out", dir / "s1.err", 120s);
+  ASSERT_EQ(plain.rc, 0) << plain.err;
+  const auto mapped = test::run_to_end(tool("solve"), {dir / "renamed.c3d", "-o", dir / "mapped.csv", "--solver", "usolver-stream", "--labels", dir / "map.json"},
+                                       dir / "s2.out", dir / "s2.err", 120s);
+  ASSERT_EQ(mapped.rc, 0) << mapped.err;
+  EXPECT_EQ(mapped.err.find("no marker"), std::string::npos) << mapped.err;
+  std::ifstream a(dir / "plain.csv"), b(dir / "mapped.csv");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+
+  const auto port = free_port();
+  const std::string out = "ipc://" + (dir / "out.ipc");
+  test::Process live(tool("live"), {"--in", "qtm://127.0.0.1:" + port, "--out", out, "--labels", dir / "map.json", "--json"},
+                     dir / "live.out", dir / "live.err");
+  test::Process listen(tool("listen"), {"--from", out, "--json", "--idle", "2", "--duration", "30"}, dir / "l.out", dir / "l.err");
+  std::this_thread::sleep_for(1s);  // listen subscribed before the first pose
+  const auto replay = test::run_to_end(tool("replay"), {dir / "renamed.c3d", "--serve", "qtm", "--port", port, "--start", "40", "--end", "279", "--wait", "20"},
+                                       dir / "r.out", dir / "r.err", 60s);
+  EXPECT_EQ(replay.rc, 0) << replay.err;
+  EXPECT_EQ(listen.wait(30s), 0) << listen.err();
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait(10s), 0) << live.err();
+  const auto l = nlohmann::json::parse(listen.out(), nullptr, false);
+  ASSERT_TRUE(l.is_object()) << listen.out();
+  EXPECT_EQ(l["subjects"], nlohmann::json::array({"stage-actor"})) << l.dump();
+  EXPECT_EQ(l["frames"].get<int>(), 240) << l.dump();
+  EXPECT_EQ(live.err().find("label map:"), std::string::npos) << live.err();  // every served name was in the map
+  const auto j = nlohmann::json::parse(live.out(), nullptr, false);
+  ASSERT_TRUE(j.is_object()) << live.out();
+  EXPECT_EQ(j["poses_out"].get<int>(), 240);
+  EXPECT_EQ(j["unknown_labels"].get<int>(), 240);  // RBAC-1, which the model has no slot for, as without a map
 }
