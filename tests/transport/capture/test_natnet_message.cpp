@@ -213,3 +213,18 @@ TEST(NatNetMessage, EveryCutOrCorruptPacketIsAnErrorNotACrash) {
   const auto v41 = encode_natnet(sample_frame(), {4, 1});
   EXPECT_FALSE(decode_natnet(v41.data(), v41.size(), {3, 0}, m).ok());
 }
+
+TEST(NatNetMessage, DevicesAndCamerasInAModelAreReadPast) {
+  std::vector<std::uint8_t> m{5, 0, 0, 0};  // MODELDEF, size patched below
+  auto i32 = [&](std::int32_t v) { m.insert(m.end(), reinterpret_cast<std::uint8_t*>(&v), reinterpret_cast<std::uint8_t*>(&v) + 4); };
+  auto str = [&](const std::string& s) { m.insert(m.end(), s.begin(), s.end()), m.push_back(0); };
+  i32(3);
+  i32(4), i32(9), str("Delsys"), str("SN-1"), i32(1), i32(0), i32(2), str("EMG1"), str("EMG2");  // a device
+  i32(5), str("Cam 1"), m.resize(m.size() + 28, 0);                                               // a camera
+  i32(0), str("Actor"), i32(1), str("LFHD");                                                      // a marker set
+  m[2] = static_cast<std::uint8_t>(m.size() - 4);
+  const auto d = decoded<NatNetModelDef>(m);
+  EXPECT_EQ(d.other_descriptions, 2u);
+  ASSERT_EQ(d.marker_sets.size(), 1u);
+  EXPECT_EQ(d.marker_sets[0].markers, std::vector<std::string>{"LFHD"});
+}

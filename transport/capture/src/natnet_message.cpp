@@ -210,12 +210,31 @@ std::string read_modeldef(ByteReader& r, NatNetVersion v, NatNetModelDef& m) {
         m.skeletons.push_back(std::move(s));
         break;
       }
+      case 3:  // a force plate (3.0+): read past, nothing a marker solver needs
+        r.read<std::int32_t>();
+        r.cstring();
+        r.skip(4 * (2 + 3 + 12 * 12 + 4 * 3 + 2));  // size, origin, calibration matrix, corners, plate and channel data type
+        for (std::uint32_t c = r.count(1); c > 0 && r.ok(); --c) r.cstring();
+        ++m.other_descriptions;
+        break;
+      case 4:  // a device (3.0+)
+        r.read<std::int32_t>();
+        r.cstring();
+        r.cstring();
+        r.skip(8);  // device type, channel data type
+        for (std::uint32_t c = r.count(1); c > 0 && r.ok(); --c) r.cstring();
+        ++m.other_descriptions;
+        break;
+      case 5:  // a camera
+        r.cstring();
+        r.skip(12 + 16);
+        ++m.other_descriptions;
+        break;
       default:
-        // Force plates, devices, cameras and assets have layouts that vary by version and carry
-        // nothing a marker solver needs; with no size to skip them by, the rest cannot be read.
+        // Assets (Motive 3.1) and later types: with no size to skip them by, the rest cannot be read.
         if (r.ok()) return "description " + std::to_string(i + 1) + " of " + std::to_string(n) + " has type " +
-                           std::to_string(type) + ", which this decoder cannot skip (only marker sets, rigid bodies and "
-                           "skeletons are read)";
+                           std::to_string(type) + ", which this decoder cannot skip (marker sets, rigid bodies, skeletons, "
+                           "force plates, devices and cameras are read)";
     }
   }
   return r.ok() ? std::string() : "the model definition runs past the end of the message";

@@ -96,7 +96,7 @@ struct NatNetModelDef {
   std::vector<NatNetMarkerSetDescription> marker_sets;
   std::vector<NatNetRigidBodyDescription> rigid_bodies;
   std::vector<NatNetSkeletonDescription> skeletons;
-  std::uint32_t other_descriptions = 0;  ///< force plates, devices, cameras: counted, not kept
+  std::uint32_t other_descriptions = 0;  ///< force plates, devices, cameras: read past and counted, not kept
 };
 
 struct NatNetServerInfo {
