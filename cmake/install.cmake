@@ -5,7 +5,7 @@
 # relative to themselves (core/include/usolver/core/data_dir.hpp), so P may be moved.
 include(CMakePackageConfigHelpers)
 set(usolver_tools)
-foreach(t live replay record listen proxy keygen data train eval solve calibrate report compare ingest)
+foreach(t live replay record listen proxy keygen data train eval solve calibrate report compare ingest vmc view)
   list(APPEND usolver_tools usolver-${t})
 endforeach()
 set_target_properties(${usolver_tools} PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")

@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   libcli11-dev libspdlog-dev nlohmann-json3-dev
   zlib1g-dev chromium fonts-dejavu-core
+  libwebsocketpp-dev libasio-dev nodejs npm
+  python3-zmq python3-flatbuffers python3-numpy
 )
 missing=()
 for p in "${packages[@]}"; do

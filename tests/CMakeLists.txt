@@ -115,6 +115,17 @@ add_dependencies(test_tools usolver-live usolver-replay usolver-record usolver-l
   usolver-train usolver-eval usolver-solve usolver-calibrate usolver-report usolver-example-receiver)
 add_dependencies(test_capture_systems usolver-live usolver-replay usolver-listen usolver-ingest)
 
+# receivers/: the receivers people use, each against a real client nobody here wrote: import usolver
+# (Debian's python3-zmq and python3-flatbuffers), liblo's oscdump and python3-liblo (usolver-vmc),
+# Debian's blender headless (the add-on's record.py, and usolver-solve's BVH through Blender's
+# importer), headless Chromium under playwright-core (usolver-view). A peer that is not installed
+# makes its test skip (77); CI installs them all (.ci/run).
+foreach(t python_receiver vmc blender view)
+  add_test(NAME Receivers.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/receivers/test_${t}.py)
+  set_tests_properties(Receivers.${t} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/receivers;USOLVER_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};USOLVER_SOURCE_DIR=${USOLVER_SOURCE_DIR};USOLVER_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()
+
 # install/: the package as a user gets it (cmake --install to a prefix that is then moved; a C
 # host and a CMake consumer against it; cpack -G DEB).
 add_test(NAME Install.AMovedPrefixServesHostsConsumersAndTools

@@ -27,6 +27,13 @@ usolver_tool(replay usolver::replay usolver::transport usolver::capture nlohmann
 usolver_tool(ingest usolver::capture nlohmann_json::nlohmann_json)
 usolver_tool(record usolver::replay usolver::transport nlohmann_json::nlohmann_json)
 usolver_tool(listen usolver::receiver usolver::transport nlohmann_json::nlohmann_json)  # transport: key files
+usolver_tool(vmc usolver::receiver usolver::vmc nlohmann_json::nlohmann_json)
+# usolver-view: websocketpp and standalone asio (Debian's libwebsocketpp-dev, libasio-dev; header-only).
+find_path(WEBSOCKETPP_INCLUDE_DIR websocketpp/server.hpp REQUIRED)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
+usolver_tool(view usolver::receiver usolver::transport nlohmann_json::nlohmann_json)
+target_include_directories(usolver-view SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
+target_compile_definitions(usolver-view PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
 usolver_tool(live usolver::plugin nlohmann_json::nlohmann_json)
 usolver_tool(proxy usolver::transport nlohmann_json::nlohmann_json)
 usolver_tool(keygen usolver::transport)

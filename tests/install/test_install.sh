@@ -17,13 +17,13 @@ fi
 echo "ldd libusolver.so: $(ldd "$p/lib/libusolver.so" | awk '{print $1}' | tr '\n' ' ')"
 # Everything that never runs a LibTorch network links none (issue 29 item 1): only train, eval,
 # compare, solve and report (and libusolver_window.so, loaded for a window model) may.
-for tool in live replay record listen proxy keygen calibrate data ingest; do
+for tool in live replay record listen proxy keygen calibrate data ingest vmc view; do
   [ -x "$p/bin/usolver-$tool" ] || { echo "FAIL: usolver-$tool not installed"; exit 1; }
   if ldd "$p/bin/usolver-$tool" | grep -i torch; then
     echo "FAIL: usolver-$tool links LibTorch"; exit 1
   fi
 done
-echo "torch-free: libusolver.so, usolver-{live,replay,record,listen,proxy,keygen,calibrate,data,ingest}"
+echo "torch-free: libusolver.so, usolver-{live,replay,record,listen,proxy,keygen,calibrate,data,ingest,vmc,view}"
 cc -std=c99 -Wall -Werror -o "$work/host" "$src/tests/install/host.c" \
   $(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs usolver) -Wl,-rpath,"$p/lib"
 "$work/host" "$p/"
