@@ -11,13 +11,16 @@ packages=(
   libgtest-dev libbenchmark-dev
   libcli11-dev libspdlog-dev nlohmann-json3-dev
   zlib1g-dev chromium fonts-dejavu-core
-  libwebsocketpp-dev libasio-dev nodejs npm
+  libwebsocketpp-dev libasio-dev
   python3-zmq python3-flatbuffers python3-numpy
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm installs usolver-view's three.js at build. A Node.js that brings its own npm (NodeSource's)
+# conflicts with Debian's npm package, so the command is what counts.
+command -v npm > /dev/null 2>&1 || missing+=(nodejs npm)
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all dependencies are installed"
   exit 0

@@ -38,10 +38,18 @@ cmake --build "$work/consumer" > "$work/consumer-build.log" || { cat "$work/cons
 grep -q "$p/share/usolver/models/usolver-cmu41.safetensors" "$work/solve.log" || { echo "FAIL: usolver-solve did not run the installed model"; cat "$work/solve.log"; exit 1; }
 [ -s "$work/solved.csv" ] || { echo "FAIL: no CSV"; cat "$work/solve.log"; exit 1; }
 echo "usolver-solve from the moved prefix: $(wc -l < "$work/solved.csv") CSV lines"
+# The receivers: usolver-view's page (three.js was installed at build, nothing is fetched at run time)
+# and the Python package, importable from the moved prefix.
+for f in share/usolver/view/index.html share/usolver/view/three.module.js share/usolver/view/addons/controls/OrbitControls.js; do
+  [ -s "$p/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
+done
+PYTHONPATH="$p/lib/python3/dist-packages" /usr/bin/python3 -c 'import usolver; usolver.Receiver("tcp://127.0.0.1:1").close()' ||
+  { echo "FAIL: import usolver from the installed prefix"; exit 1; }
+echo "receivers: usolver-view's page and import usolver from the moved prefix"
 (cd "$build" && cpack -G DEB -B "$work/deb" > "$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
 deb=$(ls "$work"/deb/*.deb)
 dpkg-deb -c "$deb" > "$work/deb.txt"
-for f in ./usr/lib/libusolver.so ./usr/include/usolver.h ./usr/bin/usolver-live ./usr/bin/usolver-proxy ./usr/bin/usolver-keygen ./usr/share/usolver/models/usolver-cmu41-stream.safetensors ./usr/lib/cmake/usolver/usolverConfig.cmake ./usr/lib/pkgconfig/usolver.pc; do
+for f in ./usr/lib/libusolver.so ./usr/include/usolver.h ./usr/bin/usolver-live ./usr/bin/usolver-proxy ./usr/bin/usolver-keygen ./usr/share/usolver/models/usolver-cmu41-stream.safetensors ./usr/lib/cmake/usolver/usolverConfig.cmake ./usr/lib/pkgconfig/usolver.pc ./usr/lib/python3/dist-packages/usolver/receiver.py ./usr/lib/python3/dist-packages/usolver/wire/PoseFrame.py ./usr/share/usolver/blender/usolver-blender.zip ./usr/share/usolver/blender/record.py ./usr/share/usolver/blender/usolver_blender/usolver/__init__.py ./usr/bin/usolver-vmc ./usr/bin/usolver-view; do
   grep -q " $f" "$work/deb.txt" || { echo "FAIL: $f not in $(basename "$deb")"; exit 1; }
 done
 echo "$(basename "$deb"): $(du -h "$deb" | cut -f1), depends: $(dpkg-deb -f "$deb" Depends | cut -c1-200)"

@@ -66,6 +66,18 @@ class Blender(unittest.TestCase):
         self.assertLess(c["worst_mm"], 0.5, c)  # the Action puts every joint where the stream did
         shutil.rmtree(tmp)
 
+    def test_the_add_on_zip_installs_and_registers_its_panel(self):
+        scripts = tempfile.mkdtemp(prefix="usolver-addon-")
+        zip_path = os.path.join(os.environ["USOLVER_BUILD_DIR"], "usolver-blender.zip")
+        expr = ("import bpy, sys; bpy.ops.preferences.addon_install(filepath=%r); bpy.ops.preferences.addon_enable(module='usolver_blender'); "
+                "ok = hasattr(bpy.types, 'USOLVER_PT_panel') and hasattr(bpy.context.scene, 'usolver'); "
+                "print('ADDON', ok, bpy.context.scene.usolver.endpoint); sys.exit(0 if ok else 1)" % zip_path)
+        r = subprocess.run([BLENDER, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "--python-expr", expr],
+                           capture_output=True, text=True, timeout=120, env=dict(os.environ, BLENDER_USER_SCRIPTS=scripts))
+        self.assertEqual(r.returncode, 0, r.stdout[-2000:] + r.stderr[-2000:])
+        self.assertIn("ADDON True tcp://127.0.0.1:5551", r.stdout)
+        shutil.rmtree(scripts)
+
     def test_solves_bvh_through_blenders_importer_keeps_the_joints_of_its_csv(self):
         tmp = tempfile.mkdtemp(prefix="usolver-bvh-")
         results = {}
