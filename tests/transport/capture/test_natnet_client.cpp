@@ -260,6 +260,71 @@ TEST(NatNetClient, ReadsARealMotiveSessionReplayedOnLoopback) {
   EXPECT_NEAR(out.back().frame_rate_hz, 120.f, 1.f);  // the session ran at 120 Hz
 }
 
+// Multicast, as Motive streams by default: the recorded frames go to 239.255.42.99 on the loopback
+// interface with TTL 0 (they never leave this host), the command channel stays unicast.
+TEST(NatNetClient, ReadsRecordedFramesFromAMulticastGroupOnLoopback) {
+  const auto dir = test::shared_dir() / "data/natnet/motive-2.1";
+  if (!fs::exists(dir)) GTEST_SKIP() << "needs ../shared/data/natnet/motive-2.1 (not present)";
+  const auto capture = read_packet_capture((dir / "traffic.pcapng").string());
+  std::vector<std::uint8_t> server_info, modeldef;
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (const auto& d : capture.datagrams) {
+    if (d.payload.empty()) continue;
+    if (d.payload[0] == 1) server_info = d.payload;
+    if (d.payload[0] == 5) modeldef = d.payload;
+    if (d.payload[0] == 7 && frames.size() < 120) frames.push_back(d.payload);
+  }
+  const int motive = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(motive, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(motive, reinterpret_cast<sockaddr*>(&a), &len);
+  in_addr loopback{htonl(INADDR_LOOPBACK)};
+  const unsigned char ttl = 0, loop = 1;
+  ::setsockopt(motive, IPPROTO_IP, IP_MULTICAST_IF, &loopback, sizeof loopback);
+  ::setsockopt(motive, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  ::setsockopt(motive, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop);
+  const auto data_port = static_cast<std::uint16_t>(ntohs(a.sin_port) + 1);
+  const std::string u = "natnet://127.0.0.1:" + std::to_string(ntohs(a.sin_port)) + "?multicast=239.255.42.99&local=127.0.0.1&data_port=" +
+                        std::to_string(data_port);
+  NatNetClient client(u, parse_natnet_url(u));
+  std::vector<MarkerFrame> out;
+  sockaddr_in peer{};
+  auto answer = [&](int want_id, const std::vector<std::uint8_t>& reply) {
+    for (int k = 0; k < 100; ++k) {
+      client.poll(out, 10ms);
+      std::uint8_t b[1024];
+      pollfd p{motive, POLLIN, 0};
+      if (::poll(&p, 1, 10) <= 0) continue;
+      socklen_t l = sizeof peer;
+      if (::recvfrom(motive, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&peer), &l) >= 4 && b[0] == want_id) {
+        ::sendto(motive, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&peer), sizeof peer);
+        return true;
+      }
+    }
+    return false;
+  };
+  ASSERT_TRUE(answer(0, server_info));  // CONNECT
+  ASSERT_TRUE(answer(4, modeldef));     // REQUEST_MODELDEF
+  pump(client, out, [&] { return client.counters().model_changes == 1; });
+  sockaddr_in group{};
+  group.sin_family = AF_INET;
+  group.sin_port = htons(data_port);
+  ::inet_pton(AF_INET, "239.255.42.99", &group.sin_addr);
+  for (const auto& f : frames) {
+    ASSERT_EQ(::sendto(motive, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&group), sizeof group), static_cast<ssize_t>(f.size()));
+    client.poll(out, 0ms);
+  }
+  pump(client, out, [&] { return out.size() >= frames.size(); });
+  ::close(motive);
+  ASSERT_EQ(out.size(), frames.size());
+  EXPECT_EQ(out[0].subject, "RaceQuad");
+  EXPECT_EQ(client.counters().malformed, 0u);
+  EXPECT_EQ(client.counters().lost, 0u);
+}
+
 TEST(NatNetClient, ABadUrlSaysWhatIsWrong) {
   EXPECT_THROW(parse_natnet_url("natnet://"), std::exception);
   try {
