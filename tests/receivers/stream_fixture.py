@@ -3,6 +3,7 @@
 bounded in time and stopped at the end."""
 import os
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -59,6 +60,15 @@ class LiveStream:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def free_port(kind=socket.SOCK_STREAM):
+    """A loopback port nothing listens on now (TCP by default, SOCK_DGRAM for UDP)."""
+    s = socket.socket(socket.AF_INET, kind)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
 
 
 def drain(receiver, seconds, until=None):

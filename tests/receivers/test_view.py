@@ -2,24 +2,14 @@
 stream's (usolver-listen --poses of the same frame), and usolver-view drops no pose."""
 import json
 import os
-import shutil
-import socket
 import subprocess
 import time
 import unittest
 
-from stream_fixture import main, BIN, SOURCE, LiveStream
+from stream_fixture import main, BIN, SOURCE, LiveStream, free_port
 
 NODE_MODULES = os.path.join(os.environ["USOLVER_BUILD_DIR"], "view-npm", "node_modules")
 SCREENSHOT = os.environ.get("USOLVER_VIEW_SCREENSHOT", "")
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 @unittest.skipIf(not os.path.exists("/usr/bin/chromium"), "needs Debian's chromium (scripts/setup.sh installs it)")

@@ -11,7 +11,7 @@ import liblo
 import numpy as np
 
 import usolver
-from stream_fixture import main, BIN, LiveStream, drain
+from stream_fixture import main, BIN, LiveStream, free_port
 
 BONES = ["Hips", "Spine", "Chest", "UpperChest", "Neck", "Head", "LeftShoulder", "LeftUpperArm", "LeftLowerArm", "LeftHand",
          "RightShoulder", "RightUpperArm", "RightLowerArm", "RightHand", "LeftUpperLeg", "LeftLowerLeg", "LeftFoot",
@@ -21,14 +21,6 @@ JOINT_OF = {"Hips": "root", "Spine": "lowerback", "Chest": "upperback", "UpperCh
             "RightShoulder": "rclavicle", "RightUpperArm": "rhumerus", "RightLowerArm": "rradius", "RightHand": "rwrist",
             "LeftUpperLeg": "lfemur", "LeftLowerLeg": "ltibia", "LeftFoot": "lfoot", "RightUpperLeg": "rfemur",
             "RightLowerLeg": "rtibia", "RightFoot": "rfoot"}
-
-
-def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def qmul(a, b):
@@ -52,7 +44,7 @@ class Vmc(unittest.TestCase):
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
     def test_oscdump_reads_every_bone_of_every_pose(self):
-        port = free_udp_port()
+        port = free_port(socket.SOCK_DGRAM)
         with LiveStream() as s:
             # oscdump's lines go to a file: a pipe nobody reads while waiting would stall it into dropping bundles.
             dump_path = os.path.join(s.dir.name, "oscdump.txt")
@@ -85,7 +77,7 @@ class Vmc(unittest.TestCase):
         self.assertTrue(0.5 < hips[1] < 1.5, hips)  # the hips about a metre up Unity's Y
 
     def test_the_bone_chain_composes_back_to_the_published_pose(self):
-        port = free_udp_port()
+        port = free_port(socket.SOCK_DGRAM)
         bundles = []
         current = {}
 

@@ -68,8 +68,8 @@ class FrameSink {
   virtual void set_subjects(const std::vector<MarkerFrame>& first, double rate_hz) = 0;
   /// Messages sent for one capture frame.
   virtual std::uint64_t send(const std::vector<MarkerFrame>& frame, std::uint64_t offset_ns) = 0;
-  /// Answers receivers while nothing is due (servers), for up to `ms`.
-  virtual void idle(std::chrono::milliseconds) {}
+  /// Waits up to `ms` while nothing is due; a server answers its receivers meanwhile.
+  virtual void idle(std::chrono::milliseconds ms) { std::this_thread::sleep_for(ms); }
   virtual void finish() {}
 };
 

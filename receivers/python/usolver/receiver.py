@@ -1,6 +1,6 @@
 """The receiver: a ZeroMQ SUB socket on the publisher's endpoint, decoding the wire's flatbuffers."""
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import zmq
 
