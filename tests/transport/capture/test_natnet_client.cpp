@@ -229,6 +229,7 @@ TEST(NatNetClient, ReadsARealMotiveSessionReplayedOnLoopback) {
   send(modeldef);
   pump(client, out, [&] { return client.counters().model_changes == 1; });
   ASSERT_EQ(client.counters().model_changes, 1u);
+  const auto sending_ns = wall_clock_ns();
   for (std::size_t i = 0; i < frames.size(); ++i) {
     if (i == 100) continue;                                           // lost
     send(frames[i]);
@@ -258,6 +259,10 @@ TEST(NatNetClient, ReadsARealMotiveSessionReplayedOnLoopback) {
     EXPECT_NEAR(out[0].positions_mm[k].y, -labeled[k].pos[2] * 1000.f, 1e-3);
   }
   EXPECT_NEAR(out.back().frame_rate_hz, 120.f, 1.f);  // the session ran at 120 Hz
+  // Motive's clock (3,312,787 Hz) says 18,204 ticks, 5.5 ms, passed from mid-exposure to transmit:
+  // the capture time is that much before the frame arrived here.
+  EXPECT_GT(out[0].capture_time_ns + 5'600'000, sending_ns);
+  EXPECT_LT(out[0].capture_time_ns + 5'400'000, wall_clock_ns());
 }
 
 // Multicast, as Motive streams by default: the recorded frames go to 239.255.42.99 on the loopback

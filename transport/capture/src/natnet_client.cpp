@@ -71,6 +71,7 @@ struct NatNetClient::Impl {
   bool model_wanted = false;  // a frame said the models changed (Motive may say it on one frame only)
   std::uint64_t last_connect_ns = 0, last_keep_alive_ns = 0, last_modeldef_request_ns = 0;
   std::int32_t last_frame = 0;
+  std::uint64_t clock_hz = 0;  // of the frames' tick timestamps (SERVERINFO)
   double last_timestamp_s = 0, rate_hz = 0;
   RateLimitedLog bad_log;
   std::vector<std::uint8_t> buffer = std::vector<std::uint8_t>(65536);
@@ -131,6 +132,7 @@ struct NatNetClient::Impl {
       session_lost = false;
     }
     have_server_info = true;
+    clock_hz = info.clock_hz;
     const NatNetVersion server_version{info.natnet_version[0], info.natnet_version[1]};
     spdlog::info("natnet: {} {}.{}.{}.{} at {}, NatNet {}.{}", info.application, info.app_version[0], info.app_version[1],
                  info.app_version[2], info.app_version[3], self.url(), server_version.major, server_version.minor);
@@ -174,7 +176,16 @@ struct NatNetClient::Impl {
     }
     last_frame = f.frame;
     last_timestamp_s = f.timestamp_s;
-    subjects->to_marker_frames(f, options.up, wall_clock_ns(), static_cast<float>(std::round(rate_hz * 100) / 100), out);
+    subjects->to_marker_frames(f, options.up, capture_time_ns(f), static_cast<float>(std::round(rate_hz * 100) / 100), out);
+  }
+
+  // When the cameras saw the frame, on the host's clock: the receive time less what Motive's own
+  // clock says passed from mid-exposure to transmit (a plausible interval only; else the receive time).
+  std::uint64_t capture_time_ns(const NatNetFrame& f) const {
+    const auto received = wall_clock_ns();
+    if (clock_hz == 0 || f.mid_exposure_ticks == 0 || f.transmit_ticks < f.mid_exposure_ticks) return received;
+    const double behind_s = static_cast<double>(f.transmit_ticks - f.mid_exposure_ticks) / static_cast<double>(clock_hz);
+    return behind_s < 1.0 ? received - static_cast<std::uint64_t>(behind_s * 1e9) : received;
   }
 
   void take_other(const NatNetOther& m) {

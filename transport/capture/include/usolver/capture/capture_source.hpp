@@ -36,7 +36,8 @@ class CaptureSource {
  public:
   virtual ~CaptureSource() = default;
   /// Waits up to `timeout` for the server, answers it, and appends the MarkerFrames decoded (one
-  /// per subject of each capture frame, capture_time_ns = the host's receive time) to `out`.
+  /// per subject of each capture frame) to `out`. capture_time_ns is on the host's wall clock: the
+  /// receive time, less the server's own exposure-to-transmit interval where it sends one (NatNet).
   /// Never throws on what the server sends: bad packets are counted and logged, rate-limited.
   virtual void poll(std::vector<MarkerFrame>& out, std::chrono::milliseconds timeout) = 0;
 
