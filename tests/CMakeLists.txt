@@ -38,6 +38,7 @@ add_dependencies(test_cpu_features c_api_on_old_cpu usolver-replay)
 usolver_test(core/test_data_dir usolver::core)
 usolver_test(core/test_printable usolver::core)
 usolver_test(core/test_marker_label usolver::core)
+usolver_test(core/test_markup_escape usolver::core)
 usolver_test(core/test_latency_summary usolver::core)
 usolver_test(core/test_latency_histogram usolver::core)
 

@@ -8,6 +8,7 @@
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/rotation.hpp"
 #include "usolver/core/errors.hpp"
+#include "usolver/core/markup_escape.hpp"
 
 namespace usolver::report {
 namespace {
@@ -20,20 +21,6 @@ using motion::Vec3;
 constexpr const char* solved_colour = "#1f5fbf";
 constexpr const char* truth_colour = "#e07b00";
 constexpr const char* marker_colour = "#8a8a8a";
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double v, int decimals = 1) {
   char b[64];
@@ -137,7 +124,7 @@ void joint_errors(std::ostream& o, const SolvedTake& s) {
   for (int j = 0; j < J; ++j) {
     const double yy = 4 + row * j, len = bar_w * pos[static_cast<std::size_t>(j)] / worst;
     o << "<text x=\"" << label - 6 << "\" y=\"" << yy + 12 << "\" font-size=\"12\" text-anchor=\"end\">"
-      << escape(s.joint_names[static_cast<std::size_t>(j)]) << "</text>\n";
+      << escape_markup(s.joint_names[static_cast<std::size_t>(j)]) << "</text>\n";
     o << "<rect x=\"" << label << "\" y=\"" << yy + 2 << "\" width=\"" << num(len) << "\" height=\"" << row - 5 << "\" fill=\""
       << solved_colour << "\"/>\n";
     o << "<text x=\"" << num(label + len + 6) << "\" y=\"" << yy + 12 << "\" font-size=\"12\">"
@@ -169,13 +156,13 @@ std::string render_html_report(const SolvedTake& s, const ReportView& view) {
   if (frames.empty())
     for (int k = 1; k <= 4; ++k) frames.push_back(s.frames * k / 5);
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>usolver report: " << escape(s.title)
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>usolver report: " << escape_markup(s.title)
     << "</title>\n<style>body{font-family:sans-serif;margin:24px;color:#222;background:#fff}"
        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}"
        "th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}.frame{display:inline-block;margin:0 12px 12px 0}"
        ".key span{display:inline-block;width:22px;height:4px;margin:0 6px 3px 14px}</style></head><body>\n";
-  o << "<h1>usolver report: " << escape(s.title) << "</h1>\n<table>\n";
-  for (const auto& [k, v] : s.facts) o << "<tr><th>" << escape(k) << "</th><td>" << escape(v) << "</td></tr>\n";
+  o << "<h1>usolver report: " << escape_markup(s.title) << "</h1>\n<table>\n";
+  for (const auto& [k, v] : s.facts) o << "<tr><th>" << escape_markup(k) << "</th><td>" << escape_markup(v) << "</td></tr>\n";
   o << "</table>\n<p class=\"key\"><span style=\"background:" << solved_colour << "\"></span>solved";
   if (!s.truth.empty()) o << "<span style=\"background:" << truth_colour << "\"></span>ground truth";
   o << "<span style=\"background:" << marker_colour << "\"></span>observed markers</p>\n";
@@ -186,7 +173,7 @@ std::string render_html_report(const SolvedTake& s, const ReportView& view) {
   } else {
     o << "<table><tr><th>metric</th><th>value</th><th>unit</th></tr>\n";
     for (const auto& [name, value] : s.metrics)
-      o << "<tr><td>" << escape(name) << "</td><td>" << num(value.first, 2) << "</td><td>" << escape(value.second) << "</td></tr>\n";
+      o << "<tr><td>" << escape_markup(name) << "</td><td>" << num(value.first, 2) << "</td><td>" << escape_markup(value.second) << "</td></tr>\n";
     o << "</table>\n";
   }
 
@@ -199,7 +186,7 @@ std::string render_html_report(const SolvedTake& s, const ReportView& view) {
   }
 
   const auto& joint = s.joint_names[static_cast<std::size_t>(view.trajectory_joint)];
-  o << "<h2>Trajectory of " << escape(joint) << "</h2>\n<p>Global position in the capture frame: the raw solve, "
+  o << "<h2>Trajectory of " << escape_markup(joint) << "</h2>\n<p>Global position in the capture frame: the raw solve, "
     << "no post-filter" << (s.truth.empty() ? "" : ", against ground truth")
     << " (the paper's Fig. 9 shows the right wrist's z).</p>\n";
   for (int axis = 0; axis < 3; ++axis) trajectory(o, s, view.trajectory_joint, axis);

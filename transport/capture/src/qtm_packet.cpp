@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "byte_reader.hpp"
+#include "usolver/core/markup_escape.hpp"
 
 namespace usolver {
 
@@ -15,19 +16,6 @@ constexpr std::size_t header_bytes = 8;
 constexpr std::uint32_t max_packet_bytes = 16u << 20;
 constexpr std::uint32_t component_3d = 1, component_3d_residuals = 9;
 
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 std::string xml_unescape(std::string_view s) {
   std::string out;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -189,7 +177,7 @@ std::string qtm_parameters_xml(const std::vector<std::string>& labels, double fr
   if (three_d) {
     x += "<The_3D><AxisUpwards>+Z</AxisUpwards><CalibrationTime></CalibrationTime><Labels>" + std::to_string(labels.size()) +
          "</Labels>";
-    for (const auto& l : labels) x += "<Label><Name>" + xml_escape(l) + "</Name><RGBColor>16711680</RGBColor></Label>";
+    for (const auto& l : labels) x += "<Label><Name>" + escape_markup(l) + "</Name><RGBColor>16711680</RGBColor></Label>";
     x += "</The_3D>";
   }
   return x + "</QTM_Parameters_Ver_1.19>";
