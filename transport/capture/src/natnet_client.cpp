@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -66,7 +67,7 @@ struct NatNetClient::Impl {
   SocketFd command, data;
   NatNetVersion version;
   std::optional<NatNetSubjects> subjects;
-  std::vector<std::uint8_t> model_bytes;  // the model definition in use, to tell a changed one
+  std::vector<std::uint8_t> model_bytes;  // the MODELDEF message in use, as received: a changed one differs
   bool have_server_info = false, session_lost = false, bitstream_pending = false;
   bool model_wanted = false;  // a frame said the models changed (Motive may say it on one frame only)
   std::uint64_t last_connect_ns = 0, last_keep_alive_ns = 0, last_modeldef_request_ns = 0;
@@ -147,10 +148,9 @@ struct NatNetClient::Impl {
     request_modeldef(now, true);
   }
 
-  void take_modeldef(const NatNetModelDef& m) {
-    auto bytes = encode_natnet(m, version);
-    if (bytes == model_bytes && subjects) return;
-    model_bytes = std::move(bytes);
+  void take_modeldef(const NatNetModelDef& m, const std::uint8_t* bytes, std::size_t n) {
+    if (subjects && model_bytes.size() == n && std::equal(bytes, bytes + n, model_bytes.begin())) return;
+    model_bytes.assign(bytes, bytes + n);
     subjects.emplace(m);
     ++self.totals_.model_changes;
     std::string names;
@@ -208,7 +208,7 @@ struct NatNetClient::Impl {
       return;
     }
     if (const auto* f = std::get_if<NatNetFrame>(&message)) take_frame(*f, now, out);
-    else if (const auto* m = std::get_if<NatNetModelDef>(&message)) take_modeldef(*m);
+    else if (const auto* m = std::get_if<NatNetModelDef>(&message)) take_modeldef(*m, bytes, n);
     else if (const auto* s = std::get_if<NatNetServerInfo>(&message)) take_server_info(*s, now);
     else if (const auto* o = std::get_if<NatNetOther>(&message)) take_other(*o);
   }
