@@ -22,7 +22,6 @@ constexpr std::int32_t first_asset_id = 1;
 struct NatNetServer::Impl {
   NatNetServerOptions options;
   SocketFd socket;
-  std::uint16_t port = 0;
   struct Client {
     sockaddr_in address{};
     NatNetVersion version;
@@ -51,7 +50,7 @@ struct NatNetServer::Impl {
     s.app_version = {0, 0, 0, 0};
     s.natnet_version = {static_cast<std::uint8_t>(options.version.major), static_cast<std::uint8_t>(options.version.minor), 0, 0};
     s.clock_hz = 1'000'000'000;  // the frames' tick stamps are the host's monotonic ns
-    s.data_port = static_cast<std::uint16_t>(port + 1);
+    s.data_port = static_cast<std::uint16_t>(local_port(socket) + 1);
     s.multicast = false;
     return s;
   }
@@ -114,10 +113,6 @@ NatNetServer::NatNetServer(NatNetServerOptions options) : impl_(std::make_unique
   auto& i = *impl_;
   i.options = std::move(options);
   i.socket = udp_socket(ipv4_address(i.options.bind, i.options.port, "the NatNet server's address"), false);
-  sockaddr_in bound{};
-  socklen_t len = sizeof bound;
-  ::getsockname(i.socket.get(), reinterpret_cast<sockaddr*>(&bound), &len);
-  i.port = ntohs(bound.sin_port);
 }
 
 NatNetServer::~NatNetServer() = default;
@@ -225,6 +220,6 @@ std::size_t NatNetServer::clients() const noexcept { return impl_->clients.size(
 std::size_t NatNetServer::ready_clients() const noexcept {
   return static_cast<std::size_t>(std::count_if(impl_->clients.begin(), impl_->clients.end(), [](const auto& c) { return c.has_model; }));
 }
-std::uint16_t NatNetServer::port() const noexcept { return impl_->port; }
+std::uint16_t NatNetServer::port() const noexcept { return local_port(impl_->socket); }
 
 }  // namespace usolver

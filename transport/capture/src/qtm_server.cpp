@@ -26,7 +26,6 @@ constexpr std::uint8_t event_rt_from_file_started = 8;
 struct QtmServer::Impl {
   QtmServerOptions options;
   SocketFd listener;
-  std::uint16_t port = 0;
   std::vector<std::string> labels;
   double frequency_hz = 0;
   struct Client {
@@ -161,10 +160,6 @@ QtmServer::QtmServer(QtmServerOptions options) : impl_(std::make_unique<Impl>())
   ::setsockopt(i.listener.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(i.listener.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 || ::listen(i.listener.get(), 16) != 0)
     throw BindError("cannot listen on TCP " + to_string(address) + ": " + std::strerror(errno));
-  sockaddr_in bound{};
-  socklen_t len = sizeof bound;
-  ::getsockname(i.listener.get(), reinterpret_cast<sockaddr*>(&bound), &len);
-  i.port = ntohs(bound.sin_port);
 }
 
 QtmServer::~QtmServer() = default;
@@ -231,6 +226,6 @@ std::size_t QtmServer::streaming_clients() const noexcept {
   for (const auto& c : impl_->clients) n += c.streaming;
   return n;
 }
-std::uint16_t QtmServer::port() const noexcept { return impl_->port; }
+std::uint16_t QtmServer::port() const noexcept { return local_port(impl_->listener); }
 
 }  // namespace usolver

@@ -69,6 +69,13 @@ void join_multicast(const SocketFd& s, const sockaddr_in& group, const sockaddr_
     throw BindError("cannot join multicast group " + to_string(group) + ": " + std::strerror(errno));
 }
 
+std::uint16_t local_port(const SocketFd& s) noexcept {
+  sockaddr_in bound{};
+  socklen_t len = sizeof bound;
+  if (::getsockname(s.get(), reinterpret_cast<sockaddr*>(&bound), &len) != 0) return 0;
+  return ntohs(bound.sin_port);
+}
+
 std::vector<bool> wait_readable(const std::vector<int>& fds, std::chrono::milliseconds timeout) {
   std::vector<pollfd> p;
   for (const int fd : fds) p.push_back({fd, POLLIN, 0});

@@ -43,6 +43,9 @@ SocketFd udp_socket(const sockaddr_in& local, bool reuse);
 /// Joins `group` on the interface with address `interface_address` (INADDR_ANY = the default).
 void join_multicast(const SocketFd& s, const sockaddr_in& group, const sockaddr_in& interface_address);
 
+/// The port a bound socket listens on (what port 0 was given).
+std::uint16_t local_port(const SocketFd& s) noexcept;
+
 /// Waits up to `timeout` for any of `fds` to be readable; returns a flag per descriptor.
 std::vector<bool> wait_readable(const std::vector<int>& fds, std::chrono::milliseconds timeout);
 
