@@ -179,67 +179,107 @@ TEST(NatNetClient, FollowsAServerRestartAndAChangedModel) {
   EXPECT_EQ(out.back().names.front(), "N0");
 }
 
-// The test plays Motive: it answers the client's CONNECT and REQUEST_MODELDEF with the recorded
-// SERVERINFO and MODELDEF and sends it the 518 recorded frames, with bad, late and lost ones among
-// them. Nothing goes to the recorded addresses: every packet is sent to the client on 127.0.0.1.
-TEST(NatNetClient, ReadsARealMotiveSessionReplayedOnLoopback) {
-  const auto dir = test::shared_dir() / "data/natnet/motive-2.1";
-  if (!fs::exists(dir)) GTEST_SKIP() << "needs ../shared/data/natnet/motive-2.1 (not present)";
-  const auto capture = read_packet_capture((dir / "traffic.pcapng").string());
-  std::vector<std::uint8_t> server_info, modeldef;
-  std::vector<std::vector<std::uint8_t>> frames;
-  for (const auto& d : capture.datagrams) {
-    const auto id = d.payload.size() >= 2 ? d.payload[0] : 255;
-    if (id == 1) server_info = d.payload;
-    if (id == 5) modeldef = d.payload;
-    if (id == 7) frames.push_back(d.payload);
-  }
-  ASSERT_EQ(frames.size(), 518u);
+// The test plays Motive with a real Motive 2.1 session's packets: it answers the client's CONNECT
+// and REQUEST_MODELDEF with the recorded SERVERINFO and MODELDEF, then sends frames. Nothing goes
+// to the recorded addresses: every packet goes to the client on 127.0.0.1, or to a multicast group
+// on the loopback interface with TTL 0, so it never leaves this host.
+class RecordedMotive {
+ public:
+  static fs::path dir() { return test::shared_dir() / "data/natnet/motive-2.1"; }
 
-  const int motive = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(motive, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(motive, reinterpret_cast<sockaddr*>(&a), &len);
-  const auto u = url(ntohs(a.sin_port));
-  NatNetClient client(u, parse_natnet_url(u));
-  std::vector<MarkerFrame> out;
-  sockaddr_in peer{};
-  // Answer what the client asks, bounded in count and time.
-  auto answer = [&](int want_id) {
-    for (int k = 0; k < 100; ++k) {
+  RecordedMotive() {
+    for (const auto& d : read_packet_capture((dir() / "traffic.pcapng").string()).datagrams) {
+      if (d.payload.empty()) continue;
+      if (d.payload[0] == 1) server_info_ = d.payload;
+      if (d.payload[0] == 5) modeldef_ = d.payload;
+      if (d.payload[0] == 7) frames.push_back(d.payload);
+    }
+    socket_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bound_ = ::bind(socket_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    socklen_t len = sizeof a;
+    ::getsockname(socket_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+  }
+  ~RecordedMotive() { ::close(socket_); }
+  RecordedMotive(const RecordedMotive&) = delete;
+  RecordedMotive& operator=(const RecordedMotive&) = delete;
+
+  bool bound() const { return bound_; }
+  std::uint16_t port() const { return port_; }  ///< the command port the client connects to
+
+  /// Answers CONNECT with SERVERINFO and REQUEST_MODELDEF with MODELDEF, polling the client
+  /// meanwhile; false when the client did not ask within about 2 s each.
+  bool connect(CaptureSource& client, std::vector<MarkerFrame>& out) {
+    return answer(client, out, 0, server_info_) && answer(client, out, 4, modeldef_);
+  }
+  /// To the client's command socket.
+  void send(const std::vector<std::uint8_t>& m) {
+    ::sendto(socket_, m.data(), m.size(), 0, reinterpret_cast<sockaddr*>(&peer_), sizeof peer_);
+  }
+  /// To `group`:`port` on the loopback interface, TTL 0; false when the kernel refused it.
+  bool send_to_group(const std::vector<std::uint8_t>& m, const char* group, std::uint16_t port) {
+    in_addr loopback{htonl(INADDR_LOOPBACK)};
+    const unsigned char ttl = 0, loop = 1;
+    ::setsockopt(socket_, IPPROTO_IP, IP_MULTICAST_IF, &loopback, sizeof loopback);
+    ::setsockopt(socket_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+    ::setsockopt(socket_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop);
+    sockaddr_in g{};
+    g.sin_family = AF_INET;
+    g.sin_port = htons(port);
+    ::inet_pton(AF_INET, group, &g.sin_addr);
+    return ::sendto(socket_, m.data(), m.size(), 0, reinterpret_cast<sockaddr*>(&g), sizeof g) == static_cast<ssize_t>(m.size());
+  }
+
+  std::vector<std::vector<std::uint8_t>> frames;  ///< the session's 518 FRAMEOFDATA messages
+
+ private:
+  bool answer(CaptureSource& client, std::vector<MarkerFrame>& out, int want_id, const std::vector<std::uint8_t>& reply) {
+    for (int k = 0; k < 100; ++k) {  // bounded in count and time
       client.poll(out, 10ms);
       std::uint8_t b[1024];
-      pollfd p{motive, POLLIN, 0};
+      pollfd p{socket_, POLLIN, 0};
       if (::poll(&p, 1, 10) <= 0) continue;
-      socklen_t l = sizeof peer;
-      const auto n = ::recvfrom(motive, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&peer), &l);
-      if (n >= 4 && b[0] == want_id) return true;
+      socklen_t l = sizeof peer_;
+      if (::recvfrom(socket_, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&peer_), &l) >= 4 && b[0] == want_id) {
+        send(reply);
+        return true;
+      }
     }
     return false;
-  };
-  auto send = [&](const std::vector<std::uint8_t>& m) {
-    ::sendto(motive, m.data(), m.size(), 0, reinterpret_cast<sockaddr*>(&peer), sizeof peer);
-  };
-  ASSERT_TRUE(answer(0));  // CONNECT
-  send(server_info);
-  ASSERT_TRUE(answer(4));  // REQUEST_MODELDEF
-  send(modeldef);
+  }
+  std::vector<std::uint8_t> server_info_, modeldef_;
+  int socket_ = -1;
+  bool bound_ = false;
+  std::uint16_t port_ = 0;
+  sockaddr_in peer_{};
+};
+
+// The 518 recorded frames, with bad, late and lost ones among them, unicast.
+TEST(NatNetClient, ReadsARealMotiveSessionReplayedOnLoopback) {
+  if (!fs::exists(RecordedMotive::dir())) GTEST_SKIP() << "needs ../shared/data/natnet/motive-2.1 (not present)";
+  RecordedMotive motive;
+  const auto& frames = motive.frames;
+  ASSERT_EQ(frames.size(), 518u);
+  ASSERT_TRUE(motive.bound());
+  const auto u = url(motive.port());
+  NatNetClient client(u, parse_natnet_url(u));
+  std::vector<MarkerFrame> out;
+  ASSERT_TRUE(motive.connect(client, out));
   pump(client, out, [&] { return client.counters().model_changes == 1; });
   ASSERT_EQ(client.counters().model_changes, 1u);
   const auto sending_ns = wall_clock_ns();
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    if (i == 100) continue;                                           // lost
-    send(frames[i]);
-    if (i == 200) send(frames[150]);                                  // late
-    if (i == 300) send({frames[i].begin(), frames[i].begin() + 40});  // cut off
-    if (i == 301) send({0x07, 0x00, 0x02, 0x00, 0xff, 0xff});         // nonsense
+    if (i == 100) continue;                                                  // lost
+    motive.send(frames[i]);
+    if (i == 200) motive.send(frames[150]);                                  // late
+    if (i == 300) motive.send({frames[i].begin(), frames[i].begin() + 40});  // cut off
+    if (i == 301) motive.send({0x07, 0x00, 0x02, 0x00, 0xff, 0xff});         // nonsense
     if (i % 64 == 0) client.poll(out, 1ms);
   }
   pump(client, out, [&] { return out.size() >= 517; });
-  ::close(motive);
   ASSERT_EQ(out.size(), 517u);
   const auto c = client.counters();
   EXPECT_EQ(c.lost, 1u);
@@ -265,65 +305,25 @@ TEST(NatNetClient, ReadsARealMotiveSessionReplayedOnLoopback) {
   EXPECT_LT(out[0].capture_time_ns + 5'400'000, wall_clock_ns());
 }
 
-// Multicast, as Motive streams by default: the recorded frames go to 239.255.42.99 on the loopback
-// interface with TTL 0 (they never leave this host), the command channel stays unicast.
+// Multicast, as Motive streams by default: 120 recorded frames go to 239.255.42.99, the command
+// channel stays unicast.
 TEST(NatNetClient, ReadsRecordedFramesFromAMulticastGroupOnLoopback) {
-  const auto dir = test::shared_dir() / "data/natnet/motive-2.1";
-  if (!fs::exists(dir)) GTEST_SKIP() << "needs ../shared/data/natnet/motive-2.1 (not present)";
-  const auto capture = read_packet_capture((dir / "traffic.pcapng").string());
-  std::vector<std::uint8_t> server_info, modeldef;
-  std::vector<std::vector<std::uint8_t>> frames;
-  for (const auto& d : capture.datagrams) {
-    if (d.payload.empty()) continue;
-    if (d.payload[0] == 1) server_info = d.payload;
-    if (d.payload[0] == 5) modeldef = d.payload;
-    if (d.payload[0] == 7 && frames.size() < 120) frames.push_back(d.payload);
-  }
-  const int motive = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(motive, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(motive, reinterpret_cast<sockaddr*>(&a), &len);
-  in_addr loopback{htonl(INADDR_LOOPBACK)};
-  const unsigned char ttl = 0, loop = 1;
-  ::setsockopt(motive, IPPROTO_IP, IP_MULTICAST_IF, &loopback, sizeof loopback);
-  ::setsockopt(motive, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
-  ::setsockopt(motive, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop);
-  const auto data_port = static_cast<std::uint16_t>(ntohs(a.sin_port) + 1);
-  const std::string u = "natnet://127.0.0.1:" + std::to_string(ntohs(a.sin_port)) + "?multicast=239.255.42.99&local=127.0.0.1&data_port=" +
+  if (!fs::exists(RecordedMotive::dir())) GTEST_SKIP() << "needs ../shared/data/natnet/motive-2.1 (not present)";
+  RecordedMotive motive;
+  ASSERT_TRUE(motive.bound());
+  const std::vector<std::vector<std::uint8_t>> frames(motive.frames.begin(), motive.frames.begin() + 120);
+  const auto data_port = static_cast<std::uint16_t>(motive.port() + 1);
+  const std::string u = "natnet://127.0.0.1:" + std::to_string(motive.port()) + "?multicast=239.255.42.99&local=127.0.0.1&data_port=" +
                         std::to_string(data_port);
   NatNetClient client(u, parse_natnet_url(u));
   std::vector<MarkerFrame> out;
-  sockaddr_in peer{};
-  auto answer = [&](int want_id, const std::vector<std::uint8_t>& reply) {
-    for (int k = 0; k < 100; ++k) {
-      client.poll(out, 10ms);
-      std::uint8_t b[1024];
-      pollfd p{motive, POLLIN, 0};
-      if (::poll(&p, 1, 10) <= 0) continue;
-      socklen_t l = sizeof peer;
-      if (::recvfrom(motive, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&peer), &l) >= 4 && b[0] == want_id) {
-        ::sendto(motive, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&peer), sizeof peer);
-        return true;
-      }
-    }
-    return false;
-  };
-  ASSERT_TRUE(answer(0, server_info));  // CONNECT
-  ASSERT_TRUE(answer(4, modeldef));     // REQUEST_MODELDEF
+  ASSERT_TRUE(motive.connect(client, out));
   pump(client, out, [&] { return client.counters().model_changes == 1; });
-  sockaddr_in group{};
-  group.sin_family = AF_INET;
-  group.sin_port = htons(data_port);
-  ::inet_pton(AF_INET, "239.255.42.99", &group.sin_addr);
   for (const auto& f : frames) {
-    ASSERT_EQ(::sendto(motive, f.data(), f.size(), 0, reinterpret_cast<sockaddr*>(&group), sizeof group), static_cast<ssize_t>(f.size()));
+    ASSERT_TRUE(motive.send_to_group(f, "239.255.42.99", data_port));
     client.poll(out, 0ms);
   }
   pump(client, out, [&] { return out.size() >= frames.size(); });
-  ::close(motive);
   ASSERT_EQ(out.size(), frames.size());
   EXPECT_EQ(out[0].subject, "RaceQuad");
   EXPECT_EQ(client.counters().malformed, 0u);
