@@ -12,9 +12,8 @@
 #include <thread>
 #include <zmq.hpp>
 
-#include "usolver/capture/natnet_client.hpp"
+#include "usolver/capture/capture_source.hpp"
 #include "usolver/capture/natnet_server.hpp"
-#include "usolver/capture/qtm_client.hpp"
 #include "usolver/capture/qtm_server.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/latency_summary.hpp"
@@ -116,18 +115,21 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   for (const auto& n : take[0].names) names.push_back(n);
   natnet.set_subjects({{"bench", names}});
+  // What usolver-live's ingest thread runs for a capture URL.
+  auto read_source = [](const std::string& url) {
+    return [url](Timing& t, std::atomic<bool>& stop) {
+      const auto source = open_capture_source(url);
+      std::vector<MarkerFrame> out;
+      while (!stop) {
+        out.clear();
+        source->poll(out, 20ms);
+        for (const auto& f : out) mark(t, f);
+      }
+    };
+  };
   const std::string natnet_url = "natnet://127.0.0.1:" + std::to_string(natnet.port()) + "?data_port=0";
   const auto natnet_s = run(take, frames, rate_hz, [&](const MarkerFrame& f, int) { natnet.send_frame({f}, 0.0); },
-      [&] { natnet.serve(0ms); },
-      [&](Timing& t, std::atomic<bool>& stop) {
-        NatNetClient client(natnet_url, parse_natnet_url(natnet_url));
-        std::vector<MarkerFrame> out;
-        while (!stop) {
-          out.clear();
-          client.poll(out, 20ms);
-          for (const auto& f : out) mark(t, f);
-        }
-      });
+      [&] { natnet.serve(0ms); }, read_source(natnet_url));
   print("NatNet", natnet_s);
 
   QtmServer qtm({"127.0.0.1", 0});
@@ -135,26 +137,8 @@ int main(int argc, char** argv) {
   for (const auto& n : names) labels.push_back("bench:" + n);
   qtm.set_labels(labels, rate_hz);
   const std::string qtm_url = "qtm://127.0.0.1:" + std::to_string(qtm.port());
-  std::vector<std::array<float, 3>> markers;
-  const auto qtm_s = run(take, frames, rate_hz,
-      [&](const MarkerFrame& f, int) {
-        markers.clear();
-        const float nan = std::numeric_limits<float>::quiet_NaN();
-        for (std::size_t k = 0; k < f.positions_mm.size(); ++k)
-          markers.push_back(f.validity[k] == MarkerValidity::valid ? std::array<float, 3>{f.positions_mm[k].x, f.positions_mm[k].y, f.positions_mm[k].z}
-                                                                   : std::array<float, 3>{nan, nan, nan});
-        qtm.send_frame(static_cast<std::uint32_t>(f.frame_number), 0, markers);
-      },
-      [&] { qtm.serve(0ms); },
-      [&](Timing& t, std::atomic<bool>& stop) {
-        QtmClient client(qtm_url, parse_qtm_url(qtm_url));
-        std::vector<MarkerFrame> out;
-        while (!stop) {
-          out.clear();
-          client.poll(out, 20ms);
-          for (const auto& f : out) mark(t, f);
-        }
-      });
+  const auto qtm_s = run(take, frames, rate_hz, [&](const MarkerFrame& f, int) { qtm.send_frame({f}, 0); },
+      [&] { qtm.serve(0ms); }, read_source(qtm_url));
   print("QTM RT", qtm_s);
   std::printf("over ZeroMQ at p99: NatNet %+.1f us, QTM RT %+.1f us (target: at most +200 us)\n", natnet_s.p99 - zmq_s.p99,
               qtm_s.p99 - zmq_s.p99);

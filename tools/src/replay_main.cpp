@@ -145,15 +145,7 @@ class QtmSink final : public FrameSink {
   }
   std::uint64_t send(const std::vector<MarkerFrame>& frame, std::uint64_t offset_ns) override {
     server_.serve(std::chrono::milliseconds(0));
-    markers_.clear();
-    for (const auto& f : frame)
-      for (std::size_t k = 0; k < f.positions_mm.size(); ++k) {
-        const bool seen = k < f.validity.size() && f.validity[k] == MarkerValidity::valid;
-        const float nan = std::numeric_limits<float>::quiet_NaN();
-        markers_.push_back(seen ? std::array<float, 3>{f.positions_mm[k].x, f.positions_mm[k].y, f.positions_mm[k].z}
-                                : std::array<float, 3>{nan, nan, nan});
-      }
-    server_.send_frame(static_cast<std::uint32_t>(frame.front().frame_number), offset_ns / 1000, markers_);
+    server_.send_frame(frame, offset_ns / 1000);
     return server_.streaming_clients() > 0;
   }
   void idle(std::chrono::milliseconds ms) override { server_.serve(ms); }
@@ -164,7 +156,6 @@ class QtmSink final : public FrameSink {
 
  private:
   QtmServer server_;
-  std::vector<std::array<float, 3>> markers_;
 };
 
 // Paces like Pacer::wait_until, answering receivers while it waits.

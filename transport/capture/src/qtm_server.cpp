@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "socket_fd.hpp"
@@ -37,6 +38,7 @@ struct QtmServer::Impl {
   };
   std::vector<Client> clients;
   QtmFrame last;  // for GetCurrentFrame
+  std::vector<std::array<float, 3>> markers;  // a MarkerFrame's, as QTM sends them
 
   bool send(Client& c, const std::vector<std::uint8_t>& p) {
     // Loopback and small packets: a full socket buffer means the client stopped reading.
@@ -210,6 +212,20 @@ void QtmServer::send_frame(std::uint32_t frame, std::uint64_t timestamp_us, cons
     if (p.empty()) p = i.frame_packet(i.last, c.residuals);
     if (!i.send(c, p)) spdlog::debug("qtm server: {} is not reading; a frame was not sent", c.peer);
   }
+}
+
+void QtmServer::send_frame(const std::vector<MarkerFrame>& subjects, std::uint64_t timestamp_us) {
+  if (subjects.empty()) return;
+  auto& m = impl_->markers;
+  m.clear();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& f : subjects)
+    for (std::size_t k = 0; k < f.positions_mm.size(); ++k) {
+      const bool seen = k < f.validity.size() && f.validity[k] == MarkerValidity::valid;
+      const auto& p = f.positions_mm[k];
+      m.push_back(seen ? std::array<float, 3>{p.x, p.y, p.z} : std::array<float, 3>{nan, nan, nan});
+    }
+  send_frame(static_cast<std::uint32_t>(subjects.front().frame_number), timestamp_us, m);
 }
 
 void QtmServer::end_of_data() {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "usolver/wire/marker_frame.hpp"
+
 namespace usolver {
 
 struct QtmServerOptions {
@@ -30,6 +32,9 @@ class QtmServer {
   void serve(std::chrono::milliseconds wait);
   /// One frame to each streaming client: positions in mm, NaN for a missing marker.
   void send_frame(std::uint32_t frame, std::uint64_t timestamp_us, const std::vector<std::array<float, 3>>& markers_mm);
+  /// One capture frame from every subject's MarkerFrame of it (p_WM in mm), their markers one
+  /// after another in the order set_labels was given; a marker that is not valid is sent as NaN.
+  void send_frame(const std::vector<MarkerFrame>& subjects, std::uint64_t timestamp_us);
   /// The take is over: "no more data" to each streaming client.
   void end_of_data();
 
