@@ -39,6 +39,7 @@ usolver_test(core/test_data_dir usolver::core)
 usolver_test(core/test_printable usolver::core)
 usolver_test(core/test_marker_label usolver::core)
 usolver_test(core/test_markup_escape usolver::core)
+usolver_test(core/test_host_port usolver::core)
 usolver_test(core/test_latency_summary usolver::core)
 usolver_test(core/test_latency_histogram usolver::core)
 

@@ -19,6 +19,7 @@
 
 #include "usolver/core/clock.hpp"
 #include "usolver/core/data_dir.hpp"
+#include "usolver/core/host_port.hpp"
 #include "usolver/core/latency_summary.hpp"
 #include "usolver/receiver/receiver.hpp"
 #include "usolver/tools/tool_main.hpp"
@@ -71,17 +72,10 @@ class Page {
   std::filesystem::path dir_;
 };
 
-std::pair<std::string, std::uint16_t> parse_http(const std::string& text) {
-  const auto colon = text.rfind(':');
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument(text);
-    std::size_t used = 0;
-    const int port = std::stoi(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1 || port < 1 || port > 65535) throw std::out_of_range(text);
-    return {text.substr(0, colon), static_cast<std::uint16_t>(port)};
-  } catch (const std::exception&) {
-    throw BadInputError("--http: expected ADDRESS:PORT, e.g. 127.0.0.1:8080, got '" + text + "'");
-  }
+HostPort parse_http(const std::string& text) {
+  auto a = parse_host_port(text, "--http");
+  if (a.port == 0) throw BadInputError("--http: expected ADDRESS:PORT, e.g. 127.0.0.1:8080, got '" + text + "'");
+  return a;
 }
 
 }  // namespace

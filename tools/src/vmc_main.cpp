@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "usolver/core/clock.hpp"
+#include "usolver/core/host_port.hpp"
 #include "usolver/receiver/receiver.hpp"
 #include "usolver/tools/tool_main.hpp"
 #include "usolver/vmc/vmc_avatar.hpp"
@@ -17,24 +18,15 @@
 namespace {
 using namespace usolver;
 
+constexpr std::uint16_t vmc_port = 39539;
+
 sockaddr_in parse_destination(const std::string& text) {
+  auto [host, port] = parse_host_port(text, "--to");
   sockaddr_in a{};
   a.sin_family = AF_INET;
-  const auto colon = text.rfind(':');
-  std::string host = colon == std::string::npos ? text : text.substr(0, colon);
-  int port = 39539;
-  if (colon != std::string::npos) {
-    try {
-      std::size_t used = 0;
-      port = std::stoi(text.substr(colon + 1), &used);
-      if (used != text.size() - colon - 1 || port < 1 || port > 65535) throw std::out_of_range(text);
-    } catch (const std::exception&) {
-      throw BadInputError("--to: expected HOST:PORT with a port from 1 to 65535, got '" + text + "'");
-    }
-  }
   if (host == "localhost") host = "127.0.0.1";
   if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1) throw BadInputError("--to: expected an IPv4 address, got '" + host + "'");
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_port = htons(port ? port : vmc_port);
   return a;
 }
 

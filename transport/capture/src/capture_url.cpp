@@ -1,6 +1,7 @@
 #include "usolver/capture/capture_url.hpp"
 
 #include "usolver/core/errors.hpp"
+#include "usolver/core/host_port.hpp"
 
 namespace usolver {
 
@@ -23,20 +24,9 @@ CaptureUrl parse_capture_url(const std::string& url) {
       at = amp + 1;
     }
   }
-  if (const auto colon = rest.rfind(':'); colon != std::string::npos) {
-    const std::string port = rest.substr(colon + 1);
-    rest.resize(colon);
-    try {
-      std::size_t used = 0;
-      const int p = std::stoi(port, &used);
-      if (used != port.size() || p < 1 || p > 65535) throw std::out_of_range(port);
-      u.port = static_cast<std::uint16_t>(p);
-    } catch (const std::exception&) {
-      throw BadInputError("'" + url + "': expected a port from 1 to 65535, got '" + port + "'");
-    }
-  }
-  if (rest.empty()) throw BadInputError("'" + url + "': no host (for this machine, 127.0.0.1)");
-  u.host = rest;
+  auto [host, port] = parse_host_port(rest, "'" + url + "'");
+  u.host = std::move(host);
+  u.port = port;
   return u;
 }
 
