@@ -130,7 +130,7 @@ struct Pipeline::Impl {
     }
   }
 
-  std::uint64_t capture_malformed() const noexcept { return capture ? capture->counters().malformed : 0; }
+  CaptureCounters capture_counters() const noexcept { return capture ? capture->counters() : CaptureCounters{}; }
 
   void run_publish(Publisher& pub) {
     Encoder encoder;
@@ -201,6 +201,7 @@ struct Pipeline::Impl {
         const auto summary = summarize(std::move(period_latency));
         period_latency.clear();
         const auto c = engine->counters();
+        const auto cc = capture_counters();
         StatusReport s;
         s.time_ns = wall_clock_ns();
         s.started_ns = started_ns;
@@ -212,7 +213,7 @@ struct Pipeline::Impl {
         s.rate_out_hz = static_cast<float>((s.frames_out - last_out) / seconds);
         s.dropped = c.dropped;
         s.skipped = c.skipped;
-        s.rejected = rejected + c.rejected + capture_malformed();
+        s.rejected = rejected + c.rejected + cc.malformed;
         s.duplicates = c.duplicates;
         s.source_restarts = c.source_restarts;
         s.refused = c.subjects_refused;
@@ -221,8 +222,8 @@ struct Pipeline::Impl {
         if (capture) {
           s.source_state = std::string(to_string(capture->state()));
           s.source_silent_ms = capture->silent_ms();
-          s.source_packets = capture->counters().packets;
-          s.source_malformed = capture->counters().malformed;
+          s.source_packets = cc.packets;
+          s.source_malformed = cc.malformed;
         }
         s.latency_p50_us = static_cast<float>(summary.p50);
         s.latency_p99_us = static_cast<float>(summary.p99);
@@ -286,7 +287,7 @@ PipelineCounters Pipeline::counters() const noexcept {
   PipelineCounters p;
   p.frames_in = c.frames_in;
   p.frames_out = i.published;
-  p.rejected = i.rejected + c.rejected + i.capture_malformed();
+  p.rejected = i.rejected + c.rejected + i.capture_counters().malformed;
   p.duplicates = c.duplicates;
   p.dropped = c.dropped;
   p.skipped = c.skipped + c.poses_unread;
