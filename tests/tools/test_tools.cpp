@@ -1,6 +1,7 @@
 // End-to-end tests of the real executables over loopback, on real captures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <map>
 #include <random>
@@ -579,6 +580,15 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
     EXPECT_EQ(r["marker_mm"].size(), j["markers"].size());
     EXPECT_GT(r["mean_joint_mm"].get<double>(), 0.0);
     EXPECT_LT(r["ik_oracle_mpjpe_mm"].get<double>(), r["ik_template_mpjpe_mm"].get<double>()) << r["take"];
+    // Every take moves its hips enough for a sphere fit; each centre is scored against the solve.
+    std::vector<std::string> placed;
+    for (const auto& f : r["functional_joints"]) {
+      placed.push_back(f["joint"]);
+      EXPECT_GE(f["pinned_axes"].get<int>(), 2);
+      EXPECT_GT(f["mean_mm"].get<double>(), 0.0);
+    }
+    EXPECT_NE(std::find(placed.begin(), placed.end(), "lfemur"), placed.end()) << r["take"];
+    EXPECT_NE(std::find(placed.begin(), placed.end(), "rfemur"), placed.end()) << r["take"];
   }
   EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
   EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13

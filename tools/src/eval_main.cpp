@@ -1,6 +1,7 @@
 // usolver-eval: MPJPE / MPJRE / MPMPE / acceleration error of a solver on the held-out synthetic
 // test split (clean and at the paper's noise) and on the real paired takes cmu-01_01, cmu-05_13 and cmu-02_01;
 // offline, live and (for a solver that takes an actor) calibrated on the take itself.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -52,6 +53,29 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   };
   per("Per joint", info.joints, [](const Evaluation::ActorError& r) { return r.joint_mm; });
   per("Per marker", info.markers, [](const Evaluation::ActorError& r) { return r.marker_mm; });
+  std::printf("\nHow well each actor explains the markers: median marker residual of ik's fit of the whole take, mm\n\n"
+              "| take | usolver-calibrate's actor | oracle actor |\n|---|---:|---:|\n");
+  for (const auto& r : rows) std::printf("| %s | %.1f | %.1f |\n", r.take.c_str(), r.calibrated_marker_median_mm, r.oracle_marker_median_mm);
+  std::printf("\nFunctional joint centres (the take's own motion, sphere fits in the parent segment's frame): mean mm from the "
+              "solve's joint over the take, (the axes the motion pinned)\n\n| take |");
+  std::vector<std::string> found;
+  for (const auto& name : info.joints)
+    for (const auto& r : rows)
+      if (std::any_of(r.functional.begin(), r.functional.end(), [&](const auto& f) { return f.joint == name; })) {
+        found.push_back(name), std::printf(" %s |", name.c_str());
+        break;
+      }
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < found.size(); ++i) std::printf("---:|");
+  for (const auto& r : rows) {
+    std::printf("\n| %s |", r.take.c_str());
+    for (const auto& name : found) {
+      const auto f = std::find_if(r.functional.begin(), r.functional.end(), [&](const auto& c) { return c.joint == name; });
+      if (f == r.functional.end()) std::printf(" - |");
+      else std::printf(" %.0f (%d) |", f->mean_mm, f->pinned_axes);
+    }
+  }
+  std::printf("\n");
   if (!o.json.empty()) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : rows)
@@ -59,7 +83,11 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
                      {"template_mean_joint_mm", r.template_mean_joint_mm}, {"joint_mm", r.joint_mm}, {"marker_mm", r.marker_mm},
                      {"ik_template_mpjpe_mm", r.ik_template_mpjpe_mm}, {"ik_calibrated_mpjpe_mm", r.ik_calibrated_mpjpe_mm},
                      {"ik_oracle_mpjpe_mm", r.ik_oracle_mpjpe_mm}, {"oracle_rms_mm", r.oracle_rms_mm},
-                     {"skeleton_mean_marker_mm", r.skeleton_mean_marker_mm}, {"ik_skeleton_mpjpe_mm", r.ik_skeleton_mpjpe_mm}});
+                     {"skeleton_mean_marker_mm", r.skeleton_mean_marker_mm}, {"ik_skeleton_mpjpe_mm", r.ik_skeleton_mpjpe_mm},
+                     {"calibrated_marker_median_mm", r.calibrated_marker_median_mm}, {"oracle_marker_median_mm", r.oracle_marker_median_mm}});
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (const auto& f : rows[i].functional)
+        out[i]["functional_joints"].push_back({{"joint", f.joint}, {"pinned_axes", f.pinned_axes}, {"mean_mm", f.mean_mm}});
     std::ofstream file(o.json);
     if (!file) throw BadInputError(o.json + ": cannot write");
     file << nlohmann::json{{"joints", info.joints}, {"markers", info.markers}, {"actor_error", out}}.dump(1) << "\n";

@@ -1,5 +1,7 @@
 #include "usolver/evaluation/evaluation.hpp"
 
+#include "usolver/fit/functional_joints.hpp"
+#include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/fit/oracle_actor.hpp"
 #include "usolver/fit/rigid_pose.hpp"
 
@@ -278,6 +280,29 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   return out;
 }
 
+namespace {
+
+// The median distance, over every observed marker of every frame, between the capture and the
+// body's markers as a kinematic fit of the whole take places them, mm.
+double median_marker_residual_mm(const fit::KinematicBody& body, const MarkerTrajectories& take) {
+  fit::KinematicFitter fitter(body);
+  const int M = body.markers();
+  std::vector<float> y(static_cast<std::size_t>(body.joints()) * kJointValues);
+  std::vector<double> d;
+  for (int t = 0; t < take.frame_count; ++t) {
+    const float* x = take.positions_mm.data() + static_cast<std::size_t>(t) * M * 3;
+    const std::uint8_t* seen = take.valid.data() + static_cast<std::size_t>(t) * M;
+    if (!fitter.fit(x, seen, y.data())) continue;
+    for (int m = 0; m < M; ++m)
+      if (seen[m]) d.push_back((Vec3(x[3 * m], x[3 * m + 1], x[3 * m + 2]) - fitter.pose().marker(body, m)).norm());
+  }
+  if (d.empty()) return 0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+}  // namespace
+
 std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) const {
   check(ik);
   const ModelInfo& info = ik.info();
@@ -320,6 +345,18 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.skeleton_mean_marker_mm = distances(fit::centred_rest_pose(on_bones.body).markers, want.markers, nullptr);
     ik.use_actor(on_bones);
     e.ik_skeleton_mpjpe_mm = mpjpe(r);
+    e.calibrated_marker_median_mm = median_marker_residual_mm(calibrated.body, r.slotted);
+    e.oracle_marker_median_mm = median_marker_residual_mm(oracle, r.slotted);
+    // The joint centres the take's own motion gives, against the solve's joints in the same frames.
+    const int J = static_cast<int>(info.joints.size()), F = std::min(r.paired.frames(), r.slotted.frame_count);
+    for (const fit::FunctionalJoint& c : fit::functional_joints(templ, r.slotted.positions_mm.data(), r.slotted.valid.data(), r.slotted.frame_count)) {
+      double sum = 0;
+      int n = 0;
+      for (int t = 0; t < F; ++t)
+        if (c.world_mm[t].allFinite())
+          sum += (c.world_mm[t] - joint_position_mm(&r.paired.truth[(static_cast<std::size_t>(t) * J + c.joint) * kJointValues])).norm(), ++n;
+      if (n > 0) e.functional.push_back({info.joints[c.joint], c.pinned_axes, sum / n});
+    }
     out.push_back(std::move(e));
   }
   ik.use_layout(layout_);

@@ -87,6 +87,17 @@ class Evaluation {
     /// the oracle's bones, their mean distance to the oracle's and ik's MPJPE with that actor.
     double skeleton_mean_marker_mm = 0, ik_skeleton_mpjpe_mm = 0;
     double oracle_rms_mm = 0;                 ///< the oracle's own marker residual (the solve's)
+    /// How well each actor explains the markers: the median marker residual of ik's fit of the
+    /// whole take with usolver-calibrate's actor and with the oracle, mm.
+    double calibrated_marker_median_mm = 0, oracle_marker_median_mm = 0;
+    /// The joint centres the take's own motion places (fit::functional_joints, the template as
+    /// start): each one's mean distance from the solve's joint over the take.
+    struct Functional {
+      std::string joint;
+      int pinned_axes = 0;
+      double mean_mm = 0;
+    };
+    std::vector<Functional> functional;
   };
   std::vector<ActorError> actor_error(TakeSolver& ik) const;
 
