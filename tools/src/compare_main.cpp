@@ -10,6 +10,7 @@
 
 #include "usolver/core/data_dir.hpp"
 #include "usolver/evaluation/evaluation.hpp"
+#include "usolver/tools/solver_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -184,8 +185,7 @@ int main(int argc, char** argv) {
   app.add_option("--solvers", o.solvers,
                  "solvers to compare, each with its shipped model or NAME=MODEL with another file:" + take_solver_help())
       ->delimiter(',')->check(known_solver)->capture_default_str();
-  app.add_flag("--free-joints", o.free_joints, "for comparison: score the networks' own joints (free points, what usolver published "
-               "before one rigid skeleton out) instead of the published rigid pose");
+  add_free_joints_flag(app, o.free_joints);
   app.add_flag("--offline", o.offline_only, "the offline protocol alone, no live or calibrated rows (live solves a window per frame: minutes per window model)");
   app.add_option("--data", o.data, kSharedDataHelp)->check(CLI::ExistingDirectory);
   app.add_option("--max-takes", o.max_takes, "synthetic test takes in the table (0 = all 49)");

@@ -8,6 +8,7 @@
 
 #include "usolver/core/data_dir.hpp"
 #include "usolver/evaluation/evaluation.hpp"
+#include "usolver/tools/solver_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -185,9 +186,8 @@ int main(int argc, char** argv) {
   app.add_flag("--per-joint", o.per_joint, "also print MPJPE per joint");
   app.add_option("--limb-rotation", o.limb_rotation, "poses no training take holds: turn each synthetic take's shoulders by a random "
                  "rotation of up to DEG degrees and its hips by half of it")->check(CLI::Range(0.0, 180.0));
-  app.add_flag("--free-joints", o.free_joints, "for comparison: score the network's own joints (free points, what usolver published "
-               "before one rigid skeleton out) instead of the published rigid pose");
-  app.add_flag("--refine", o.refine, "networks: refine each solved frame against the markers with the actor's body");
+  add_free_joints_flag(app, o.free_joints);
+  add_refine_flag(app, o.refine);
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "
                  "on their first S s (0: the whole take)")->check(CLI::NonNegativeNumber);

@@ -11,6 +11,7 @@
 #include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/capture/label_map.hpp"
+#include "usolver/tools/solver_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -170,7 +171,6 @@ int main(int argc, char** argv) {
   std::string skeleton;
   app.add_option("--skeleton", skeleton, "with --calibrate: the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the "
                  "profile's skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->needs("--calibrate");
-  app.add_flag("--refine", refine, "networks: refine each solved frame against the markers with the actor's body (a few robust "
-               "Gauss-Newton steps that keep the network's rotations where the markers say nothing)");
+  add_refine_flag(app, refine);
   return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton, labels); });
 }
