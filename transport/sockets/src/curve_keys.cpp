@@ -16,14 +16,15 @@
 #include "usolver/core/printable.hpp"
 
 namespace usolver {
-namespace {
-
-constexpr std::size_t z85_key_chars = 40;  // 32 bytes
-constexpr int max_directory_entries = 4096;
 
 void require_curve() {
   if (!zmq_has("curve")) throw std::runtime_error("this libzmq was built without CURVE (libsodium); security is unavailable");
 }
+
+namespace {
+
+constexpr std::size_t z85_key_chars = 40;  // 32 bytes
+constexpr int max_directory_entries = 4096;
 
 bool is_z85_key(const std::string& text) {
   std::uint8_t bytes[32];

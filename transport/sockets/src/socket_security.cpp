@@ -1,5 +1,7 @@
 #include "usolver/transport/socket_security.hpp"
 
+#include "usolver/transport/curve_keys.hpp"
+
 #include <stdexcept>
 #include <zmq.hpp>
 
@@ -7,7 +9,7 @@ namespace usolver {
 
 void apply_security(zmq::socket_t& s, const SocketSecurity& security) {
   if (security.role == SocketSecurity::Role::none) return;
-  if (!zmq_has("curve")) throw std::runtime_error("this libzmq was built without CURVE (libsodium); security is unavailable");
+  require_curve();
   if (security.own.secret_key.empty()) throw std::runtime_error("CURVE needs this side's secret key (a .key_secret file)");
   s.set(zmq::sockopt::curve_publickey, security.own.public_key);
   s.set(zmq::sockopt::curve_secretkey, security.own.secret_key);

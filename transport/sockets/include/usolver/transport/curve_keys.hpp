@@ -15,6 +15,9 @@ struct CurveKeyPair {
 /// device or a huge file never blocks or fills a reader.
 inline constexpr long max_key_file_bytes = 64 * 1024;
 
+/// Throws std::runtime_error saying so where libzmq was built without CURVE (libsodium).
+void require_curve();
+
 /// A fresh key pair; throws std::runtime_error where libzmq was built without CURVE.
 CurveKeyPair generate_curve_key_pair();
 
