@@ -1,6 +1,7 @@
 #include "usolver/plugin/rigid_output.hpp"
 
 #include "usolver/motion/joint_values.hpp"
+#include "usolver/plugin/skeleton_bones.hpp"
 
 namespace usolver {
 
@@ -8,15 +9,6 @@ namespace {
 
 using motion::Mat3;
 using motion::Vec3;
-
-std::vector<int> parents_of(const SkeletonDefinition& s) { return {s.parents.begin(), s.parents.end()}; }
-
-std::vector<Vec3> bones_of(const SkeletonDefinition& s) {
-  std::vector<Vec3> bones;
-  for (const auto& r : s.rest_offsets) bones.emplace_back(r.x, r.y, r.z);
-  bones.resize(s.parents.size(), Vec3::Zero());
-  return bones;
-}
 
 Mat3 matrix_of(const Quatf& q) { return motion::Quat(q.w, q.x, q.y, q.z).normalized().toRotationMatrix(); }
 

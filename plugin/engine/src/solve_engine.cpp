@@ -15,6 +15,7 @@
 #include "usolver/fit/actor_plausibility.hpp"
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/rigid_output.hpp"
+#include "usolver/plugin/skeleton_bones.hpp"
 #include "usolver/plugin/window_ring.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
@@ -154,10 +155,7 @@ struct SolveEngine::Impl {
         return;
       }
       const SkeletonDefinition& raw = solver->skeleton();
-      std::vector<int> parents(raw.parents.begin(), raw.parents.end());
-      std::vector<float> rest;
-      for (const auto& r : raw.rest_offsets) rest.insert(rest.end(), {r.x, r.y, r.z});
-      calibration = std::make_unique<OnlineCalibration>(fit::template_body(raw.joint_names, parents, rest, layout), raw.joint_names,
+      calibration = std::make_unique<OnlineCalibration>(fit::template_body(raw.joint_names, parents_of(raw), fit::flattened(bones_of(raw)), layout), raw.joint_names,
                                                         layout.skeleton, layout, options.calibration);
     } catch (const std::exception& e) {
       spdlog::warn("online calibration off: {}", e.what());
@@ -502,13 +500,13 @@ bool SolveEngine::freeze_calibration(const std::string& subject) {
 
 void SolveEngine::set_actor(const std::string& subject, fit::Actor actor) {
   const SkeletonDefinition& raw = impl_->solver->skeleton();
-  const std::vector<int> parents(raw.parents.begin(), raw.parents.end());
+  const std::vector<int> parents = parents_of(raw);
   if (actor.joints != raw.joint_names || actor.body.parents != parents)
     throw BadInputError(fit::actor_label(actor) + ": its skeleton (" + actor.skeleton + ", " + std::to_string(actor.joints.size()) +
                         " joints) is not the " + impl_->info.solver + " solver's (" + std::to_string(raw.joint_names.size()) + " joints)");
   fit::KinematicBody reference;  // the solver's own bones: what a person's are measured against
   reference.parents = parents;
-  for (const auto& r : raw.rest_offsets) reference.bone_mm.emplace_back(r.x, r.y, r.z);
+  reference.bone_mm = bones_of(raw);
   if (const auto problem = fit::bone_implausibility(actor.body, reference, raw.joint_names); !problem.empty())
     throw BadInputError(fit::actor_label(actor) + ": not a person's skeleton: " + problem);
   std::lock_guard<std::mutex> lock(impl_->actors_mutex);

@@ -33,6 +33,13 @@ std::vector<float> flattened(const std::vector<Vec3>& v) {
   return out;
 }
 
+std::vector<Vec3> unflattened(const std::vector<float>& xyz) {
+  std::vector<Vec3> out;
+  out.reserve(xyz.size() / 3);
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) out.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  return out;
+}
+
 network::ActorOffsets actor_offsets(const KinematicBody& body) { return {flattened(body.marker_mm), flattened(body.bone_mm)}; }
 
 }  // namespace usolver::fit

@@ -59,8 +59,7 @@ class NetworkTakeSolver final : public TakeSolver {
     const NetworkConfig& c = model_.info().config;
     // The bones poses are made rigid on until an actor is given: the model's reference skeleton.
     body_.parents = model_.info().parents;
-    for (std::size_t j = 0; j < model_.info().parents.size(); ++j)
-      body_.bone_mm.emplace_back(model_.info().rest_offsets_mm[j * 3], model_.info().rest_offsets_mm[j * 3 + 1], model_.info().rest_offsets_mm[j * 3 + 2]);
+    body_.bone_mm = fit::unflattened(model_.info().rest_offsets_mm);
     use_layout(motion::load_marker_layout(motion::default_marker_layout_path()));
     if (c.architecture != architecture)
       throw BadInputError(path + ": a " + c.architecture + " model, not the " + architecture + " this solver runs");

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "usolver/fit/actor.hpp"
+#include "usolver/fit/calibration_schedule.hpp"
 #include "usolver/plugin/subject_calibration.hpp"
 
 namespace usolver {
 
-struct OnlineCalibrationOptions {
-  double first_s = 3;         ///< stream seconds before the first estimate
-  double every_s = 10;        ///< then a refinement this often, on everything kept so far
+/// first_s, every_s: the schedule (fit::CalibrationSchedule, which usolver-eval replays).
+struct OnlineCalibrationOptions : fit::CalibrationSchedule {
   double sample_hz = 30;      ///< frames kept per second of stream (the rest only solve)
   int max_frames = 1800;      ///< kept per subject (the oldest goes): memory is bounded
   int picks = 40;             ///< frames each calibration picks for pose variety

@@ -25,6 +25,8 @@ struct KinematicBody {
 
 /// x, y, z of each vector as floats (a body's offsets as an actor model takes them, in mm).
 std::vector<float> flattened(const std::vector<Vec3>& v);
+/// Each three floats as a vector: flattened's inverse (a trailing partial triple is left out).
+std::vector<Vec3> unflattened(const std::vector<float>& xyz);
 
 /// A body as an actor model's input: its marker offsets (mm, in each joint's frame) and bone
 /// offsets (mm, in each parent's frame), flattened.
