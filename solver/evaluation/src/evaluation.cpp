@@ -1,5 +1,6 @@
 #include "usolver/evaluation/evaluation.hpp"
 
+#include "usolver/fit/calibration_schedule.hpp"
 #include "usolver/fit/functional_joints.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/fit/oracle_actor.hpp"
@@ -244,8 +245,9 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     score.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     add(score, y);
     if (!solver.conditioned_on_actor()) return true;
-    std::vector<std::pair<int, fit::Actor>> schedule;
-    for (double at_s = 3; at_s * rate_hz < slotted.frame_count; at_s += 10) {
+    std::vector<std::pair<int, fit::Actor>> schedule;  // usolver-live's: the first actor after first_s, then every every_s
+    const fit::CalibrationSchedule live_schedule;
+    for (double at_s = live_schedule.first_s; at_s * rate_hz < slotted.frame_count; at_s += live_schedule.every_s) {
       const int frame = static_cast<int>(at_s * rate_hz);
       if (auto a = calibrate(prior, slotted, frame, live)) schedule.emplace_back(frame, std::move(*a));
     }
