@@ -132,6 +132,21 @@ struct Pipeline::Impl {
 
   CaptureCounters capture_counters() const noexcept { return capture ? capture->counters() : CaptureCounters{}; }
 
+  // The totals from the engine's and the capture source's counters, read once by the caller.
+  // Poses solved but never taken by the publish thread count as skipped: every frame is accounted.
+  PipelineCounters totals(const EngineCounters& c, const CaptureCounters& cc) const noexcept {
+    PipelineCounters p;
+#define USOLVER_PIPELINE_COPY_COUNTER(name) p.name = c.name;
+    USOLVER_PIPELINE_ENGINE_COUNTERS(USOLVER_PIPELINE_COPY_COUNTER)
+#undef USOLVER_PIPELINE_COPY_COUNTER
+    p.frames_out = published;
+    p.rejected = rejected + c.rejected + cc.malformed;
+    p.skipped = c.skipped + c.poses_unread;
+    p.publish_failures = publish_failures;
+    p.other_shards = other_shards;
+    return p;
+  }
+
   void run_publish(Publisher& pub) {
     Encoder encoder;
     // Each subject published: its skeleton, the engine's version of it that was fetched, its last pose.
@@ -200,20 +215,20 @@ struct Pipeline::Impl {
         const double seconds = static_cast<double>(now - last_status) / 1e9;
         const auto summary = summarize(std::move(period_latency));
         period_latency.clear();
-        const auto c = engine->counters();
         const auto cc = capture_counters();
+        const PipelineCounters c = totals(engine->counters(), cc);
         StatusReport s;
         s.time_ns = wall_clock_ns();
         s.started_ns = started_ns;
         s.solver = engine->info().solver;
         s.model = engine->info().model;
         s.frames_in = c.frames_in;
-        s.frames_out = published;
+        s.frames_out = c.frames_out;
         s.rate_in_hz = static_cast<float>((s.frames_in - last_in) / seconds);
         s.rate_out_hz = static_cast<float>((s.frames_out - last_out) / seconds);
         s.dropped = c.dropped;
         s.skipped = c.skipped;
-        s.rejected = rejected + c.rejected + cc.malformed;
+        s.rejected = c.rejected;
         s.duplicates = c.duplicates;
         s.source_restarts = c.source_restarts;
         s.refused = c.subjects_refused;
@@ -281,27 +296,7 @@ void Pipeline::stop() {
 bool Pipeline::failed() const noexcept { return impl_->failed.load() || impl_->engine->failed(); }
 
 PipelineCounters Pipeline::counters() const noexcept {
-  const auto& i = *impl_;
-  const auto c = i.engine->counters();
-  // Poses solved but never taken by the publish thread count as skipped: every frame is accounted.
-  PipelineCounters p;
-  p.frames_in = c.frames_in;
-  p.frames_out = i.published;
-  p.rejected = i.rejected + c.rejected + i.capture_counters().malformed;
-  p.duplicates = c.duplicates;
-  p.dropped = c.dropped;
-  p.skipped = c.skipped + c.poses_unread;
-  p.solve_failures = c.solve_failures;
-  p.publish_failures = i.publish_failures;
-  p.unknown_labels = c.unknown_labels;
-  p.duplicate_labels = c.duplicate_labels;
-  p.non_finite = c.non_finite;
-  p.out_of_range = c.out_of_range;
-  p.source_restarts = c.source_restarts;
-  p.subjects_refused = c.subjects_refused;
-  p.subjects_dropped = c.subjects_dropped;
-  p.other_shards = i.other_shards;
-  return p;
+  return impl_->totals(impl_->engine->counters(), impl_->capture_counters());
 }
 
 LatencySummary Pipeline::latency_us() const {
