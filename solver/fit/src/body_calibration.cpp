@@ -121,9 +121,10 @@ Eigen::MatrixXd reduced(const Normal& n, double lambda, Eigen::VectorXd* rhs, st
 }
 
 // Tracks frames 0..until-1 with `body` (small steps from frame to frame) and returns the poses of
-// pr.frames (sorted); `descriptor`, when given, gets every fitted frame's local rotations.
+// pr.frames (sorted); `descriptor`, when given, gets every fitted frame's local rotations, and
+// `every`, when given, every frame's pose (root and local rotations, whatever the frame's fit).
 std::vector<BodyPose> track(const Problem& pr, const KinematicBody& body, const FitOptions& fit, int until,
-                            std::vector<std::vector<float>>* descriptor = nullptr) {
+                            std::vector<std::vector<float>>* descriptor = nullptr, std::vector<BodyPose>* every = nullptr) {
   const int J = pr.templ.joints(), M = pr.templ.markers();
   KinematicFitter fitter(body, fit);
   std::vector<float> y(static_cast<std::size_t>(J) * 9);
@@ -131,6 +132,11 @@ std::vector<BodyPose> track(const Problem& pr, const KinematicBody& body, const 
   for (int t = 0, next = 0; t < until; ++t) {
     const bool ok = fitter.fit(pr.xyz + static_cast<std::size_t>(t) * M * 3, pr.observed + static_cast<std::size_t>(t) * M, y.data());
     if (next < static_cast<int>(pr.frames.size()) && t == pr.frames[next]) poses.push_back(fitter.pose()), ++next;
+    if (every) {
+      every->emplace_back(0);  // root and local rotations only: forward() when picked
+      every->back().root = fitter.pose().root;
+      every->back().local = fitter.pose().local;
+    }
     if (descriptor) {
       auto& d = (*descriptor)[t];
       d.clear();
@@ -142,11 +148,13 @@ std::vector<BodyPose> track(const Problem& pr, const KinematicBody& body, const 
   return poses;
 }
 
-// One pass: track the picked frames with `body`, then bundle-adjust poses and body from there.
-std::vector<BodyPose> refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const CalibrationOptions& options) {
+// One pass: the picked frames' poses with `body` (`tracked`, or tracked here when empty), then
+// bundle-adjust poses and body from there.
+std::vector<BodyPose> refine(Problem& pr, KinematicBody& body, const FitOptions& fit, const CalibrationOptions& options,
+                             std::vector<BodyPose> tracked) {
   const KinematicBody& templ = pr.templ;
   const int J = templ.joints(), M = templ.markers(), F = static_cast<int>(pr.frames.size());
-  std::vector<BodyPose> poses = track(pr, body, fit, pr.frames.back() + 1);
+  std::vector<BodyPose> poses = tracked.empty() ? track(pr, body, fit, pr.frames.back() + 1) : std::move(tracked);
   const auto chains = detail::ancestor_chains(templ.parents);
   Normal n;
   Eigen::VectorXd rhs;
@@ -183,11 +191,14 @@ std::vector<BodyPose> refine(Problem& pr, KinematicBody& body, const FitOptions&
 
 // Greedy farthest-point picks over the template's track: each next frame is the one whose pose
 // differs most from every frame picked so far. Frames that see fewer than three quarters of the
-// best frame's markers are used only when too few others are left.
-std::vector<int> pick_varied_frames(const Problem& pr, const FitOptions& fit, int stretch, int count) {
+// best frame's markers are used only when too few others are left. `poses` gets the picked
+// frames' poses in that track (the stretch is tracked once).
+std::vector<int> pick_varied_frames(const Problem& pr, const FitOptions& fit, int stretch, int count, std::vector<BodyPose>& poses) {
   const int M = pr.templ.markers();
   std::vector<std::vector<float>> d(static_cast<std::size_t>(stretch));
-  track(pr, pr.templ, fit, stretch, &d);
+  std::vector<BodyPose> every;
+  every.reserve(static_cast<std::size_t>(stretch));
+  track(pr, pr.templ, fit, stretch, &d, &every);
   std::vector<int> seen(stretch, 0);
   int best_seen = 0;
   for (int t = 0; t < stretch; ++t) {
@@ -222,6 +233,12 @@ std::vector<int> pick_varied_frames(const Problem& pr, const FitOptions& fit, in
     next = far;
   }
   std::sort(picked.begin(), picked.end());
+  poses.clear();
+  for (int t : picked) {
+    poses.push_back(std::move(every[t]));
+    poses.back().R.resize(poses.back().local.size()), poses.back().p.resize(poses.back().local.size());
+    poses.back().forward(pr.templ);
+  }
   return picked;
 }
 
@@ -236,7 +253,8 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
   out.residuals.assign(M, {});
   out.markers.assign(M, {});
   out.bones.assign(J, {});
-  pr.frames = pick_varied_frames(pr, fit, frames, options.max_frames);
+  std::vector<BodyPose> tracked;
+  pr.frames = pick_varied_frames(pr, fit, frames, options.max_frames, tracked);
   out.frames = pr.frames;
   if (pr.frames.empty()) return out;
   // A bone may change its length freely but its direction hardly: the direction is the rest
@@ -259,7 +277,7 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
   }
 
   std::vector<BodyPose> poses;
-  for (int pass = 0; pass < options.passes; ++pass) poses = refine(pr, out.body, fit, options);
+  for (int pass = 0; pass < options.passes; ++pass) poses = refine(pr, out.body, fit, options, pass == 0 ? std::move(tracked) : std::vector<BodyPose>{});
 
   // Residuals, and the posterior of the body parameters: the inverse of the reduced normal matrix.
   double sq = 0;
