@@ -1,5 +1,6 @@
 # `cmake --install build --prefix P` and `cpack -G DEB`: the tools in P/bin; libusolver.so (the C
-# ABI), libusolver_window.so (window models, LibTorch) and libusolver_receiver.so in P/lib; the
+# ABI), libusolver_window.so (window models, LibTorch), libusolver_receiver.so and the
+# libusolver_wire.so it links in P/lib; the
 # headers in P/include; a CMake package (find_package(usolver): usolver::plugin, usolver::receiver)
 # and usolver.pc; the models, profiles and demo capture in P/share/usolver, which the binaries find
 # relative to themselves (core/include/usolver/core/data_dir.hpp), so P may be moved.
@@ -9,9 +10,9 @@ foreach(t live replay record listen proxy keygen data train eval solve calibrate
   list(APPEND usolver_tools usolver-${t})
 endforeach()
 set_target_properties(${usolver_tools} PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
-set_target_properties(usolver_capi usolver_receiver usolver_window PROPERTIES INSTALL_RPATH "$ORIGIN")
+set_target_properties(usolver_capi usolver_receiver usolver_wire_shared usolver_window PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS ${usolver_tools} RUNTIME DESTINATION bin)
-install(TARGETS usolver_capi usolver_receiver EXPORT usolverTargets LIBRARY DESTINATION lib)
+install(TARGETS usolver_capi usolver_receiver usolver_wire_shared EXPORT usolverTargets LIBRARY DESTINATION lib)
 install(TARGETS usolver_window LIBRARY DESTINATION lib)
 install(FILES plugin/capi/include/usolver.h DESTINATION include)
 install(DIRECTORY transport/receiver/include/ transport/wire/include/ DESTINATION include)

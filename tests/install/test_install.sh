@@ -24,6 +24,13 @@ for tool in live replay record listen proxy keygen calibrate data ingest vmc vie
   fi
 done
 echo "torch-free: libusolver.so, usolver-{live,replay,record,listen,proxy,keygen,calibrate,data,ingest,vmc,view}"
+# The receiver takes the wire code from the one shared libusolver_wire.so beside it (issue 29), not
+# a copy of its own, and from the moved prefix.
+ldd "$p/lib/libusolver_receiver.so" | grep -q "libusolver_wire.so.0 => $p/lib/" || {
+  echo "FAIL: libusolver_receiver.so does not link $p/lib/libusolver_wire.so"; ldd "$p/lib/libusolver_receiver.so"; exit 1; }
+if nm -C --defined-only "$p/lib/libusolver_receiver.so" 2>/dev/null | grep -q " [Tt] usolver::decode("; then
+  echo "FAIL: libusolver_receiver.so carries its own copy of the wire codecs"; exit 1
+fi
 cc -std=c99 -Wall -Werror -o "$work/host" "$src/tests/install/host.c" \
   $(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs usolver) -Wl,-rpath,"$p/lib"
 "$work/host" "$p/"

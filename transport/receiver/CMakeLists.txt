@@ -7,7 +7,8 @@ set_target_properties(usolver_receiver PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(usolver_receiver PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${USOLVER_SOURCE_DIR}/transport/wire/include>  # the message types it hands out
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(usolver_receiver PRIVATE usolver::wire usolver::transport cppzmq)
+# The message types it hands out, and their codecs, come from libusolver_wire.so (listed before
+# the static transport, so the linker takes every wire symbol from it, none from usolver::wire).
+target_link_libraries(usolver_receiver PUBLIC usolver::wire_shared PRIVATE usolver::transport cppzmq)
 target_link_options(usolver_receiver PRIVATE "LINKER:--no-undefined")

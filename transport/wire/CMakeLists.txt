@@ -15,8 +15,22 @@ add_custom_command(
   COMMENT "Generating flatbuffers headers")
 add_custom_target(usolver_schemas DEPENDS ${GENERATED})
 
-add_library(usolver_wire src/codec.cpp src/message_kind.cpp src/timecode.cpp src/skeleton_definition.cpp src/output_profile.cpp)
+# Compiled once: a static library for the tools and libusolver.so (which stands alone), and
+# libusolver_wire.so for libusolver_receiver.so, so an engine embedding the receiver has one copy.
+add_library(usolver_wire_objects OBJECT src/codec.cpp src/message_kind.cpp src/timecode.cpp src/skeleton_definition.cpp src/output_profile.cpp)
+add_dependencies(usolver_wire_objects usolver_schemas)
+target_include_directories(usolver_wire_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${GEN_DIR})
+target_link_libraries(usolver_wire_objects PUBLIC usolver::core PRIVATE flatbuffers::flatbuffers)
+
+add_library(usolver_wire STATIC $<TARGET_OBJECTS:usolver_wire_objects>)
 add_library(usolver::wire ALIAS usolver_wire)
-add_dependencies(usolver_wire usolver_schemas)
-target_include_directories(usolver_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${GEN_DIR})
+target_include_directories(usolver_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usolver_wire PUBLIC usolver::core PRIVATE flatbuffers::flatbuffers)
+
+add_library(usolver_wire_shared SHARED $<TARGET_OBJECTS:usolver_wire_objects>)
+add_library(usolver::wire_shared ALIAS usolver_wire_shared)
+set_target_properties(usolver_wire_shared PROPERTIES OUTPUT_NAME usolver_wire EXPORT_NAME wire VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(usolver_wire_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(usolver_wire_shared PRIVATE usolver::core flatbuffers::flatbuffers)
+target_link_options(usolver_wire_shared PRIVATE "LINKER:--no-undefined")
