@@ -12,6 +12,7 @@
 #include "usolver/core/latency_summary.hpp"
 #include "usolver/core/printable.hpp"
 #include "usolver/tools/curve_flags.hpp"
+#include "usolver/tools/stop_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -65,9 +66,8 @@ int main(int argc, char** argv) {
   app.add_option("--subject", options.subject, "only this subject (default: all)");
   app.add_flag("--json", json, "print the final summary as one JSON object on stdout");
   app.add_flag("--poses", print_poses, "print every pose (subject, frame, joint, global position in the profile's unit)");
-  app.add_option("--count", count, "stop after this many poses (0 = no limit)");
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
-  app.add_option("--idle", idle_s, "stop once no pose arrived for this many seconds after a first one");
+  add_count_and_idle_flags(app, count, idle_s, "poses");
+  add_duration_flag(app, duration_s);
   CurveFlags curve;
   curve.add_client_flags(app);
   return tool_main(app, argc, argv, [&] {

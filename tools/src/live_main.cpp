@@ -13,6 +13,7 @@
 #include "usolver/plugin/plugin_engine.hpp"
 #include "usolver/core/clock.hpp"
 #include "usolver/tools/curve_flags.hpp"
+#include "usolver/tools/stop_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -97,6 +98,9 @@ int main(int argc, char** argv) {
   app.add_option("--freeze-calibration-after", engine.calibration_freeze_s,
                  "stop refining each subject's calibration after this many seconds of its stream (0 = never)")
       ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--calibration-nice", engine.calibration_nice, "the online calibration thread's nice value: 19 (the default) "
+                 "gives it what the solves leave, lower values a larger share of a saturated machine (docs/stage-network.md)")
+      ->check(CLI::Range(0, 19))->capture_default_str();
   app.add_option("--model", engine.model_path, "U-Solver model file (default: the shipped streaming model, which solves every frame; "
                  "a window model such as usolver-cmu41 solves the newest window when it can)");
   app.add_option("--output-profile", engine.output_profile,
@@ -130,7 +134,7 @@ int main(int argc, char** argv) {
   app.add_flag("--out-connect", options.out_connect, "connect to --out (a usolver-proxy's worker side) instead of binding it");
   CurveFlags curve;
   curve.add_server_flags(app);
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
+  add_duration_flag(app, duration_s);
   app.add_flag("--json", json, "at the end, print the run's summary (counters, latency, memory) as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
     engine.online_calibration = !no_calibration;

@@ -13,6 +13,7 @@
 #include "usolver/core/clock.hpp"
 #include "usolver/core/errors.hpp"
 #include "usolver/tools/curve_flags.hpp"
+#include "usolver/tools/stop_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 #include "usolver/transport/bind_endpoint.hpp"
 #include "usolver/transport/connection_guard.hpp"
@@ -114,7 +115,7 @@ int main(int argc, char** argv) {
   curve.add_server_flags(app);
   app.footer("With --curve-key, CURVE guards the receivers' side; keep the workers' side on this host (ipc:// or loopback) "
                "or a private network.");
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
+  add_duration_flag(app, duration_s);
   app.add_flag("--json", json, "at the end, print the messages forwarded as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
     const auto security = curve.security();

@@ -7,6 +7,7 @@
 #include "usolver/core/clock.hpp"
 #include "usolver/transport/subscriber.hpp"
 #include "usolver/tools/curve_flags.hpp"
+#include "usolver/tools/stop_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 int main(int argc, char** argv) {
@@ -17,9 +18,8 @@ int main(int argc, char** argv) {
   std::uint64_t count = 0;
   app.add_option("--from", endpoint, "endpoint to connect")->capture_default_str();
   app.add_option("-o,--output", output, "recording file to write")->required();
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
-  app.add_option("--count", count, "stop after this many messages (0 = no limit)");
-  app.add_option("--idle", idle_s, "stop once nothing arrived for this many seconds after a first message");
+  add_duration_flag(app, duration_s);
+  add_count_and_idle_flags(app, count, idle_s, "messages");
   CurveFlags curve;
   curve.add_client_flags(app);
   return tool_main(app, argc, argv, [&] {

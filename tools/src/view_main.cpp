@@ -22,6 +22,7 @@
 #include "usolver/core/host_port.hpp"
 #include "usolver/core/latency_summary.hpp"
 #include "usolver/receiver/receiver.hpp"
+#include "usolver/tools/stop_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 #include "usolver/transport/subscriber.hpp"
 #include "usolver/wire/codec.hpp"
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
   app.add_option("--http", http, "ADDRESS:PORT the page is served on (loopback unless told otherwise)")->capture_default_str();
   app.add_option("--markers", markers_endpoint, "also draw the markers: the endpoint publishing MarkerFrames (usolver-replay's --to)");
   app.add_option("--page", page_dir, "the page's folder (default: the installed share/usolver/view)");
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
+  add_duration_flag(app, duration_s);
   app.add_flag("--json", json_summary, "at the end, print the poses received, dropped and pushed as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
     const Page page(page_dir.empty() ? std::filesystem::path(data_path("view")) : std::filesystem::path(page_dir));

@@ -12,6 +12,7 @@
 #include "usolver/core/clock.hpp"
 #include "usolver/core/host_port.hpp"
 #include "usolver/receiver/receiver.hpp"
+#include "usolver/tools/stop_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 #include "usolver/vmc/vmc_avatar.hpp"
 
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--from", options.endpoint, "usolver-live's (or usolver-proxy's) endpoint to connect")->capture_default_str();
   app.add_option("--to", to, "HOST[:PORT] of the VMC receiver (default port 39539)")->capture_default_str();
   app.add_option("--subject", options.subject, "the subject to send (default: the first one seen)");
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until Ctrl-C)");
+  add_duration_flag(app, duration_s);
   app.add_flag("--json", json, "at the end, print poses, bundles and drops as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
     const auto destination = parse_destination(to);
