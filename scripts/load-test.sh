@@ -3,7 +3,7 @@
 # 120 Hz take replayed at twice real time), solved live by 1, 2, ... usolver-live workers sharded
 # by subject name behind usolver-proxy, received by one usolver-listen. Prints one markdown row per
 # worker count: frames sent, poses received, skipped, receive->publish latency in the workers,
-# pipeline latency at the listener, and the workers' CPU.
+# pipeline latency at the listener, the workers' CPU, and the actors online calibration published.
 # Usage: scripts/load-test.sh [subjects=8] ["worker counts"="1 2 4"] [--model M or other usolver-live flags...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,8 +14,8 @@ bin=build/bin
 capture=replay/data/cmu_01_01.c3d
 run_dir=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$run_dir"' EXIT
-echo "| workers | frames sent | poses received | skipped | worker p99 (ms) | listener p50 / p99 (ms) | worker CPU (s each) | wall (s) |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| workers | frames sent | poses received | skipped | worker p99 (ms) | listener p50 / p99 (ms) | worker CPU (s each) | wall (s) | actors published |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for workers in $counts; do
   d="$run_dir/$workers"
   mkdir -p "$d"
@@ -39,8 +39,9 @@ for workers in $counts; do
   kill -INT "$proxy"
   wait "$proxy"
   sent=$(grep -o 'sent [0-9]*' "$d/replay.err" | grep -o '[0-9]*')
-  jq -s --arg w "$workers" --arg sent "$sent" --arg wall "$wall" --slurpfile l "$d/listen.json" -r '
+  actors=$(cat "$d"/live*.err | grep -c "actor calibrated" || true)  # online calibration's, over every subject
+  jq -s --arg w "$workers" --arg sent "$sent" --arg wall "$wall" --arg actors "$actors" --slurpfile l "$d/listen.json" -r '
     "| \($w) | \($sent) | \($l[0].frames) | \(map(.skipped) | add) | \(map(.latency_ms.p99 * 100 | round / 100) | join(" / ")) | " +
     "\($l[0].pipeline_latency_ms.p50 * 100 | round / 100) / \($l[0].pipeline_latency_ms.p99 * 100 | round / 100) | " +
-    "\(map(.cpu_s * 10 | round / 10) | join(" / ")) | \($wall | tonumber * 10 | round / 10) |"' "$d"/live*.json
+    "\(map(.cpu_s * 10 | round / 10) | join(" / ")) | \($wall | tonumber * 10 | round / 10) | \($actors) |"' "$d"/live*.json
 done

@@ -98,8 +98,8 @@ int main(int argc, char** argv) {
   app.add_option("--freeze-calibration-after", engine.calibration_freeze_s,
                  "stop refining each subject's calibration after this many seconds of its stream (0 = never)")
       ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--calibration-nice", engine.calibration_nice, "the online calibration thread's nice value: 19 (the default) "
-                 "gives it what the solves leave, lower values a larger share of a saturated machine (docs/stage-network.md)")
+  app.add_option("--calibration-nice", engine.calibration_nice, "the online calibration thread's nice value, 0..19: its share "
+                 "of a busy core (5: about a quarter against one busy process; 19: what is left, which may be nothing; docs/stage-network.md)")
       ->check(CLI::Range(0, 19))->capture_default_str();
   app.add_option("--model", engine.model_path, "U-Solver model file (default: the shipped streaming model, which solves every frame; "
                  "a window model such as usolver-cmu41 solves the newest window when it can)");

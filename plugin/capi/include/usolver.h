@@ -84,6 +84,9 @@ typedef struct usolver_options {
                                     given back (counted in subjects_dropped); default 5; 0 = never */
   float max_marker_distance_mm;  /* a marker farther than this from the origin is treated as missing
                                     (counted in out_of_range); default 20000 (20 m); 0 = no limit */
+  /* ABI 3, appended (a smaller struct_size keeps the default) */
+  int32_t calibration_nice;      /* the online calibration thread's nice value, 0..19: its share of a
+                                    busy core; default 5 (docs/stage-network.md) */
 } usolver_options;
 
 /* SMPTE timecode of a frame; rate_num / rate_den frames per second (e.g. 30000/1001); subframe

@@ -21,6 +21,7 @@ void default_options(usolver_options* out) {
   out->online_calibration = 1;
   out->subject_timeout_s = 5;
   out->max_marker_distance_mm = 20000;
+  out->calibration_nice = 5;
 }
 
 namespace {

@@ -16,12 +16,13 @@
 namespace usolver {
 namespace {
 
-// A calibration is background work: at nice 19 it takes about 1.5 % of a core that solve threads
-// want, so every frame is still solved on time and a saturated machine still calibrates, slowly
-// (SCHED_IDLE's share is a fifth of that: beside two training runs no calibration ever ended).
-// The worker stays there for its whole life: the solve thread never waits on its lock (offer and
-// take only try it), so nothing inverts, and an unprivileged thread could not return to nice 0.
-void lower_this_threads_priority() { setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19); }
+// A calibration is background work with a guaranteed share: at nice 5 (the default) it gets about
+// a quarter of a core against one busy nice-0 process, so a saturated machine still calibrates
+// within seconds (at nice 19, 1.5 %, beside two busy processes no actor came in a 23-s take; at
+// SCHED_IDLE none ever did beside two training runs). The worker stays there for its whole life:
+// the solve thread never waits on its lock (offer and take only try it), so nothing inverts, and an
+// unprivileged thread could not go back to a lower nice value.
+void lower_this_threads_priority(int nice) { setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), nice); }
 
 constexpr double gate_tolerance_mm = 0.1;  // a refit this much worse on the held-back frames still ties
 
@@ -144,7 +145,7 @@ SubjectCalibration OnlineCalibration::state(const std::string& name) const {
 }
 
 void OnlineCalibration::work() {
-  lower_this_threads_priority();
+  lower_this_threads_priority(options_.nice);
   const int M = template_.markers();
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stopping_) {

@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   CHECK(api->create(bad_model, "raw", NULL, &engine) == USOLVER_ERROR_INPUT);
   CHECK(strstr(api->last_error(), "not_a_model.safetensors") != NULL);
   api->default_options(&options);
+  CHECK(options.calibration_nice == 5); /* online calibration's share of a busy core */
   options.solver = "magic";
   CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
   options.struct_size = 4;
@@ -102,13 +103,15 @@ int main(int argc, char** argv) {
   {
     const int32_t too_big[3] = {2000, 2147483647, 2147483647};
     int k;
-    for (k = 0; k < 4; ++k) {
+    for (k = 0; k < 6; ++k) {
       api->default_options(&options);
       options.solver = "cluster";
       if (k == 0) options.threads = too_big[0];
       if (k == 1) options.frames_in_flight = too_big[1];
       if (k == 2) options.poses_queued = too_big[2];
       if (k == 3) options.max_subjects = 0;
+      if (k == 4) options.calibration_nice = -1; /* a negative nice would need privileges */
+      if (k == 5) options.calibration_nice = 20;
       CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
       CHECK(strstr(api->last_error(), "expected") != NULL);
       CHECK(engine == NULL);

@@ -64,20 +64,36 @@ std::map<std::string, std::pair<int, int>> nice_and_policy_of_threads() {
 
 }  // namespace
 
-// Background work that still gets a share of a saturated machine: nice 19 under the ordinary
-// policy (SCHED_IDLE's share of a busy core is a fifth of nice 19's).
-TEST(OnlineCalibration, TheWorkerRunsAtNice19UnderTheOrdinaryPolicy) {
+// Background work with a guaranteed share of a saturated machine: nice 5 under the ordinary
+// policy (nice 19 starved it beside two busy processes; SCHED_IDLE's share is a fifth of that).
+TEST(OnlineCalibration, TheWorkerRunsAtNice5UnderTheOrdinaryPolicy) {
   const Toy toy;
   const auto before = nice_and_policy_of_threads();
   OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, {});
   std::pair<int, int> worker{-100, -1};
-  for (int i = 0; i < 100 && worker.first != 19; ++i) {  // the worker lowers itself as it starts
+  for (int i = 0; i < 100 && worker.first != 5; ++i) {  // the worker lowers itself as it starts
     for (const auto& [tid, t] : nice_and_policy_of_threads())
       if (!before.count(tid)) worker = t;
     std::this_thread::sleep_for(10ms);
   }
-  EXPECT_EQ(worker.first, 19);
+  EXPECT_EQ(worker.first, 5);
   EXPECT_EQ(worker.second, SCHED_OTHER);
+}
+
+// usolver-live --calibration-nice: another share, asked for.
+TEST(OnlineCalibration, TheWorkerRunsAtTheNiceValueAskedFor) {
+  const Toy toy;
+  const auto before = nice_and_policy_of_threads();
+  OnlineCalibrationOptions o;
+  o.nice = 10;
+  OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+  int worker = -100;
+  for (int i = 0; i < 100 && worker != 10; ++i) {
+    for (const auto& [tid, t] : nice_and_policy_of_threads())
+      if (!before.count(tid)) worker = t.first;
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(worker, 10);
 }
 
 TEST(OnlineCalibration, AFirstEstimateAfterTheFirstSecondsThenRefinements) {

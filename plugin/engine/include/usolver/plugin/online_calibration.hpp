@@ -3,7 +3,7 @@
 // a few seconds of motion, refined while it runs, until frozen. A new actor is published only when
 // it can be a person's (fit::implausibility) and explains the newest frames, which it was not
 // calibrated on, better than the current one; Status says why one was refused. The bundle adjustment runs on a
-// worker thread of its own at nice 19, never on the solve thread, which never waits for it.
+// worker thread of its own at a lowered priority (OnlineCalibrationOptions::nice), never on the solve thread, which never waits for it.
 #include <condition_variable>
 #include <cstdint>
 #include <map>
@@ -29,6 +29,11 @@ struct OnlineCalibrationOptions : fit::CalibrationSchedule {
   /// residual) as the current one, or the template before the first, does.
   bool hold_back = true;
   double freeze_after_s = 0;  ///< > 0: no refinement after this many stream seconds
+  /// The worker thread's nice value (0..19): its share of a busy core. The default, 5, was chosen
+  /// with scripts/calibration-share.sh and scripts/load-test.sh (docs/stage-network.md): beside
+  /// two busy processes it still gives the first actor within about 5 s, where 19 gave none in a
+  /// 23-s take, and no solve latency or skipped frame was measured to move between 19 and 0.
+  int nice = 5;
 };
 
 class OnlineCalibration {
