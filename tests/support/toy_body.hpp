@@ -2,6 +2,7 @@
 // A seven-joint body with four markers per joint and a smooth synthetic motion for it, so the
 // kinematic fit's tests know the exact answer.
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "usolver/fit/kinematic_body.hpp"
@@ -59,6 +60,35 @@ inline std::vector<float> markers(const usolver::fit::KinematicBody& b, const Po
     for (int k = 0; k < 3; ++k) x.push_back(static_cast<float>(q[k]));
   }
   return x;
+}
+
+/// An actor unlike `templ`: every bone 8 % longer, every marker moved by up to 25 mm.
+inline usolver::fit::KinematicBody unlike(const usolver::fit::KinematicBody& templ) {
+  usolver::fit::KinematicBody a = templ;
+  for (int j = 1; j < a.joints(); ++j) a.bone_mm[j] *= 1.08;
+  for (int m = 0; m < a.markers(); ++m) a.marker_mm[m] += Vec3(std::sin(1.7 * m), std::cos(2.3 * m), std::sin(0.9 * m + 1)) * 14.0;
+  return a;
+}
+
+/// A take of a body's motion: markers * 3 floats a frame (mm), every marker observed, and the poses.
+struct Take {
+  std::vector<float> xyz;
+  std::vector<std::uint8_t> seen;
+  int frames = 0;
+  std::vector<Pose> poses;
+};
+
+/// `frames` frames of the body's markers; `motion` scales the pose's time (0: one pose held).
+inline Take take_of(const usolver::fit::KinematicBody& b, int frames, double motion) {
+  Take t;
+  t.frames = frames;
+  for (int f = 0; f < frames; ++f) {
+    t.poses.push_back(pose(b, static_cast<int>(f * motion)));
+    const auto x = markers(b, t.poses.back());
+    t.xyz.insert(t.xyz.end(), x.begin(), x.end());
+  }
+  t.seen.assign(static_cast<std::size_t>(frames) * b.markers(), 1);
+  return t;
 }
 
 }  // namespace toy

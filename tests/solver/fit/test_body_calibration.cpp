@@ -12,36 +12,13 @@ using namespace usolver::fit;
 
 namespace {
 
-// An actor unlike the template: every bone 8 % longer, every marker moved by up to 25 mm.
-KinematicBody actor_of(const KinematicBody& templ) {
-  KinematicBody a = templ;
-  for (int j = 1; j < a.joints(); ++j) a.bone_mm[j] *= 1.08;
-  for (int m = 0; m < a.markers(); ++m) a.marker_mm[m] += Vec3(std::sin(1.7 * m), std::cos(2.3 * m), std::sin(0.9 * m + 1)) * 14.0;
-  return a;
-}
-
-struct Take {
-  std::vector<float> xyz;
-  std::vector<std::uint8_t> seen;
-  int frames = 0;
-};
-
-// `frames` frames of the actor's markers; `motion` scales the pose's time (0: one pose held).
-Take take_of(const KinematicBody& actor, int frames, double motion) {
-  Take t;
-  t.frames = frames;
-  for (int f = 0; f < frames; ++f) {
-    const auto x = toy::markers(actor, toy::pose(actor, static_cast<int>(f * motion)));
-    t.xyz.insert(t.xyz.end(), x.begin(), x.end());
-  }
-  t.seen.assign(static_cast<std::size_t>(frames) * actor.markers(), 1);
-  return t;
-}
+using toy::Take;
+using toy::take_of;
 
 }  // namespace
 
 TEST(BodyCalibration, RecoversAnActorsBonesAndMarkersFromARangeOfMotion) {
-  const KinematicBody templ = toy::body(), actor = actor_of(templ);
+  const KinematicBody templ = toy::body(), actor = toy::unlike(templ);
   const Take t = take_of(actor, 400, 1.0);
   CalibrationOptions options;
   options.residual_mm = 2;
@@ -84,7 +61,7 @@ TEST(BodyCalibration, PicksFramesOfDifferentPoses) {
 }
 
 TEST(BodyCalibration, ATakeWithTooLittleMotionIsReportedAsPoorlyConstrained) {
-  const KinematicBody templ = toy::body(), actor = actor_of(templ);
+  const KinematicBody templ = toy::body(), actor = toy::unlike(templ);
   const Take t = take_of(actor, 200, 0.0);  // one pose, held
   const BodyCalibration cal = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames);
   int weak_bones = 0;
@@ -111,7 +88,7 @@ TEST(BodyCalibration, NoUsableFrameLeavesTheTemplate) {
 // calibration look like garbage (median RMS 133 mm on usolver-eval's synthetic takes) and
 // usolver-eval's calibrated protocol stopped. Each marker's median residual is what it judges.
 TEST(BodyCalibration, ThePapersNoiseLeavesEachMarkersMedianResidualSmall) {
-  const KinematicBody templ = toy::body(), actor = actor_of(templ);
+  const KinematicBody templ = toy::body(), actor = toy::unlike(templ);
   Take t = take_of(actor, 400, 1.0);
   motion::Rng rng(11);
   std::vector<int> neighbour(static_cast<std::size_t>(actor.markers()));
