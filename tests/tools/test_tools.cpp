@@ -590,6 +590,9 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
     EXPECT_NE(std::find(placed.begin(), placed.end(), "lfemur"), placed.end()) << r["take"];
     EXPECT_NE(std::find(placed.begin(), placed.end(), "rfemur"), placed.end()) << r["take"];
   }
+  // Guided by U-Solver's joints, cmu-01_01's actor lands within 12 mm of the oracle (10.3; 44.0 unguided).
+  EXPECT_LT(j["actor_error"][0]["guided_mean_joint_mm"].get<double>(), 12.0);
+  EXPECT_LT(j["actor_error"][0]["ik_guided_mpjpe_mm"].get<double>(), j["actor_error"][0]["ik_calibrated_mpjpe_mm"].get<double>());
   EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
   EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13
   EXPECT_NEAR(j["actor_error"][2]["ik_oracle_mpjpe_mm"].get<double>(), 9.6, 1.5);   // cmu-02_01

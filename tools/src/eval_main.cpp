@@ -54,6 +54,11 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   };
   per("Per joint", info.joints, [](const Evaluation::ActorError& r) { return r.joint_mm; });
   per("Per marker", info.markers, [](const Evaluation::ActorError& r) { return r.marker_mm; });
+  std::printf("\nGuided by U-Solver (the calibration given the shipped window model's joints over the take as points each joint "
+              "passes through)\n\n| take | guided actor, joints mean mm | ik --calibrate, guided, MPJPE mm | "
+              "ik --calibrate --skeleton, guided, MPJPE mm |\n|---|---:|---:|---:|\n");
+  for (const auto& r : rows)
+    std::printf("| %s | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.guided_mean_joint_mm, r.ik_guided_mpjpe_mm, r.ik_guided_skeleton_mpjpe_mm);
   std::printf("\nHow well each actor explains the markers: median marker residual of ik's fit of the whole take, mm\n\n"
               "| take | usolver-calibrate's actor | oracle actor |\n|---|---:|---:|\n");
   for (const auto& r : rows) std::printf("| %s | %.1f | %.1f |\n", r.take.c_str(), r.calibrated_marker_median_mm, r.oracle_marker_median_mm);
@@ -85,7 +90,9 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
                      {"ik_template_mpjpe_mm", r.ik_template_mpjpe_mm}, {"ik_calibrated_mpjpe_mm", r.ik_calibrated_mpjpe_mm},
                      {"ik_oracle_mpjpe_mm", r.ik_oracle_mpjpe_mm}, {"oracle_rms_mm", r.oracle_rms_mm},
                      {"skeleton_mean_marker_mm", r.skeleton_mean_marker_mm}, {"ik_skeleton_mpjpe_mm", r.ik_skeleton_mpjpe_mm},
-                     {"calibrated_marker_median_mm", r.calibrated_marker_median_mm}, {"oracle_marker_median_mm", r.oracle_marker_median_mm}});
+                     {"calibrated_marker_median_mm", r.calibrated_marker_median_mm}, {"oracle_marker_median_mm", r.oracle_marker_median_mm},
+                     {"guided_mean_joint_mm", r.guided_mean_joint_mm}, {"ik_guided_mpjpe_mm", r.ik_guided_mpjpe_mm},
+                     {"ik_guided_skeleton_mpjpe_mm", r.ik_guided_skeleton_mpjpe_mm}});
     for (std::size_t i = 0; i < rows.size(); ++i)
       for (const auto& f : rows[i].functional)
         out[i]["functional_joints"].push_back({{"joint", f.joint}, {"pinned_axes", f.pinned_axes}, {"mean_mm", f.mean_mm}});

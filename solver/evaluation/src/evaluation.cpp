@@ -324,6 +324,7 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     }
     return a.empty() ? 0.0 : sum / static_cast<double>(a.size());
   };
+  const std::unique_ptr<TakeSolver> guide = make_take_solver("usolver");
   std::vector<ActorError> out;
   for (const RealTake& r : real_) {
     ActorError e;
@@ -347,6 +348,18 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.skeleton_mean_marker_mm = distances(fit::centred_rest_pose(on_bones.body).markers, want.markers, nullptr);
     ik.use_actor(on_bones);
     e.ik_skeleton_mpjpe_mm = mpjpe(r);
+    // Guided by U-Solver: its published joints (rigid on the template's bones) over the take.
+    guide->use_layout(r.held_out);
+    const std::vector<float> y = guide->solve(r.slotted, Protocol::offline, r.rate_hz);
+    std::vector<float> guides;
+    guides.reserve(y.size() / kJointValues * 3);
+    for (std::size_t i = 0; i + kJointValues <= y.size(); i += kJointValues) guides.insert(guides.end(), {y[i + 6], y[i + 7], y[i + 8]});
+    const fit::Actor guided = fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, nullptr, &guides);
+    e.guided_mean_joint_mm = distances(fit::centred_rest_pose(guided.body).joints, want.joints, nullptr);
+    ik.use_actor(guided);
+    e.ik_guided_mpjpe_mm = mpjpe(r);
+    ik.use_actor(fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, &oracle.bone_mm, &guides));
+    e.ik_guided_skeleton_mpjpe_mm = mpjpe(r);
     e.calibrated_marker_median_mm = median_marker_residual_mm(calibrated.body, r.slotted);
     e.oracle_marker_median_mm = median_marker_residual_mm(oracle, r.slotted);
     // The joint centres the take's own motion gives, against the solve's joints in the same frames.

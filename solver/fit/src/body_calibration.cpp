@@ -242,10 +242,9 @@ std::vector<int> pick_varied_frames(const Problem& pr, const FitOptions& fit, in
   return picked;
 }
 
-}  // namespace
-
-BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
-                               const FitOptions& fit, const CalibrationOptions& options) {
+// calibrate_body on a template whose markers from `real` on are guides: offset 0, held there.
+BodyCalibration calibrate(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
+                          const FitOptions& fit, const CalibrationOptions& options, int real) {
   const int J = templ.joints(), M = templ.markers();
   Problem pr{templ, xyz_mm, observed, {}, fit.robust_mm, 1.0 / (options.residual_mm * options.residual_mm), {}, {}};
   BodyCalibration out;
@@ -272,7 +271,9 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
   }
   std::vector<Vec3> marker_sigma;
   for (int m = 0; m < M; ++m) {
-    marker_sigma.push_back((m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : Vec3::Constant(20)).cwiseMax(5.0));
+    marker_sigma.push_back(m >= real ? Vec3::Constant(1e-3)
+                                     : Vec3((m < static_cast<int>(templ.marker_sigma_mm.size()) ? templ.marker_sigma_mm[m] : Vec3::Constant(20))
+                                                .cwiseMax(5.0)));
     pr.marker_weight.push_back(marker_sigma.back().array().square().inverse().matrix());
   }
 
@@ -297,7 +298,7 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
       std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2), distances.end());
       out.residuals[m].median_mm = distances[distances.size() / 2];
     }
-    sq += msq, n += out.residuals[m].frames;
+    if (m < real) sq += msq, n += out.residuals[m].frames;  // the guides are not the markers' residual
   }
   out.rms_mm = n ? std::sqrt(sq / n) : 0;
   Normal normal;
@@ -329,6 +330,36 @@ BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, 
     const double along_weak = std::sqrt(std::max(u.dot(C_weak.block<3, 3>(pr.bone(j), pr.bone(j)) * u), 0.0));
     out.bones[j].poorly_constrained = along_weak > options.poorly_constrained * bone_sigma[j].x();
   }
+  return out;
+}
+
+}  // namespace
+
+BodyCalibration calibrate_body(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
+                               const FitOptions& fit, const CalibrationOptions& options) {
+  if (!options.guide_joints_mm) return calibrate(templ, xyz_mm, observed, frames, fit, options, templ.markers());
+  const int J = templ.joints(), M = templ.markers(), W = M + J - 1;
+  KinematicBody guided = templ;
+  for (int j = 1; j < J; ++j) {
+    guided.marker_joint.push_back(j);
+    guided.marker_mm.push_back(Vec3::Zero());
+    guided.marker_sigma_mm.push_back(Vec3::Zero());  // held: calibrate() gives guides a micrometre
+  }
+  std::vector<float> xyz(static_cast<std::size_t>(frames) * W * 3);
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(frames) * W);
+  for (int f = 0; f < frames; ++f) {
+    const std::size_t in = static_cast<std::size_t>(f) * M, at = static_cast<std::size_t>(f) * W;
+    std::copy_n(xyz_mm + 3 * in, 3 * M, xyz.begin() + 3 * at);
+    std::copy_n(observed + in, M, seen.begin() + at);
+    for (int j = 1; j < J; ++j) {
+      const float* g = options.guide_joints_mm + (static_cast<std::size_t>(f) * J + j) * 3;
+      std::copy_n(g, 3, xyz.begin() + 3 * (at + M + j - 1));
+      seen[at + M + j - 1] = std::isfinite(g[0]) && std::isfinite(g[1]) && std::isfinite(g[2]);
+    }
+  }
+  BodyCalibration out = calibrate(guided, xyz.data(), seen.data(), frames, fit, options, M);
+  out.body.marker_joint.resize(M), out.body.marker_mm.resize(M), out.body.marker_sigma_mm = templ.marker_sigma_mm;
+  out.residuals.resize(M), out.markers.resize(M);
   return out;
 }
 

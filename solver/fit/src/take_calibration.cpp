@@ -7,7 +7,7 @@ namespace usolver::fit {
 
 Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
                           int first, int count, int picks, BodyCalibration* report,
-                          const std::vector<motion::Vec3>* skeleton_bones_mm) {
+                          const std::vector<motion::Vec3>* skeleton_bones_mm, const std::vector<float>* guide_joints_mm) {
   if (layout.names() != info.markers) throw BadInputError("calibration: layout " + layout.name + "'s markers are not the model's slots");
   if (skeleton_bones_mm && skeleton_bones_mm->size() != info.joints.size())
     throw BadInputError("calibration: the given skeleton has " + std::to_string(skeleton_bones_mm->size()) + " of the profile's joints, expected " +
@@ -19,6 +19,12 @@ Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout&
   CalibrationOptions options;
   options.max_frames = picks;
   options.fixed_bones = skeleton_bones_mm != nullptr;
+  if (guide_joints_mm) {
+    if (guide_joints_mm->size() != static_cast<std::size_t>(slotted.frame_count) * info.joints.size() * 3)
+      throw BadInputError("calibration: the guides hold " + std::to_string(guide_joints_mm->size()) + " floats, expected " +
+                          std::to_string(slotted.frame_count) + " frames of " + std::to_string(info.joints.size()) + " joints * 3");
+    options.guide_joints_mm = guide_joints_mm->data() + skip * info.joints.size() * 3;
+  }
   BodyCalibration own;
   if (!report) report = &own;
   Actor actor = calibrate_actor(templ, info.joints, info.skeleton_profile, layout, slotted.positions_mm.data() + skip * M * 3,

@@ -110,3 +110,27 @@ TEST(BodyCalibration, ThePapersNoiseLeavesEachMarkersMedianResidualSmall) {
   for (const auto& r : cal.residuals) judged.push_back(r.median_mm);
   EXPECT_EQ(implausibility(cal.body, templ, joints, judged, t.xyz.data(), t.seen.data(), cal.frames), "");
 }
+
+// Another solver's joints (a network's) guide what the markers leave free: one pose held pins no
+// joint centre, yet with the actor's joints given the bones come out right.
+TEST(BodyCalibration, GuidesPlaceTheJointsAStillTakeCannot) {
+  const KinematicBody templ = toy::body(), actor = toy::unlike(templ);
+  const Take t = take_of(actor, 200, 0.0);
+  std::vector<float> guides;
+  for (const auto& p : t.poses)
+    for (const Vec3& q : p.p_WJ) guides.insert(guides.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
+  auto worst_bone = [&](const KinematicBody& b) {
+    double worst = 0;
+    for (int j = 1; j < actor.joints(); ++j) worst = std::max(worst, (b.bone_mm[j] - actor.bone_mm[j]).norm());
+    return worst;
+  };
+  CalibrationOptions options;
+  options.residual_mm = 2;
+  const double unguided = worst_bone(calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames, {}, options).body);
+  options.guide_joints_mm = guides.data();
+  const BodyCalibration guided = calibrate_body(templ, t.xyz.data(), t.seen.data(), t.frames, {}, options);
+  EXPECT_LT(worst_bone(guided.body), 3.0);  // mm, from bones up to 34 mm off (one frame: the priors still pull a little)
+  EXPECT_GT(unguided, 10.0);
+  EXPECT_EQ(guided.body.markers(), templ.markers());  // the guides are not the actor's markers
+  EXPECT_EQ(guided.residuals.size(), static_cast<std::size_t>(templ.markers()));
+}

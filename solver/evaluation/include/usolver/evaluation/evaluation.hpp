@@ -87,6 +87,10 @@ class Evaluation {
     /// the oracle's bones, their mean distance to the oracle's and ik's MPJPE with that actor.
     double skeleton_mean_marker_mm = 0, ik_skeleton_mpjpe_mm = 0;
     double oracle_rms_mm = 0;                 ///< the oracle's own marker residual (the solve's)
+    /// Guided (fit::CalibrationOptions::guide_joints_mm) by the shipped U-Solver window model's
+    /// published joints on the template: the calibrated actor's mean joint distance to the
+    /// oracle, ik's MPJPE with it, and the same on the oracle's bones (--skeleton).
+    double guided_mean_joint_mm = 0, ik_guided_mpjpe_mm = 0, ik_guided_skeleton_mpjpe_mm = 0;
     /// How well each actor explains the markers: the median marker residual of ik's fit of the
     /// whole take with usolver-calibrate's actor and with the oracle, mm.
     double calibrated_marker_median_mm = 0, oracle_marker_median_mm = 0;

@@ -23,6 +23,11 @@ struct CalibrationOptions {
   /// fraction of its prior's (on average over its axes), a bone length whose posterior with every
   /// prior ten times wider does: the priors, not the markers, decided it.
   double poorly_constrained = 0.75;
+  /// Guides (not owned): per frame of the stretch, every joint's position as another solver (a
+  /// network) places it, frames * joints * 3 floats, mm world, NaN where it has none. Each joint
+  /// but the root then rides its own marker at offset 0, observed there: where the markers alone
+  /// leave a joint free (a knee along its axis), the guide decides (docs/calibration.md).
+  const float* guide_joints_mm = nullptr;
 };
 
 /// How well the take pinned down one marker offset or bone.

@@ -16,9 +16,11 @@ namespace usolver::fit {
 /// marker offsets and info's reference skeleton as the template; `picks` frames for pose variety.
 /// `skeleton_bones_mm` (the profile's bones, J of them, as motion::profile_bones_of_file gives a
 /// stage's own skeleton): those bones are the actor's, and only its markers are calibrated.
-/// Throws BadInputError saying why when the markers give no plausible actor (actor_plausibility.hpp).
+/// `guide_joints_mm` (slotted's frames * J * 3, mm world; CalibrationOptions::guide_joints_mm):
+/// another solver's joints guide the calibration. Throws BadInputError saying why when the
+/// markers give no plausible actor (actor_plausibility.hpp).
 Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
                     int first = 0, int count = -1, int picks = 60, BodyCalibration* report = nullptr,
-                    const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr);
+                    const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr, const std::vector<float>* guide_joints_mm = nullptr);
 
 }  // namespace usolver::fit
