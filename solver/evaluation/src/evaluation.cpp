@@ -349,11 +349,7 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     ik.use_actor(on_bones);
     e.ik_skeleton_mpjpe_mm = mpjpe(r);
     // Guided by U-Solver: its published joints (rigid on the template's bones) over the take.
-    guide->use_layout(r.held_out);
-    const std::vector<float> y = guide->solve(r.slotted, Protocol::offline, r.rate_hz);
-    std::vector<float> guides;
-    guides.reserve(y.size() / kJointValues * 3);
-    for (std::size_t i = 0; i + kJointValues <= y.size(); i += kJointValues) guides.insert(guides.end(), {y[i + 6], y[i + 7], y[i + 8]});
+    const std::vector<float> guides = guide_joints(*guide, r.held_out, r.slotted, r.rate_hz);
     const fit::Actor guided = fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, nullptr, &guides);
     e.guided_mean_joint_mm = distances(fit::centred_rest_pose(guided.body).joints, want.joints, nullptr);
     ik.use_actor(guided);

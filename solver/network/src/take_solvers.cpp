@@ -232,6 +232,19 @@ std::string default_take_solver_model(const std::string& name) {
                                                    : kWindowModel);
 }
 
+std::vector<float> guide_joints(TakeSolver& guide, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
+                                double rate_hz) {
+  guide.use_layout(layout);
+  const std::vector<float> y = guide.solve(slotted, Protocol::offline, rate_hz);
+  std::vector<float> joints;
+  joints.reserve(y.size() / motion::kJointValues * 3);
+  for (std::size_t i = 0; i + motion::kJointValues <= y.size(); i += motion::kJointValues) {
+    const motion::Vec3 p = motion::joint_position_mm(&y[i]);
+    joints.insert(joints.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  }
+  return joints;
+}
+
 std::unique_ptr<TakeSolver> make_take_solver(const std::string& name, const std::string& model, int batch, int threads) {
   const std::string path = model.empty() ? default_take_solver_model(name) : model;
   if (name == "usolver" || name == "usolver-stream") return std::make_unique<NetworkTakeSolver>(path, "usolver", false, batch, threads);

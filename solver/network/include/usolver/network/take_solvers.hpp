@@ -58,6 +58,12 @@ class TakeSolver {
   virtual void use_layout(const motion::MarkerLayout&) {}
 };
 
+/// What guides a take's calibration (fit::CalibrationOptions::guide_joints_mm): the joints of
+/// `guide`'s offline solve of `slotted` on the template of `layout` (its published rigid pose),
+/// frames * J * 3 floats, mm world. The guide keeps that layout afterwards.
+std::vector<float> guide_joints(TakeSolver& guide, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
+                                double rate_hz);
+
 /// (name, what it is) of every solver make_take_solver knows.
 const std::vector<std::pair<std::string, std::string>>& take_solver_names();
 /// The names alone, and the lines "  name: what it is" for a tool's --help.
