@@ -145,9 +145,9 @@ SphereFit fit_sphere(const std::vector<std::vector<Vec3>>& y, const Vec3& c0, co
         const Vec3& p = yi[k];
         const double e = d[k] - r;
         const Vec3 J = -(p - out.c) / std::max(d[k], 1e-9) + u_mean;
-        const double w = scale * detail::robust_weight(e * e, o.robust_mm);
-        A += w * J * J.transpose();
-        g += w * J * e;
+        const double weight = scale * detail::robust_weight(e * e, o.robust_mm);
+        A += weight * J * J.transpose();
+        g += weight * J * e;
         if (std::abs(e) < 3 * o.robust_mm) sq += e * e, ++n;  // the inliers' scatter
       }
     }

@@ -2,8 +2,8 @@
 // Functional joint centres: where a take's own motion puts each joint, from the markers alone.
 // A child segment's markers, seen from its parent segment's frame, turn about the joint between
 // them: a sphere fit finds a ball joint's centre, and a hinge's axis (a knee, an elbow), whose
-// position along the axis no motion shows and stays where the template has it. A joint whose
-// two markers straddle it (a wrist) is their midpoint.
+// position along the axis no motion shows and stays where the template has it. A joint that lies
+// between its own two markers (within pair_within_mm of their midpoint) is that midpoint.
 #include <cstdint>
 #include <string>
 #include <vector>
