@@ -84,7 +84,9 @@ typedef struct usolver_options {
                                     given back (counted in subjects_dropped); default 5; 0 = never */
   float max_marker_distance_mm;  /* a marker farther than this from the origin is treated as missing
                                     (counted in out_of_range); default 20000 (20 m); 0 = no limit */
-  /* ABI 3, appended (a smaller struct_size keeps the default) */
+  /* ABI 3, appended after its first release, whose struct ended here (64 bytes on LP64, the last 4
+     padding): what follows is read only when struct_size reaches past it, else keeps its default */
+  int32_t reserved;              /* not read: keeps the fields below clear of that padding */
   int32_t calibration_nice;      /* the online calibration thread's nice value, 0..19: its share of a
                                     busy core; default 5 (docs/stage-network.md) */
 } usolver_options;

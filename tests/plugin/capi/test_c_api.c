@@ -118,6 +118,17 @@ int main(int argc, char** argv) {
     }
   }
 
+  /* A host built against ABI 3's first header: its options end where `reserved` is (the padding
+     of its 64 bytes, whatever that holds); what lies past its struct_size is not read. */
+  api->default_options(&options);
+  options.solver = "cluster";
+  options.struct_size = (uint32_t)offsetof(usolver_options, calibration_nice);
+  options.reserved = -1;
+  options.calibration_nice = -1; /* would be refused, were it read */
+  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
+  if (engine) api->destroy(engine);
+  engine = NULL;
+
   /* A host built against ABI 1 is still served: its options end before max_subjects and its
      counters have no struct_size (11 totals); nothing past them is written. */
   {
