@@ -30,7 +30,6 @@ class Stretch {
  public:
   Stretch(const KinematicBody& body, const float* xyz, const std::uint8_t* observed, int frames)
       : body_(body), xyz_(xyz), observed_(observed), frames_(frames) {}
-  int frames() const { return frames_; }
   bool seen(const Point& p, int f, Vec3& x) const {
     if (p.centre) {
       x = (*p.centre)[f];
