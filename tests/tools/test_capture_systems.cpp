@@ -121,7 +121,9 @@ TEST(CaptureSystems, IngestDumpsEveryMessageOfARealMotiveSession) {
     if (j["type"] == "frame") {
       for (const char* key : {"frame", "timestamp_s", "marker_sets", "unlabeled", "rigid_bodies", "labeled"}) ASSERT_TRUE(j.contains(key)) << key;
       const auto n = j["frame"].get<int>();
-      if (frames++) ASSERT_EQ(n, last + 1);
+      if (frames++) {
+        ASSERT_EQ(n, last + 1);
+      }
       last = n;
       const auto& body = j["rigid_bodies"].at(0);
       for (const char* key : {"id", "pos", "quat", "error", "valid"}) ASSERT_TRUE(body.contains(key)) << key;

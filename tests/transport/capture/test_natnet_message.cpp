@@ -183,7 +183,9 @@ TEST(NatNetMessage, FramesAndModelsRoundTripInEveryBitstream) {
     const auto mb = decoded<NatNetModelDef>(encode_natnet(m, v), v);
     EXPECT_EQ(mb.marker_sets.at(0).markers, m.marker_sets[0].markers);
     EXPECT_EQ(mb.rigid_bodies.at(0).markers.size(), 2u);
-    if (v.major >= 4) EXPECT_EQ(mb.rigid_bodies.at(0).marker_names, m.rigid_bodies[0].marker_names);
+    if (v.major >= 4) {
+      EXPECT_EQ(mb.rigid_bodies.at(0).marker_names, m.rigid_bodies[0].marker_names);
+    }
     EXPECT_EQ(mb.skeletons.at(0).bones.at(0).name, "Body_Hip");
   }
 }
