@@ -13,6 +13,7 @@
 #include "process.hpp"
 #include "test_paths.hpp"
 #include "usolver/fit/actor.hpp"
+#include "usolver/network/shipped_models.hpp"
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/skeleton.hpp"
@@ -590,9 +591,14 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
     EXPECT_NE(std::find(placed.begin(), placed.end(), "lfemur"), placed.end()) << r["take"];
     EXPECT_NE(std::find(placed.begin(), placed.end(), "rfemur"), placed.end()) << r["take"];
   }
-  // Guided by U-Solver's joints, cmu-01_01's actor lands within 12 mm of the oracle (10.3; 44.0 unguided).
-  EXPECT_LT(j["actor_error"][0]["guided_mean_joint_mm"].get<double>(), 12.0);
-  EXPECT_LT(j["actor_error"][0]["ik_guided_mpjpe_mm"].get<double>(), j["actor_error"][0]["ik_calibrated_mpjpe_mm"].get<double>());
+  // Guided by the streaming model's joints (usolver-calibrate's default), cmu-01_01's actor lands
+  // within 12 mm of the oracle (10.3; 44.0 from the markers alone), and ik with it beats ik with
+  // the markers-only actor on the two takes the guide helps most (17.7 vs 43.0, 45.9 vs 54.1 mm).
+  EXPECT_LT(j["actor_error"][0]["mean_joint_mm"].get<double>(), 12.0);
+  EXPECT_GT(j["actor_error"][0]["markers_only_mean_joint_mm"].get<double>(), 30.0);
+  for (int take : {0, 1})
+    EXPECT_LT(j["actor_error"][take]["ik_calibrated_mpjpe_mm"].get<double>(), j["actor_error"][take]["ik_markers_only_mpjpe_mm"].get<double>())
+        << j["actor_error"][take]["take"];
   EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
   EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13
   EXPECT_NEAR(j["actor_error"][2]["ik_oracle_mpjpe_mm"].get<double>(), 9.6, 1.5);   // cmu-02_01
@@ -674,6 +680,36 @@ TEST(Tools, CalibrateWritesAnActorThatSolveUses) {
   EXPECT_EQ(bad.rc, 3);
   EXPECT_NE(bad.err.find("broken.json: the header: expected version 1, got 2"), std::string::npos) << bad.err;
   EXPECT_EQ(run(dir, "calibrate", {demo_capture(), "-o", dir / "x.json", "--start", "5", "--end", "9999999"}).rc, 3);
+}
+
+// usolver-calibrate and usolver-solve --calibrate are one calibration, guided by the streaming
+// model's joints unless --markers-only; the guide must be a causal model.
+TEST(Tools, CalibrateAndSolveCalibrateShareTheGuidedCalibration) {
+  test::ScratchDir dir;
+  const auto cal = run(dir, "calibrate", {demo_capture(), "-o", dir / "guided.json"}, 120s);
+  ASSERT_EQ(cal.rc, 0) << cal.err;
+  EXPECT_NE(cal.err.find("guide the calibration"), std::string::npos) << cal.err;
+  EXPECT_NE(usolver::fit::load_actor(dir / "guided.json").source.find("guided by U-Solver's joints"), std::string::npos);
+  const auto only = run(dir, "calibrate", {demo_capture(), "-o", dir / "markers.json", "--markers-only"}, 120s);
+  ASSERT_EQ(only.rc, 0) << only.err;
+  EXPECT_EQ(only.err.find("guide the calibration"), std::string::npos) << only.err;
+  const usolver::fit::Actor guided = usolver::fit::load_actor(dir / "guided.json"), markers = usolver::fit::load_actor(dir / "markers.json");
+  EXPECT_NE(markers.source.find("markers only"), std::string::npos) << markers.source;
+  double moved = 0;  // the guide moves the joints the markers leave free
+  for (std::size_t j = 0; j < guided.body.bone_mm.size(); ++j) moved = std::max(moved, (guided.body.bone_mm[j] - markers.body.bone_mm[j]).norm());
+  EXPECT_GT(moved, 5.0);
+  // usolver-solve --calibrate finds the same actor (the same residual, printed to 0.1 mm).
+  char rms[64];
+  std::snprintf(rms, sizeof rms, "RMS residual %.1f mm", guided.rms_mm);
+  const auto solve = run(dir, "solve", {demo_capture(), "-o", dir / "a.csv", "--solver", "ik", "--calibrate"}, 180s);
+  ASSERT_EQ(solve.rc, 0) << solve.err;
+  EXPECT_NE(solve.err.find(rms), std::string::npos) << rms << " in " << solve.err;
+  const auto window = run(dir, "calibrate", {demo_capture(), "-o", dir / "x.json", "--guide", usolver::network::shipped_model(usolver::network::kWindowModel)});
+  EXPECT_EQ(window.rc, 3);
+  EXPECT_NE(window.err.find("causal"), std::string::npos) << window.err;
+  const auto stray = run(dir, "solve", {demo_capture(), "-o", dir / "b.csv", "--solver", "usolver", "--markers-only"});
+  EXPECT_EQ(stray.rc, 3);
+  EXPECT_NE(stray.err.find("expected --calibrate"), std::string::npos) << stray.err;
 }
 
 // The actor model on a real capture: with --actor it solves as that actor, without one it

@@ -8,6 +8,7 @@
 #include "usolver/network/shipped_models.hpp"
 #include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
+#include "usolver/tools/guide_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
 namespace {
@@ -17,6 +18,7 @@ using namespace usolver::motion;
 
 struct Options {
   std::string in, out, model, layout = default_marker_layout_path(), name, skeleton;
+  GuideFlags guide;
   std::int64_t start = -1, end = -1;  // C3D frame numbers, inclusive; -1 = the take's own
   int frames = 60;
 };
@@ -45,13 +47,15 @@ int calibrate(const Options& o, const std::string& command) {
   fit::BodyCalibration report;
   std::vector<Vec3> bones;
   if (!o.skeleton.empty()) bones = profile_bones_of_file(o.skeleton, load_skeleton_profile(default_skeleton_profile_path()));
-  fit::Actor actor = fit::calibrate_take(info, layout, slotted, static_cast<int>(start - first), static_cast<int>(end - start + 1),
-                                             o.frames, &report, o.skeleton.empty() ? nullptr : &bones);
+  const std::vector<Vec3>* given = o.skeleton.empty() ? nullptr : &bones;
+  const int from = static_cast<int>(start - first), count = static_cast<int>(end - start + 1);
+  const std::vector<float> guides = calibration_guides(o.guide, info, layout, slotted, from, count, given);
+  fit::Actor actor = fit::calibrate_take(info, layout, slotted, from, count, o.frames, &report, given, guides.empty() ? nullptr : &guides);
   if (!o.skeleton.empty()) spdlog::info("bones from {} (the stage's skeleton); only the markers were calibrated", o.skeleton);
   if (report.frames.empty()) throw BadInputError(o.in + ": no frame in " + std::to_string(start) + ".." + std::to_string(end) + " sees enough markers to calibrate on");
   actor.name = o.name;
   actor.source = command + " (frames " + std::to_string(start) + ".." + std::to_string(end) + " of " + o.in + ", " +
-                 std::to_string(report.frames.size()) + " picked)";
+                 std::to_string(report.frames.size()) + " picked, " + (o.guide.markers_only ? "markers only" : "guided by U-Solver's joints") + ")";
 
   std::printf("Calibrated %s frames %lld..%lld on %zu frames picked for pose variety; RMS residual %.1f mm\n\n", o.in.c_str(),
               static_cast<long long>(start), static_cast<long long>(end), report.frames.size(), report.rms_mm);
@@ -106,5 +110,6 @@ int main(int argc, char** argv) {
   app.add_option("--name", o.name, "the actor's name, for people");
   app.add_option("--skeleton", o.skeleton, "the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the profile's "
                  "skeleton as usolver-solve writes it): its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile);
+  add_guide_flags(app, o.guide);
   return tool_main(app, argc, argv, [&] { return calibrate(o, command); });
 }

@@ -30,7 +30,7 @@ struct Options {
 int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   const auto rows = eval.actor_error(ik);
   const ModelInfo& info = ik.info();
-  std::printf("usolver-calibrate's actor (whole take, the layout model fitted without it) against the actor the take's Vicon solve "
+  std::printf("usolver-calibrate's actor (whole take, the layout model fitted without it, guided by the streaming model's joints) against the actor the take's Vicon solve "
               "implies (usolver-data oracle-actor), at rest with the marker centroids aligned; ik's MPJPE against the Vicon solve with "
               "each actor\n\n");
   std::printf("| take | joints mean mm | markers mean mm | template's joints mean mm | --skeleton markers mean mm | "
@@ -54,14 +54,18 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   };
   per("Per joint", info.joints, [](const Evaluation::ActorError& r) { return r.joint_mm; });
   per("Per marker", info.markers, [](const Evaluation::ActorError& r) { return r.marker_mm; });
-  std::printf("\nGuided by U-Solver (the calibration given the shipped window model's joints over the take as points each joint "
-              "passes through)\n\n| take | guided actor, joints mean mm | ik --calibrate, guided, MPJPE mm | "
-              "ik --calibrate --skeleton, guided, MPJPE mm |\n|---|---:|---:|---:|\n");
+  std::printf("\nFor comparison: usolver-calibrate --markers-only (no network guiding the joints), and guided by the shipped window "
+              "model's joints instead of the streaming model's\n\n| take | markers only: joints mean mm | ik --calibrate --markers-only "
+              "MPJPE mm | ik --calibrate --skeleton --markers-only MPJPE mm | window-guided: joints mean mm | ik, window-guided actor MPJPE mm |"
+              "\n|---|---:|---:|---:|---:|---:|\n");
   for (const auto& r : rows)
-    std::printf("| %s | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.guided_mean_joint_mm, r.ik_guided_mpjpe_mm, r.ik_guided_skeleton_mpjpe_mm);
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.markers_only_mean_joint_mm, r.ik_markers_only_mpjpe_mm,
+                r.ik_markers_only_skeleton_mpjpe_mm, r.window_guided_mean_joint_mm, r.ik_window_guided_mpjpe_mm);
   std::printf("\nHow well each actor explains the markers: median marker residual of ik's fit of the whole take, mm\n\n"
-              "| take | usolver-calibrate's actor | oracle actor |\n|---|---:|---:|\n");
-  for (const auto& r : rows) std::printf("| %s | %.1f | %.1f |\n", r.take.c_str(), r.calibrated_marker_median_mm, r.oracle_marker_median_mm);
+              "| take | usolver-calibrate's actor | markers-only actor | oracle actor |\n|---|---:|---:|---:|\n");
+  for (const auto& r : rows)
+    std::printf("| %s | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.calibrated_marker_median_mm, r.markers_only_marker_median_mm,
+                r.oracle_marker_median_mm);
   std::printf("\nFunctional joint centres (the take's own motion, sphere fits in the parent segment's frame): mean mm from the "
               "solve's joint over the take, (the axes the motion pinned)\n\n| take |");
   std::vector<std::string> found;
@@ -90,9 +94,11 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
                      {"ik_template_mpjpe_mm", r.ik_template_mpjpe_mm}, {"ik_calibrated_mpjpe_mm", r.ik_calibrated_mpjpe_mm},
                      {"ik_oracle_mpjpe_mm", r.ik_oracle_mpjpe_mm}, {"oracle_rms_mm", r.oracle_rms_mm},
                      {"skeleton_mean_marker_mm", r.skeleton_mean_marker_mm}, {"ik_skeleton_mpjpe_mm", r.ik_skeleton_mpjpe_mm},
-                     {"calibrated_marker_median_mm", r.calibrated_marker_median_mm}, {"oracle_marker_median_mm", r.oracle_marker_median_mm},
-                     {"guided_mean_joint_mm", r.guided_mean_joint_mm}, {"ik_guided_mpjpe_mm", r.ik_guided_mpjpe_mm},
-                     {"ik_guided_skeleton_mpjpe_mm", r.ik_guided_skeleton_mpjpe_mm}});
+                     {"calibrated_marker_median_mm", r.calibrated_marker_median_mm},
+                     {"markers_only_marker_median_mm", r.markers_only_marker_median_mm}, {"oracle_marker_median_mm", r.oracle_marker_median_mm},
+                     {"markers_only_mean_joint_mm", r.markers_only_mean_joint_mm}, {"ik_markers_only_mpjpe_mm", r.ik_markers_only_mpjpe_mm},
+                     {"ik_markers_only_skeleton_mpjpe_mm", r.ik_markers_only_skeleton_mpjpe_mm},
+                     {"window_guided_mean_joint_mm", r.window_guided_mean_joint_mm}, {"ik_window_guided_mpjpe_mm", r.ik_window_guided_mpjpe_mm}});
     for (std::size_t i = 0; i < rows.size(); ++i)
       for (const auto& f : rows[i].functional)
         out[i]["functional_joints"].push_back({{"joint", f.joint}, {"pinned_axes", f.pinned_axes}, {"mean_mm", f.mean_mm}});

@@ -11,6 +11,7 @@
 #include "usolver/motion/skeleton_file.hpp"
 #include "usolver/replay/c3d_reader.hpp"
 #include "usolver/capture/label_map.hpp"
+#include "usolver/tools/guide_flags.hpp"
 #include "usolver/tools/solver_flags.hpp"
 #include "usolver/tools/tool_main.hpp"
 
@@ -96,7 +97,7 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
 
 int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
           int threads, int batch, const std::string& actor_path, bool calibrate, bool refine, const std::string& skeleton,
-          const std::string& labels_path) {
+          const GuideFlags& guide, const std::string& labels_path) {
   configure_torch(threads);
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
@@ -119,11 +120,15 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     spdlog::info("{} is conditioned on the actor and no --actor was given: calibrating the take itself", solver_name);
     calibrate = true;
   }
+  if (!calibrate && (guide.markers_only || !guide.model.empty()))
+    throw BadInputError("--markers-only and --guide say how to calibrate: expected --calibrate (or a solver conditioned on the actor)");
   if (!actor_path.empty() || calibrate) {
     std::vector<Vec3> bones;
     if (!skeleton.empty()) bones = profile_bones_of_file(skeleton, load_skeleton_profile(default_skeleton_profile_path()));
-    const fit::Actor actor = calibrate ? fit::calibrate_take(info, load_marker_layout(default_marker_layout_path()), slotted, 0, -1, 60, nullptr,
-                                                        skeleton.empty() ? nullptr : &bones)
+    const std::vector<Vec3>* given = skeleton.empty() ? nullptr : &bones;
+    const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
+    const std::vector<float> guides = calibrate ? calibration_guides(guide, info, layout, slotted, 0, -1, given) : std::vector<float>{};
+    const fit::Actor actor = calibrate ? fit::calibrate_take(info, layout, slotted, 0, -1, 60, nullptr, given, guides.empty() ? nullptr : &guides)
                                        : fit::load_actor(actor_path);
     if (calibrate)
       spdlog::info("calibrated the actor on {} itself{}: RMS residual {:.1f} mm", in, skeleton.empty() ? "" : " on the bones of " + skeleton,
@@ -171,6 +176,9 @@ int main(int argc, char** argv) {
   std::string skeleton;
   app.add_option("--skeleton", skeleton, "with --calibrate: the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the "
                  "profile's skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->needs("--calibrate");
+  GuideFlags guide;
+  add_guide_flags(app, guide);
   add_refine_flag(app, refine);
-  return tool_main(app, argc, argv, [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton, labels); });
+  return tool_main(app, argc, argv,
+                   [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton, guide, labels); });
 }

@@ -6,11 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "usolver/core/printable.hpp"
 #include "usolver/fit/actor_calibration.hpp"
+#include "usolver/fit/guide_joints.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
 
 namespace usolver {
@@ -77,16 +79,30 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
   }
   if (s.last_kept_ns && t_ns < s.last_kept_ns + static_cast<std::uint64_t>(1e9 / options_.sample_hz)) return;
   s.last_kept_ns = t_ns;
-  const std::size_t kept = s.seen.size() / M, capacity = static_cast<std::size_t>(options_.max_frames);
+  const std::size_t kept = s.seen.size() / M, capacity = static_cast<std::size_t>(options_.max_frames), Y = pose_values();
   if (kept < capacity) {
     s.xyz.insert(s.xyz.end(), xyz, xyz + M * 3);
     s.seen.insert(s.seen.end(), observed, observed + M);
+    s.poses.insert(s.poses.end(), Y, std::numeric_limits<float>::quiet_NaN());
+    s.newest = kept;
   } else {  // bounded: the oldest goes, overwritten in place (no shifting on the solve thread)
     std::copy(xyz, xyz + M * 3, s.xyz.begin() + static_cast<std::ptrdiff_t>(s.oldest * M * 3));
     std::copy(observed, observed + M, s.seen.begin() + static_cast<std::ptrdiff_t>(s.oldest * M));
+    std::fill_n(s.poses.begin() + static_cast<std::ptrdiff_t>(s.oldest * Y), Y, std::numeric_limits<float>::quiet_NaN());
+    s.newest = s.oldest;
     s.oldest = (s.oldest + 1) % capacity;
   }
   if (t_ns >= s.due_ns && !s.busy) wake_.notify_one();
+}
+
+void OnlineCalibration::guide(const std::string& name, std::uint64_t t_ns, const std::vector<float>& pose) {
+  const std::size_t Y = pose_values();
+  if (pose.size() != Y) return;
+  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  if (!lock) return;  // the worker is copying a ring: this frame calibrates unguided
+  auto it = subjects_.find(name);
+  if (it == subjects_.end() || it->second.seen.empty() || it->second.last_kept_ns != t_ns) return;  // not a kept frame
+  std::copy(pose.begin(), pose.end(), it->second.poses.begin() + static_cast<std::ptrdiff_t>(it->second.newest * Y));
 }
 
 std::optional<fit::Actor> OnlineCalibration::take(const std::string& name) {
@@ -166,8 +182,10 @@ void OnlineCalibration::work() {
     // In stream order: the ring's oldest frame first.
     std::vector<float> xyz = s.xyz;
     std::vector<std::uint8_t> seen = s.seen;
+    std::vector<float> poses = s.poses;
     std::rotate(xyz.begin(), xyz.begin() + static_cast<std::ptrdiff_t>(s.oldest * M * 3), xyz.end());
     std::rotate(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(s.oldest * M), seen.end());
+    std::rotate(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(s.oldest * pose_values()), poses.end());
     const std::string name = s.status.subject;
     const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
     const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;
@@ -177,6 +195,12 @@ void OnlineCalibration::work() {
     const int held = options_.hold_back && kept >= 25 ? std::clamp(kept / 5, 5, 60) : 0;
     fit::CalibrationOptions options;
     options.max_frames = options_.picks;
+    poses.resize(static_cast<std::size_t>(kept - held) * pose_values());  // the frames calibrated on
+    std::vector<float> guides;
+    if (std::any_of(poses.begin(), poses.end(), [](float v) { return std::isfinite(v); })) {
+      guides = fit::guide_joints_of_poses(template_, kept - held, poses);
+      options.guide_joints_mm = guides.data();
+    }
     fit::BodyCalibration report;
     fit::Actor actor = fit::calibrate_actor(template_, joints_, skeleton_, layout_, xyz.data(), seen.data(), kept - held, options, &report);
     std::string worse;  // why the new actor explains the held-back frames no better than the current one

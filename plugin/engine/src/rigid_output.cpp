@@ -14,6 +14,14 @@ Mat3 matrix_of(const Quatf& q) { return motion::Quat(q.w, q.x, q.y, q.z).normali
 
 }  // namespace
 
+void pose_values(const PoseFrame& pose, float* y) noexcept {
+  for (std::size_t j = 0; j < pose.joints.size(); ++j) {
+    const JointPose& p = pose.joints[j];
+    const Vec3f& t = p.global_translation;
+    motion::write_joint_values(matrix_of(p.global_rotation), Vec3(t.x, t.y, t.z), y + j * motion::kJointValues);
+  }
+}
+
 RigidOutput::RigidOutput(const SkeletonDefinition& skeleton, fit::RigidOptions options)
     : fitter_(parents_of(skeleton), bones_of(skeleton), options),
       writer_(skeleton.parents),
@@ -22,11 +30,7 @@ RigidOutput::RigidOutput(const SkeletonDefinition& skeleton, fit::RigidOptions o
 void RigidOutput::apply(PoseFrame& pose) noexcept {
   const int J = fitter_.body().joints();
   if (static_cast<int>(pose.joints.size()) != J) return;
-  for (int j = 0; j < J; ++j) {
-    const JointPose& p = pose.joints[j];
-    const Vec3f& t = p.global_translation;
-    motion::write_joint_values(matrix_of(p.global_rotation), Vec3(t.x, t.y, t.z), &y_[j * motion::kJointValues]);
-  }
+  pose_values(pose, y_.data());
   if (fitter_.fit(y_.data())) writer_.write_joints(y_.data(), pose);
 }
 

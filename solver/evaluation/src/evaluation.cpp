@@ -5,6 +5,7 @@
 #include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/fit/oracle_actor.hpp"
 #include "usolver/fit/rigid_pose.hpp"
+#include "usolver/network/shipped_models.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -98,7 +99,7 @@ CorruptionConfig clean_noise() {
 }
 
 Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t seed, bool hold_out)
-    : seed_(seed), layout_(load_marker_layout(default_marker_layout_path())) {
+    : seed_(seed), guide_(StreamingModel::load(shipped_model(kStreamingModel))), layout_(load_marker_layout(default_marker_layout_path())) {
   const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
   bound_ = bind_layout(layout_, profile.joints);
   test_ = MotionLibrary::load(data_dir, profile, load_data_split(default_data_split_path()), {Split::test}, 2);
@@ -139,6 +140,11 @@ void Evaluation::check(const TakeSolver& solver) const {
   if (solver.info().markers != layout_.names())
     throw BadInputError("evaluation: the solver's marker slots are not the shipped layout's (" + layout_.name + ")");
   if (solver.info().joints != test_.profile.joints) throw BadInputError("evaluation: the solver's joints are not the skeleton profile's");
+}
+
+std::vector<float> Evaluation::guides(const ModelInfo& info, const MarkerLayout& prior, const MarkerTrajectories& slotted,
+                                      const std::vector<Vec3>* skeleton_bones_mm, int count) const {
+  return fit::streamed_take_guides(guide_, info, prior, slotted, 0, count, skeleton_bones_mm);
 }
 
 namespace {
@@ -208,7 +214,8 @@ Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     const int count = seconds > 0 ? std::min(s.frames, static_cast<int>(seconds * test_.takes[k].rate_hz)) : -1;
-    calibrated.add(fit::calibrate_take(info, layout_, slotted, 0, count).body, s);
+    const std::vector<float> g = guides(info, layout_, slotted);
+    calibrated.add(fit::calibrate_take(info, layout_, slotted, 0, count, 60, nullptr, nullptr, &g).body, s);
     templ.add(template_body, s);
     ++e.takes;
   }
@@ -227,9 +234,11 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   bool scheduled = false;
   // A calibration the plausibility gate refuses (actor_plausibility.hpp) leaves the take to the
   // template, as usolver-live keeps a subject's current actor; it is counted.
-  auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, int count, Score& score) -> std::optional<fit::Actor> {
+  // Guided as usolver-calibrate is (the streaming model's joints over the stretch calibrated on).
+  auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, const std::vector<float>& g, int count,
+                       Score& score) -> std::optional<fit::Actor> {
     try {
-      return fit::calibrate_take(solver.info(), prior, slotted, 0, count);
+      return fit::calibrate_take(solver.info(), prior, slotted, 0, count, 60, nullptr, nullptr, &g);
     } catch (const BadInputError&) {
       ++score.refused;
       return std::nullopt;
@@ -237,7 +246,8 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   };
   auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, double rate_hz, Score& score, Score& live,
                    const std::function<void(Score&, const std::vector<float>&)>& add) {
-    const std::optional<fit::Actor> actor = calibrate(prior, slotted, -1, score);
+    const std::vector<float> g = guides(solver.info(), prior, slotted);
+    const std::optional<fit::Actor> actor = calibrate(prior, slotted, g, -1, score);
     solver.use_layout(prior);  // the template, unless the actor below replaces it
     if (actor && !solver.use_actor(*actor)) return false;
     const auto t0 = std::chrono::steady_clock::now();
@@ -249,7 +259,8 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     const fit::CalibrationSchedule live_schedule;
     for (double at_s = live_schedule.first_s; at_s * rate_hz < slotted.frame_count; at_s += live_schedule.every_s) {
       const int frame = static_cast<int>(at_s * rate_hz);
-      if (auto a = calibrate(prior, slotted, frame, live)) schedule.emplace_back(frame, std::move(*a));
+      if (auto a = calibrate(prior, slotted, guides(solver.info(), prior, slotted, nullptr, frame), frame, live))
+        schedule.emplace_back(frame, std::move(*a));
     }
     solver.use_layout(prior);  // the template again, as a stream starts
     const std::vector<float> streamed = solver.solve_with_actor_schedule(slotted, schedule);
@@ -324,15 +335,19 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     }
     return a.empty() ? 0.0 : sum / static_cast<double>(a.size());
   };
-  const std::unique_ptr<TakeSolver> guide = make_take_solver("usolver");
+  const std::unique_ptr<TakeSolver> window_model = make_take_solver("usolver");
   std::vector<ActorError> out;
   for (const RealTake& r : real_) {
     ActorError e;
     e.take = r.name;
     e.oracle_rms_mm = r.oracle.rms_mm;
     const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, r.held_out);
-    const fit::Actor calibrated = fit::calibrate_take(info, r.held_out, r.slotted);
     const fit::KinematicBody oracle = fit::body_for(r.oracle, info.joints, info.parents, info.markers, templ, fit::actor_label(r.oracle));
+    const std::vector<float> streamed = guides(info, r.held_out, r.slotted), on_bones_streamed = guides(info, r.held_out, r.slotted, &oracle.bone_mm);
+    auto calibrate = [&](const std::vector<float>* g, const std::vector<Vec3>* bones = nullptr) {
+      return fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, bones, g);
+    };
+    const fit::Actor calibrated = calibrate(&streamed);
     const fit::RestPose want = fit::centred_rest_pose(oracle), got = fit::centred_rest_pose(calibrated.body),
                         start = fit::centred_rest_pose(templ);
     e.mean_joint_mm = distances(got.joints, want.joints, &e.joint_mm);
@@ -344,19 +359,23 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.ik_calibrated_mpjpe_mm = mpjpe(r);
     ik.use_actor(r.oracle);
     e.ik_oracle_mpjpe_mm = mpjpe(r);
-    const fit::Actor on_bones = fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, &oracle.bone_mm);
+    const fit::Actor on_bones = calibrate(&on_bones_streamed, &oracle.bone_mm);
     e.skeleton_mean_marker_mm = distances(fit::centred_rest_pose(on_bones.body).markers, want.markers, nullptr);
     ik.use_actor(on_bones);
     e.ik_skeleton_mpjpe_mm = mpjpe(r);
-    // Guided by U-Solver: its published joints (rigid on the template's bones) over the take.
-    const std::vector<float> guides = guide_joints(*guide, r.held_out, r.slotted, r.rate_hz);
-    const fit::Actor guided = fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, nullptr, &guides);
-    e.guided_mean_joint_mm = distances(fit::centred_rest_pose(guided.body).joints, want.joints, nullptr);
-    ik.use_actor(guided);
-    e.ik_guided_mpjpe_mm = mpjpe(r);
-    ik.use_actor(fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, &oracle.bone_mm, &guides));
-    e.ik_guided_skeleton_mpjpe_mm = mpjpe(r);
+    const fit::Actor markers_only = calibrate(nullptr);
+    e.markers_only_mean_joint_mm = distances(fit::centred_rest_pose(markers_only.body).joints, want.joints, nullptr);
+    ik.use_actor(markers_only);
+    e.ik_markers_only_mpjpe_mm = mpjpe(r);
+    ik.use_actor(calibrate(nullptr, &oracle.bone_mm));
+    e.ik_markers_only_skeleton_mpjpe_mm = mpjpe(r);
+    const std::vector<float> window = guide_joints(*window_model, r.held_out, r.slotted, r.rate_hz);
+    const fit::Actor window_guided = calibrate(&window);
+    e.window_guided_mean_joint_mm = distances(fit::centred_rest_pose(window_guided.body).joints, want.joints, nullptr);
+    ik.use_actor(window_guided);
+    e.ik_window_guided_mpjpe_mm = mpjpe(r);
     e.calibrated_marker_median_mm = median_marker_residual_mm(calibrated.body, r.slotted);
+    e.markers_only_marker_median_mm = median_marker_residual_mm(markers_only.body, r.slotted);
     e.oracle_marker_median_mm = median_marker_residual_mm(oracle, r.slotted);
     // The joint centres the take's own motion gives, against the solve's joints in the same frames.
     const int J = static_cast<int>(info.joints.size()), F = std::min(r.paired.frames(), r.slotted.frame_count);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "toy_body.hpp"
+#include "usolver/motion/joint_values.hpp"
 #include "usolver/plugin/online_calibration.hpp"
 
 using namespace usolver;
@@ -214,4 +215,44 @@ TEST(OnlineCalibration, ARefitThatExplainsTheNewestFramesWorseIsNotPublished) {
   EXPECT_EQ(c.state("A").updates, 1u) << "a refit dragged off by another body's markers was published";
   EXPECT_NE(c.state("A").reason.find("explains the newest"), std::string::npos) << c.state("A").reason;
   EXPECT_EQ(c.state("A").state, SubjectCalibration::State::calibrated);  // the current actor stays
+}
+
+// The solver's own poses guide the calibration (OnlineCalibration::guide): the joints of the
+// frames it kept are points each joint passes through. The actor's own joints leave a moving
+// stream's calibration as the markers alone give it; joints placed 40 mm off pull the markers
+// after them, so the refit explains the held-back frames worse and the gate refuses it.
+TEST(OnlineCalibration, TheSolversPosesOfTheKeptFramesGuideTheCalibration) {
+  Toy toy;
+  toy.actor = toy.templ;  // the guides are made rigid on the template's bones (fit::guide_joints_of_poses): here the actor's
+  OnlineCalibrationOptions o;
+  o.first_s = 2;
+  const std::vector<std::uint8_t> seen(static_cast<std::size_t>(toy.actor.markers()), 1);
+  std::vector<float> pose(static_cast<std::size_t>(toy.actor.joints()) * motion::kJointValues);
+  std::vector<std::optional<fit::Actor>> actors;
+  std::string refused;
+  for (int guide : {0, 1, 2}) {  // none, the actor's joints, joints 40 mm off
+    OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+    for (int t = 0; t < 250; ++t) {
+      const std::uint64_t t_ns = static_cast<std::uint64_t>(t) * 10'000'000;
+      const toy::Pose p = toy::pose(toy.actor, t);
+      c.offer("A", t_ns, toy::markers(toy.actor, p).data(), seen.data());
+      for (int j = 0; j < toy.actor.joints(); ++j)
+        motion::write_joint_values(p.R_WJ[j], p.p_WJ[j] + motion::Vec3(guide == 2 ? 40 : 0, 0, 0), &pose[j * motion::kJointValues]);
+      if (guide) c.guide("A", t_ns, pose);
+    }
+    c.guide("A", 1, pose);                               // no frame kept at that time: ignored
+    c.guide("A", 2'490'000'000, std::vector<float>(9));  // a pose of another size: ignored
+    if (guide < 2) {
+      actors.push_back(wait_for(c, "A"));
+      ASSERT_TRUE(actors.back()) << "guide " << guide << ": " << c.state("A").reason;
+      continue;
+    }
+    for (int i = 0; i < 300 && c.state("A").reason.empty(); ++i) std::this_thread::sleep_for(50ms);
+    refused = c.state("A").reason;
+    EXPECT_FALSE(c.take("A"));
+  }
+  double moved = 0;  // the mean marker offset change from the markers-only actor, mm
+  for (int m = 0; m < toy.actor.markers(); ++m) moved += (actors[1]->body.marker_mm[m] - actors[0]->body.marker_mm[m]).norm();
+  EXPECT_LT(moved / toy.actor.markers(), 2.0);
+  EXPECT_NE(refused.find("explains the newest"), std::string::npos) << refused;
 }

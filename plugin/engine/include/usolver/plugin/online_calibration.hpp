@@ -2,7 +2,8 @@
 // Calibrates each subject's actor from its own stream while it is solved: a first estimate after
 // a few seconds of motion, refined while it runs, until frozen. A new actor is published only when
 // it can be a person's (fit::implausibility) and explains the newest frames, which it was not
-// calibrated on, better than the current one; Status says why one was refused. The bundle adjustment runs on a
+// calibrated on, better than the current one; Status says why one was refused. The solver's own
+// poses of the kept frames guide it where the markers leave the joints free (fit::guide_joints). The bundle adjustment runs on a
 // worker thread of its own at a lowered priority (OnlineCalibrationOptions::nice), never on the solve thread, which never waits for it.
 #include <condition_variable>
 #include <cstdint>
@@ -49,6 +50,11 @@ class OnlineCalibration {
   /// time t_ns. Keeps a copy sample_hz times a second and wakes the worker when one is due; a
   /// frame that would wait for the worker's lock is not kept (the next one is).
   void offer(const std::string& subject, std::uint64_t t_ns, const float* positions_mm, const std::uint8_t* observed);
+  /// The solver's own pose of `subject`'s frame at stream time t_ns (joints * 9, the window Y
+  /// layout: 6D of R_WJ, p_WJ mm, world; a network's, before the rigid output): it guides the
+  /// calibration when that frame was kept (fit::guide_joints_of_poses, on the template's bones).
+  /// Never waits, as offer; a pose of another size is ignored.
+  void guide(const std::string& subject, std::uint64_t t_ns, const std::vector<float>& pose);
   /// The actor calibrated for `subject` since the last call, if any (the solve thread; never
   /// waits: while the worker holds its lock, the actor waits for the next call).
   std::optional<fit::Actor> take(const std::string& subject);
@@ -69,8 +75,10 @@ class OnlineCalibration {
     SubjectCalibration status;
     std::vector<float> xyz;            // kept frames, markers * 3 each; once full, a ring
     std::vector<std::uint8_t> seen;
+    std::vector<float> poses;          // per kept frame, joints * 9 of the solver's pose; NaN until guided
     std::size_t oldest = 0;            // when full: the frame the next one overwrites
-    void forget() { xyz.clear(), seen.clear(), oldest = 0; }
+    std::size_t newest = 0;            // the frame kept last
+    void forget() { xyz.clear(), seen.clear(), poses.clear(), oldest = newest = 0; }
     std::uint64_t first_ns = 0, last_kept_ns = 0, due_ns = 0;
     bool busy = false;
     bool forgotten = false;            // while busy: drop the result, and the subject unless it came back
@@ -79,6 +87,7 @@ class OnlineCalibration {
     std::optional<fit::Actor> result;
   };
   void work();
+  std::size_t pose_values() const { return static_cast<std::size_t>(template_.joints()) * 9; }  // floats of one guiding pose
 
   const fit::KinematicBody template_;
   const std::vector<std::string> joints_;

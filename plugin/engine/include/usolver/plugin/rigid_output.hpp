@@ -12,6 +12,9 @@
 
 namespace usolver {
 
+/// pose's joints (mm, W) in the window Y layout, joints * 9 floats into y: 6D of R_WJ, then p_WJ.
+void pose_values(const PoseFrame& pose, float* y) noexcept;
+
 class RigidOutput {
  public:
   /// skeleton: a raw one (mm, capture frame W) whose rest_offsets are the subject's bones.

@@ -12,6 +12,7 @@
 #include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/paired_take.hpp"
 #include "usolver/fit/actor.hpp"
+#include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solvers.hpp"
 
 namespace usolver::network {
@@ -73,10 +74,12 @@ class Evaluation {
                                      double seconds = 0) const;
 
   /// The calibration's scoreboard on the real paired takes: usolver-calibrate's actor (on the
-  /// whole take, the layout model fitted without it as prior) against the oracle, the actor the
-  /// take's Vicon solve implies (fit::oracle_actor): per joint and per marker the distance at
-  /// rest, marker centroids aligned, mm; and `ik`'s MPJPE solving the take with the template (the
-  /// held-out layout model), the calibrated actor and the oracle.
+  /// whole take, the layout model fitted without it as prior, guided by the shipped streaming
+  /// model's joints) against the oracle, the actor the take's Vicon solve implies
+  /// (fit::oracle_actor): per joint and per marker the distance at rest, marker centroids aligned,
+  /// mm; and `ik`'s MPJPE solving the take with the template (the held-out layout model), the
+  /// calibrated actor and the oracle. The same from the markers alone and guided by the window
+  /// model, for comparison.
   struct ActorError {
     std::string take;
     std::vector<double> joint_mm, marker_mm;  ///< per joint (info order) and per marker (slot order)
@@ -87,13 +90,15 @@ class Evaluation {
     /// the oracle's bones, their mean distance to the oracle's and ik's MPJPE with that actor.
     double skeleton_mean_marker_mm = 0, ik_skeleton_mpjpe_mm = 0;
     double oracle_rms_mm = 0;                 ///< the oracle's own marker residual (the solve's)
-    /// Guided (fit::CalibrationOptions::guide_joints_mm) by the shipped U-Solver window model's
-    /// published joints on the template: the calibrated actor's mean joint distance to the
-    /// oracle, ik's MPJPE with it, and the same on the oracle's bones (--skeleton).
-    double guided_mean_joint_mm = 0, ik_guided_mpjpe_mm = 0, ik_guided_skeleton_mpjpe_mm = 0;
+    /// usolver-calibrate --markers-only: the actor's mean joint distance to the oracle, ik's MPJPE
+    /// with it, and the same on the oracle's bones (--skeleton).
+    double markers_only_mean_joint_mm = 0, ik_markers_only_mpjpe_mm = 0, ik_markers_only_skeleton_mpjpe_mm = 0;
+    /// Guided by the shipped window model's published joints instead (usolver-calibrate cannot:
+    /// it runs without LibTorch): the actor's mean joint distance to the oracle and ik's MPJPE.
+    double window_guided_mean_joint_mm = 0, ik_window_guided_mpjpe_mm = 0;
     /// How well each actor explains the markers: the median marker residual of ik's fit of the
-    /// whole take with usolver-calibrate's actor and with the oracle, mm.
-    double calibrated_marker_median_mm = 0, oracle_marker_median_mm = 0;
+    /// whole take with usolver-calibrate's actor, with the markers-only one and with the oracle, mm.
+    double calibrated_marker_median_mm = 0, markers_only_marker_median_mm = 0, oracle_marker_median_mm = 0;
     /// The joint centres the take's own motion places (fit::functional_joints, the template as
     /// start): each one's mean distance from the solve's joint over the take.
     struct Functional {
@@ -117,6 +122,10 @@ class Evaluation {
 
  private:
   void check(const TakeSolver& solver) const;
+  /// What guides usolver-calibrate's calibration of `slotted`'s first `count` frames (-1: all;
+  /// fit::streamed_take_guides).
+  std::vector<float> guides(const ModelInfo& info, const motion::MarkerLayout& prior, const motion::MarkerTrajectories& slotted,
+                            const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr, int count = -1) const;
 
   struct RealTake {
     std::string name;                  ///< e.g. cmu-01_01
@@ -129,6 +138,7 @@ class Evaluation {
   };
 
   std::uint64_t seed_;
+  StreamingModel guide_;  ///< the shipped streaming model: usolver-calibrate's guide
   double limb_rotation_deg_ = 0;
   motion::MarkerLayout layout_;
   motion::BoundLayout bound_;

@@ -8,8 +8,24 @@
 #include "usolver/motion/marker_layout.hpp"
 #include "usolver/motion/marker_trajectories.hpp"
 #include "usolver/network/model_info.hpp"
+#include "usolver/network/streaming_model.hpp"
 
 namespace usolver::fit {
+
+/// The template a take's calibration starts from: info's reference skeleton (or
+/// `skeleton_bones_mm`, the profile's J bones of a stage's own skeleton) with `layout`'s markers.
+/// Throws BadInputError when the layout's markers are not info's slots or the bones not its joints.
+KinematicBody calibration_template(const network::ModelInfo& info, const motion::MarkerLayout& layout,
+                                   const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr);
+
+/// The guides usolver-calibrate, usolver-solve --calibrate and usolver-eval give calibrate_take:
+/// the joints `model` (a causal model, run without LibTorch) streams over frames [first, first +
+/// count) of `slotted`, rigid on calibration_template's bones (fit::streamed_guide_joints); NaN on
+/// the other frames. slotted's frames * J * 3 floats, mm world. Throws BadInputError when the
+/// model's slots or joints are not info's.
+std::vector<float> streamed_take_guides(const network::StreamingModel& model, const network::ModelInfo& info,
+                                        const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted, int first = 0,
+                                        int count = -1, const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr);
 
 /// usolver-calibrate's calibration of the actor in frames [first, first + count) of `slotted`
 /// (info.markers order; count < 0: to the end), with `layout` (a layout model) as the prior on
