@@ -45,6 +45,12 @@ cmake --build "$work/consumer" > "$work/consumer-build.log" || { cat "$work/cons
 grep -q "$p/share/usolver/models/usolver-cmu41.safetensors" "$work/solve.log" || { echo "FAIL: usolver-solve did not run the installed model"; cat "$work/solve.log"; exit 1; }
 [ -s "$work/solved.csv" ] || { echo "FAIL: no CSV"; cat "$work/solve.log"; exit 1; }
 echo "usolver-solve from the moved prefix: $(wc -l < "$work/solved.csv") CSV lines"
+# usolver-calibrate (torch-free) is guided by the installed streaming model (docs/calibration.md).
+"$p/bin/usolver-calibrate" "$p/share/usolver/data/cmu_01_01.c3d" -o "$work/actor.json" --end 600 > /dev/null 2> "$work/calibrate.log" || {
+  echo "FAIL: usolver-calibrate from the moved prefix"; cat "$work/calibrate.log"; exit 1; }
+grep -q "$p/share/usolver/models/usolver-cmu41-stream.safetensors streams guide" "$work/calibrate.log" || {
+  echo "FAIL: usolver-calibrate was not guided by the installed streaming model"; cat "$work/calibrate.log"; exit 1; }
+echo "usolver-calibrate from the moved prefix: guided by its streaming model"
 # The receivers: usolver-view's page (three.js was installed at build, nothing is fetched at run time)
 # and the Python package, importable from the moved prefix.
 for f in share/usolver/view/index.html share/usolver/view/three.module.js share/usolver/view/addons/controls/OrbitControls.js; do

@@ -472,13 +472,21 @@ double check_solved_csv(const fs::path& csv) {
 // usolver-solve on a real capture: the CSV contract and a BVH that reads back.
 TEST(Tools, SolveWritesCsvAndBvhOfARealCapture) {
   test::ScratchDir dir;
-  const auto csv = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv"}, 120s);
+  const auto csv = run(dir, "solve", {demo_capture(), "-o", dir / "take.csv"}, 180s);
   ASSERT_EQ(csv.rc, 0) << csv.err;
   EXPECT_LT(check_solved_csv(dir / "take.csv"), 500.0);  // the solved pelvis is where the capture's waist is
+  // Issue 28 item 5: the default calibrates the take (guided) and refines each frame onto that actor.
+  EXPECT_NE(csv.err.find("calibrated the actor on"), std::string::npos) << csv.err;
+  EXPECT_NE(csv.err.find("guide the calibration"), std::string::npos) << csv.err;
+  EXPECT_NE(csv.err.find("each frame refined onto the actor's markers"), std::string::npos) << csv.err;
+  const auto plain = run(dir, "solve", {demo_capture(), "-o", dir / "plain.csv", "--no-calibrate"}, 120s);
+  ASSERT_EQ(plain.rc, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("calibrated the actor"), std::string::npos) << plain.err;
+  EXPECT_EQ(plain.err.find("refined"), std::string::npos) << plain.err;
   const C3dTake take = read_c3d(demo_capture());
   const auto joints = usolver::motion::load_skeleton_profile(usolver::motion::default_skeleton_profile_path()).joints;
 
-  const auto bvh = run(dir, "solve", {demo_capture(), "-o", dir / "take.bvh"}, 120s);
+  const auto bvh = run(dir, "solve", {demo_capture(), "-o", dir / "take.bvh"}, 180s);
   ASSERT_EQ(bvh.rc, 0) << bvh.err;
   const auto read = usolver::motion::read_bvh(dir / "take.bvh", usolver::motion::WorldFrame{});
   EXPECT_EQ(read.skeleton.names, joints);
@@ -707,13 +715,13 @@ TEST(Tools, CalibrateAndSolveCalibrateShareTheGuidedCalibration) {
   const auto window = run(dir, "calibrate", {demo_capture(), "-o", dir / "x.json", "--guide", usolver::network::shipped_model(usolver::network::kWindowModel)});
   EXPECT_EQ(window.rc, 3);
   EXPECT_NE(window.err.find("causal"), std::string::npos) << window.err;
-  const auto stray = run(dir, "solve", {demo_capture(), "-o", dir / "b.csv", "--solver", "usolver", "--markers-only"});
+  const auto stray = run(dir, "solve", {demo_capture(), "-o", dir / "b.csv", "--no-calibrate", "--markers-only"});
   EXPECT_EQ(stray.rc, 3);
-  EXPECT_NE(stray.err.find("expected --calibrate"), std::string::npos) << stray.err;
+  EXPECT_NE(stray.err.find("say how to calibrate"), std::string::npos) << stray.err;
 }
 
 // The actor model on a real capture: with --actor it solves as that actor, without one it
-// calibrates the take first; the two actors give different solves, both where the body is.
+// calibrates the take first (as every solver does by default); the two actors give different solves, both where the body is.
 TEST(Tools, TheActorModelSolvesWithAndWithoutAnActorFile) {
   test::ScratchDir dir;
   const auto cal = run(dir, "calibrate", {demo_capture(), "-o", dir / "actor.json", "--start", "100", "--end", "700"}, 120s);
@@ -724,7 +732,7 @@ TEST(Tools, TheActorModelSolvesWithAndWithoutAnActorFile) {
   EXPECT_LT(check_solved_csv(dir / "a.csv"), 150.0);
   const auto self = run(dir, "solve", {demo_capture(), "-o", dir / "b.csv", "--solver", "usolver-actor"}, 180s);
   ASSERT_EQ(self.rc, 0) << self.err;
-  EXPECT_NE(self.err.find("conditioned on the actor and no --actor was given: calibrating the take itself"), std::string::npos) << self.err;
+  EXPECT_NE(self.err.find("calibrated the actor on"), std::string::npos) << self.err;
   EXPECT_LT(check_solved_csv(dir / "b.csv"), 150.0);
   std::ifstream a(dir / "a.csv"), b(dir / "b.csv");
   const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "usolver/motion/joint_values.hpp"
 #include "usolver/motion/world_frame.hpp"
@@ -95,20 +96,60 @@ void write_bvh(const std::string& path, const C3dTake& c3d, const ModelInfo& inf
   }
 }
 
-int solve(const std::string& in, const std::string& out, const std::string& solver_name, const std::string& model_path, bool live,
-          int threads, int batch, const std::string& actor_path, bool calibrate, bool refine, const std::string& skeleton,
-          const GuideFlags& guide, const std::string& labels_path) {
-  configure_torch(threads);
+struct Options {
+  std::string in, out, solver = "usolver", model, labels, actor, skeleton;
+  bool live = false, calibrate = false, no_calibrate = false, refine = false, no_refine = false;
+  int threads = 2, batch = 32;
+  GuideFlags guide;
+};
+
+// The actor the take is solved with: --actor's, or (the default) calibrated on the take itself,
+// guided (guide_flags.hpp). None with --no-calibrate, for a solver whose slots are not the shipped
+// layout's, or when the default calibration finds no plausible actor (the template then, as
+// usolver-live keeps a subject's); an explicit --calibrate fails instead.
+std::optional<fit::Actor> actor_of(const Options& o, const ModelInfo& info, const MarkerTrajectories& slotted, bool conditioned) {
+  if (!o.actor.empty()) return fit::load_actor(o.actor);
+  const bool explicit_calibration = o.calibrate || !o.skeleton.empty() || o.guide.markers_only || !o.guide.model.empty();
+  if (o.no_calibrate) {
+    if (explicit_calibration) throw BadInputError("--no-calibrate: --calibrate, --skeleton, --markers-only and --guide say how to calibrate");
+    return std::nullopt;
+  }
+  const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
+  if (layout.names() != info.markers && !explicit_calibration) {
+    spdlog::info("the {} solver's marker slots are not the {} layout's: solving without calibrating an actor", o.solver, layout.name);
+    return std::nullopt;
+  }
+  std::vector<Vec3> bones;
+  if (!o.skeleton.empty()) bones = profile_bones_of_file(o.skeleton, load_skeleton_profile(default_skeleton_profile_path()));
+  const std::vector<Vec3>* given = o.skeleton.empty() ? nullptr : &bones;
+  try {
+    const std::vector<float> guides = calibration_guides(o.guide, info, layout, slotted, 0, -1, given);
+    fit::Actor actor = fit::calibrate_take(info, layout, slotted, 0, -1, 60, nullptr, given, guides.empty() ? nullptr : &guides);
+    spdlog::info("calibrated the actor on {} itself{}: RMS residual {:.1f} mm", o.in, o.skeleton.empty() ? "" : " on the bones of " + o.skeleton,
+                 actor.rms_mm);
+    return actor;
+  } catch (const BadInputError& e) {
+    if (explicit_calibration || conditioned) throw;
+    spdlog::warn("{}; solving on the template (--no-calibrate says so and skips the calibration)", e.what());
+    return std::nullopt;
+  }
+}
+
+int solve(const Options& o) {
+  configure_torch(o.threads);
+  const std::string& in = o.in;
+  const std::string& out = o.out;
+  const std::string& solver_name = o.solver;
   const bool csv = out.size() > 4 && out.substr(out.size() - 4) == ".csv";
   const bool bvh = out.size() > 4 && out.substr(out.size() - 4) == ".bvh";
   if (!csv && !bvh) throw BadInputError("-o: expected a file ending in .csv or .bvh, got '" + out + "'");
-  const std::unique_ptr<TakeSolver> solver = make_take_solver(solver_name, model_path, batch, threads);
+  const std::unique_ptr<TakeSolver> solver = make_take_solver(solver_name, o.model, o.batch, o.threads);
   const ModelInfo& info = solver->info();
-  spdlog::info("solver {} on {}{}", solver_name, model_path.empty() ? default_take_solver_model(solver_name) : model_path,
-               model_path.empty() ? " (its shipped model)" : "");
+  spdlog::info("solver {} on {}{}", solver_name, o.model.empty() ? default_take_solver_model(solver_name) : o.model,
+               o.model.empty() ? " (its shipped model)" : "");
   C3dTake c3d = read_c3d(in);
   for (const auto& w : c3d.warnings) spdlog::warn("{}: {}", in, w);
-  if (!labels_path.empty()) LabelMap::load(labels_path).apply(c3d.labels);
+  if (!o.labels.empty()) LabelMap::load(o.labels).apply(c3d.labels);
   std::vector<std::string> missing;
   const MarkerTrajectories slotted =
       to_model_slots({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, info.markers, &missing);
@@ -116,69 +157,55 @@ int solve(const std::string& in, const std::string& out, const std::string& solv
     throw BadInputError(in + ": none of the model's " + std::to_string(missing.size()) + " markers (e.g. " + missing[0] +
                         ") is in the capture");
   for (const auto& m : missing) spdlog::warn("{}: no marker {}; solved as always occluded", in, m);
-  if (actor_path.empty() && !calibrate && solver->conditioned_on_actor()) {
-    spdlog::info("{} is conditioned on the actor and no --actor was given: calibrating the take itself", solver_name);
-    calibrate = true;
-  }
-  if (!calibrate && (guide.markers_only || !guide.model.empty()))
-    throw BadInputError("--markers-only and --guide say how to calibrate: expected --calibrate (or a solver conditioned on the actor)");
-  if (!actor_path.empty() || calibrate) {
-    std::vector<Vec3> bones;
-    if (!skeleton.empty()) bones = profile_bones_of_file(skeleton, load_skeleton_profile(default_skeleton_profile_path()));
-    const std::vector<Vec3>* given = skeleton.empty() ? nullptr : &bones;
-    const MarkerLayout layout = load_marker_layout(default_marker_layout_path());
-    const std::vector<float> guides = calibrate ? calibration_guides(guide, info, layout, slotted, 0, -1, given) : std::vector<float>{};
-    const fit::Actor actor = calibrate ? fit::calibrate_take(info, layout, slotted, 0, -1, 60, nullptr, given, guides.empty() ? nullptr : &guides)
-                                       : fit::load_actor(actor_path);
-    if (calibrate)
-      spdlog::info("calibrated the actor on {} itself{}: RMS residual {:.1f} mm", in, skeleton.empty() ? "" : " on the bones of " + skeleton,
-                   actor.rms_mm);
-    if (solver->use_actor(actor))
-      spdlog::info("solving with the actor {}", calibrate ? "calibrated on the take" : actor_path);
-    else
-      spdlog::warn("solver {} cannot use an actor (its marker slots are not the shipped layout's); solving without it", solver_name);
-  }
-  if (refine && !solver->refine_with_markers(fit::RefineOptions{}))
+  const std::optional<fit::Actor> actor = actor_of(o, info, slotted, solver->conditioned_on_actor());
+  bool with_actor = false;
+  if (actor && (with_actor = solver->use_actor(*actor)))
+    spdlog::info("solving with the actor {}", o.actor.empty() ? "calibrated on the take" : o.actor);
+  else if (actor)
+    spdlog::warn("solver {} cannot use an actor (its marker slots are not the shipped layout's); solving without it", solver_name);
+  // A network's frames refined onto the actor's markers: the default with an actor (docs/calibration.md,
+  // "The default solve"); --refine asks for it even on the template.
+  if (o.refine && !solver->refine_with_markers(fit::RefineOptions{}))
     throw BadInputError("--refine: the " + solver_name + " solver has no marker refinement (networks on the shipped layout do)");
+  if (!o.refine && with_actor && !o.no_refine && solver->refine_with_markers(fit::RefineOptions{}))
+    spdlog::info("each frame refined onto the actor's markers (--no-refine: the network's pose on the actor's bones only)");
   const auto t0 = std::chrono::steady_clock::now();
-  const auto y = solver->solve(slotted, live ? Protocol::live : Protocol::offline, c3d.rate_hz);
+  const auto y = solver->solve(slotted, o.live ? Protocol::live : Protocol::offline, c3d.rate_hz);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (csv) write_csv(out, c3d, info, y);
   else write_bvh(out, c3d, info, y);
   spdlog::info("solved {} frames of {} with {} ({} protocol) in {:.2f} s ({:.0f} frames/s); wrote {}", c3d.frame_count, in,
-               solver_name, live ? "live" : "offline", s, c3d.frame_count / s, out);
+               solver_name, o.live ? "live" : "offline", s, c3d.frame_count / s, out);
   return exit_ok;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Solves a whole C3D take with U-Solver: CSV of global joint transforms, or BVH.", "usolver-solve"};
-  std::string in, out, solver = "usolver", model;
-  bool live = false;
-  int threads = 2, batch = 32;
-  app.add_option("input", in, "C3D take")->required()->check(CLI::ExistingFile);
-  std::string labels;
-  app.add_option("--labels", labels, "MAP.json: rename the take's markers onto the model's ({\"markers\": {...}}); "
+  CLI::App app{"Solves a whole C3D take with U-Solver: CSV of global joint transforms, or BVH. By default the actor is calibrated "
+               "on the take itself and each frame refined onto it (docs/calibration.md).", "usolver-solve"};
+  Options o;
+  app.add_option("input", o.in, "C3D take")->required()->check(CLI::ExistingFile);
+  app.add_option("--labels", o.labels, "MAP.json: rename the take's markers onto the model's ({\"markers\": {...}}); "
                  "a name it does not know is reported once")->check(CLI::ExistingFile);
-  app.add_option("-o,--output", out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
-  app.add_option("--solver", solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
-  app.add_option("--model", model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
-  app.add_flag("--live", live, "each frame from the window that ends at it, as usolver-live solves");
-  app.add_option("--threads", threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
-  app.add_option("--batch", batch, "windows per forward pass")->check(CLI::Range(1, 4096));
-  std::string actor;
-  bool calibrate = false, refine = false;
-  auto* actor_opt = app.add_option("--actor", actor, "ACTOR.json from usolver-calibrate: solve with that actor (ik: its body; usolver-actor: its actor input; every network: its bones, which the published pose is forward kinematics on)")
-                        ->check(CLI::ExistingFile);
-  app.add_flag("--calibrate", calibrate, "calibrate the actor on the take itself first (usolver-calibrate's calibration), then solve")
+  app.add_option("-o,--output", o.out, "OUT.csv (frame,joint,x,y,z,qw,qx,qy,qz; mm, C3D frame) or OUT.bvh")->required();
+  app.add_option("--solver", o.solver, "which solver:" + take_solver_help())->check(CLI::IsMember(take_solver_list()))->capture_default_str();
+  app.add_option("--model", o.model, "model file (default: the solver's shipped one; ik: the skeleton it declares)")->check(CLI::ExistingFile);
+  app.add_flag("--live", o.live, "each frame from the window that ends at it, as usolver-live solves");
+  app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of the take solved in parallel)")->check(CLI::Range(1, 256));
+  app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 4096));
+  auto* actor_opt = app.add_option("--actor", o.actor, "ACTOR.json from usolver-calibrate: solve with that actor instead of calibrating one "
+                                   "(ik: its body; usolver-actor: its actor input; every network: its bones, which the published pose is "
+                                   "forward kinematics on)")->check(CLI::ExistingFile);
+  app.add_flag("--calibrate", o.calibrate, "calibrate the actor on the take itself first (the default; explicit: a take that gives no "
+               "plausible actor is an error, not the template)")->excludes(actor_opt);
+  app.add_flag("--no-calibrate", o.no_calibrate, "solve on the template (the model's reference skeleton and layout), no actor")
       ->excludes(actor_opt);
-  std::string skeleton;
-  app.add_option("--skeleton", skeleton, "with --calibrate: the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the "
-                 "profile's skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->needs("--calibrate");
-  GuideFlags guide;
-  add_guide_flags(app, guide);
-  add_refine_flag(app, refine);
-  return tool_main(app, argc, argv,
-                   [&] { return solve(in, out, solver, model, live, threads, batch, actor, calibrate, refine, skeleton, guide, labels); });
+  app.add_option("--skeleton", o.skeleton, "the actor's skeleton from the stage's own calibration (an ASF, or a BVH of the profile's "
+                 "skeleton); its bones are kept, only the markers are calibrated")->check(CLI::ExistingFile)->excludes(actor_opt);
+  add_guide_flags(app, o.guide);
+  add_refine_flag(app, o.refine);
+  app.add_flag("--no-refine", o.no_refine, "with an actor: publish the network's pose on the actor's bones without refining each frame "
+               "onto its markers")->excludes("--refine");
+  return tool_main(app, argc, argv, [&] { return solve(o); });
 }

@@ -27,10 +27,18 @@ RigidOutput::RigidOutput(const SkeletonDefinition& skeleton, fit::RigidOptions o
       writer_(skeleton.parents),
       y_(skeleton.parents.size() * motion::kJointValues) {}
 
-void RigidOutput::apply(PoseFrame& pose) noexcept {
+RigidOutput::RigidOutput(const SkeletonDefinition& skeleton, const fit::KinematicBody& actor) : RigidOutput(skeleton) {
+  refiner_.emplace(actor);
+}
+
+void RigidOutput::apply(PoseFrame& pose, const float* positions_mm, const std::uint8_t* observed) noexcept {
   const int J = fitter_.body().joints();
   if (static_cast<int>(pose.joints.size()) != J) return;
   pose_values(pose, y_.data());
+  if (refiner_ && positions_mm && refiner_->refine(positions_mm, observed, y_.data())) {
+    writer_.write_joints(y_.data(), pose);
+    return;
+  }
   if (fitter_.fit(y_.data())) writer_.write_joints(y_.data(), pose);
 }
 

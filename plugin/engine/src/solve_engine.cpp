@@ -124,9 +124,14 @@ struct SolveEngine::Impl {
     return raw;
   }
 
-  // What makes a subject's poses FK on `raw`'s bones; none for a solver whose poses already are.
-  std::unique_ptr<RigidOutput> rigid_output(const SkeletonDefinition& raw) const {
-    return solver->publishes_rigid_pose() ? nullptr : std::make_unique<RigidOutput>(raw);
+  // What makes a subject's poses FK on `raw`'s bones, refined on `actor`'s markers when given and
+  // in the solver's slots; none for a solver whose poses already are FK.
+  std::unique_ptr<RigidOutput> rigid_output(const SkeletonDefinition& raw, const fit::Actor* actor = nullptr) const {
+    if (solver->publishes_rigid_pose()) return nullptr;
+    if (actor && options.refine_with_actor && actor->markers == solver->marker_slots() &&
+        actor->body.markers() == static_cast<int>(actor->markers.size()))
+      return std::make_unique<RigidOutput>(raw, actor->body);
+    return std::make_unique<RigidOutput>(raw);
   }
 
   // A new actor for `name`: its stream solves with it where it can, its skeleton carries its bones.
@@ -141,7 +146,7 @@ struct SolveEngine::Impl {
       }
     }
     const SkeletonDefinition raw = raw_with(actor);
-    state.rigid = rigid_output(raw);
+    state.rigid = rigid_output(raw, &actor);
     SkeletonDefinition d = stamped(ProfileConverter(options.profile, raw).skeleton(), name);
     state.skeleton_version = d.version;
     std::lock_guard<std::mutex> lock(skeletons_mutex);
@@ -290,13 +295,13 @@ struct SolveEngine::Impl {
   // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
   // hands it to the takers.
   void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, SubjectState& state, const FrameStamp& own,
-              const FrameStamp& newest, int k) {
+              const FrameStamp& newest, int k, const float* positions_mm, const std::uint8_t* observed) {
     if (state.rigid && calibration && options.online_calibration) {  // a network's own pose guides its calibration
       state.guide.resize(pose->joints.size() * motion::kJointValues);
       pose_values(*pose, state.guide.data());
       calibration->guide(name, own.receive_time_ns, state.guide);
     }
-    if (state.rigid) state.rigid->apply(*pose);
+    if (state.rigid) state.rigid->apply(*pose, positions_mm, observed);
     converter.convert(*pose);
     pose->subject = name;
     pose->skeleton_version = state.skeleton_version;
@@ -321,7 +326,9 @@ struct SolveEngine::Impl {
       recycle(std::move(pose));
       return;
     }
-    finish(std::move(pose), name, state, state.ring.stamp(target), state.ring.stamp(t - 1), k);
+    const MarkerWindow w = state.ring.window();
+    finish(std::move(pose), name, state, state.ring.stamp(target), state.ring.stamp(t - 1), k, w.position(target, 0),
+           w.observed + static_cast<std::size_t>(target) * w.markers);
   }
 
   // Streaming solvers: every admitted frame, in order; a gap enters as unobserved frames (as in
@@ -338,7 +345,7 @@ struct SolveEngine::Impl {
       recycle(std::move(pose));
       return;
     }
-    finish(std::move(pose), name, state, f.stamp, f.stamp, 0);
+    finish(std::move(pose), name, state, f.stamp, f.stamp, 0, f.positions_mm.data(), f.observed.data());
   }
 
   // Actors given since the last frame: known subjects take them now, others when they appear.

@@ -58,3 +58,35 @@ TEST(RigidOutput, APoseOfAnotherSkeletonIsLeftAsItIs) {
   rigid.apply(p);
   EXPECT_FLOAT_EQ(p.joints.back().global_translation.z, before);
 }
+
+// With the subject's actor, the pose is refined onto its frame's markers on the actor's body: the
+// chain the network placed 40 mm off lands on the markers; with no markers (or too few seen) it
+// is only made rigid, where the network put it.
+TEST(RigidOutput, WithAnActorThePoseIsRefinedOntoTheFramesMarkers) {
+  const SkeletonDefinition s = chain();
+  fit::KinematicBody actor;
+  actor.parents.assign(s.parents.begin(), s.parents.end());
+  for (const auto& b : s.rest_offsets) actor.bone_mm.emplace_back(b.x, b.y, b.z);
+  std::vector<float> markers;  // two per joint, 60 mm to each side; the chain stands at x = 100
+  for (int j = 0; j < 4; ++j)
+    for (const double side : {60.0, -60.0}) {
+      actor.marker_joint.push_back(j);
+      actor.marker_mm.emplace_back(0, side, 0);
+      actor.marker_sigma_mm.push_back(fit::Vec3::Constant(10));
+      const PoseFrame truth = stretched(1.0f);
+      markers.insert(markers.end(), {truth.joints[j].global_translation.x, static_cast<float>(side), truth.joints[j].global_translation.z});
+    }
+  const std::vector<std::uint8_t> seen(8, 1), none(8, 0);
+  RigidOutput refined(s, actor);
+  PoseFrame off = stretched(1.0f);
+  for (auto& j : off.joints) j.global_translation.x += 40, j.global_rotation = {1, 0, 0, 0};
+  PoseFrame p = off;
+  refined.apply(p, markers.data(), seen.data());
+  for (std::size_t j = 0; j < p.joints.size(); ++j) EXPECT_NEAR(p.joints[j].global_translation.x, 100.f, 1.0f) << j;
+  p = off;
+  refined.apply(p, markers.data(), none.data());
+  for (std::size_t j = 0; j < p.joints.size(); ++j) EXPECT_NEAR(p.joints[j].global_translation.x, 140.f, 1.0f) << j;
+  p = off;
+  refined.apply(p);
+  EXPECT_NEAR(p.joints[3].global_translation.x, 140.f, 1.0f);
+}

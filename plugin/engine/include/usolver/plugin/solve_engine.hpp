@@ -28,6 +28,9 @@ struct EngineOptions {
   /// Calibrate each subject's actor from its stream (needs the solver's markers to be the shipped
   /// layout's); a subject in `actors` is solved with that actor instead.
   bool online_calibration = true;
+  /// A network's pose refined against its frame's markers on the subject's actor once it has one
+  /// (RigidOutput), as usolver-solve's default is; false: only made rigid on the actor's bones.
+  bool refine_with_actor = true;
   OnlineCalibrationOptions calibration;
   std::map<std::string, fit::Actor> actors;
 };
