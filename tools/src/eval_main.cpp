@@ -20,7 +20,7 @@ struct Options {
   std::string solver = "usolver", model, data = shared_data_dir(), json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
-  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false, free_joints = false;
+  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false, free_joints = false, markers_only = false;
   int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
   double limb_rotation = 0;    // degrees, RandomizationConfig::limb_rotation_deg
 };
@@ -138,6 +138,7 @@ int evaluate(const Options& o) {
     throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (networks on the shipped layout do)");
   Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   eval.turn_limbs(o.limb_rotation);
+  eval.calibrate_markers_only(o.markers_only);
   if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
   if (o.actor_error) return actor_error(o, eval, *solver);
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
@@ -208,6 +209,8 @@ int main(int argc, char** argv) {
                "usolver-calibrate's actor against the oracle (per joint, per marker) and ik's MPJPE with each (use --solver ik)");
   app.add_flag("--no-hold-out", o.no_hold_out, "real takes with the shipped layout model, fitted with their own calibrations too "
                "(default: each with the model fitted without it, a cross-actor figure)");
+  app.add_flag("--markers-only", o.markers_only, "the calibrated protocol and --calibration-error calibrate from the markers alone "
+               "(usolver-calibrate --markers-only) instead of guided by the streaming model, for comparison");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));
   app.add_option("--threads", o.threads, "LibTorch threads (a streaming model: stretches of each take solved in parallel)")->check(CLI::Range(1, 256));
   return tool_main(app, argc, argv, [&] { return evaluate(o); });

@@ -114,6 +114,10 @@ class Evaluation {
   /// hips by half of it (RandomizationConfig::limb_rotation_deg); 0, the default: as captured.
   void turn_limbs(double deg) { limb_rotation_deg_ = deg; }
 
+  /// The calibrated protocol and calibration_error calibrate from the markers alone
+  /// (usolver-calibrate --markers-only) instead of guided, for comparison; the scoreboard shows both.
+  void calibrate_markers_only(bool on) { markers_only_ = on; }
+
   int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
   /// "synthetic test (N takes, subjects ...)", N = `takes` when positive and fewer than loaded.
   std::string synthetic_label(int takes = 0) const;
@@ -123,7 +127,7 @@ class Evaluation {
  private:
   void check(const TakeSolver& solver) const;
   /// What guides usolver-calibrate's calibration of `slotted`'s first `count` frames (-1: all;
-  /// fit::streamed_take_guides).
+  /// fit::streamed_take_guides); empty with calibrate_markers_only.
   std::vector<float> guides(const ModelInfo& info, const motion::MarkerLayout& prior, const motion::MarkerTrajectories& slotted,
                             const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr, int count = -1) const;
 
@@ -140,6 +144,7 @@ class Evaluation {
   std::uint64_t seed_;
   StreamingModel guide_;  ///< the shipped streaming model: usolver-calibrate's guide
   double limb_rotation_deg_ = 0;
+  bool markers_only_ = false;
   motion::MarkerLayout layout_;
   motion::BoundLayout bound_;
   motion::MotionLibrary test_;
