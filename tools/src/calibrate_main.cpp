@@ -50,7 +50,7 @@ int calibrate(const Options& o, const std::string& command) {
   const std::vector<Vec3>* given = o.skeleton.empty() ? nullptr : &bones;
   const int from = static_cast<int>(start - first), count = static_cast<int>(end - start + 1);
   const std::vector<float> guides = calibration_guides(o.guide, info, layout, slotted, from, count, given);
-  fit::Actor actor = fit::calibrate_take(info, layout, slotted, from, count, o.frames, &report, given, guides.empty() ? nullptr : &guides);
+  fit::Actor actor = fit::calibrate_take(info, layout, slotted, from, count, o.frames, &report, given, &guides);
   if (!o.skeleton.empty()) spdlog::info("bones from {} (the stage's skeleton); only the markers were calibrated", o.skeleton);
   if (report.frames.empty()) throw BadInputError(o.in + ": no frame in " + std::to_string(start) + ".." + std::to_string(end) + " sees enough markers to calibrate on");
   actor.name = o.name;

@@ -124,7 +124,7 @@ std::optional<fit::Actor> actor_of(const Options& o, const ModelInfo& info, cons
   const std::vector<Vec3>* given = o.skeleton.empty() ? nullptr : &bones;
   try {
     const std::vector<float> guides = calibration_guides(o.guide, info, layout, slotted, 0, -1, given);
-    fit::Actor actor = fit::calibrate_take(info, layout, slotted, 0, -1, 60, nullptr, given, guides.empty() ? nullptr : &guides);
+    fit::Actor actor = fit::calibrate_take(info, layout, slotted, 0, -1, 60, nullptr, given, &guides);
     spdlog::info("calibrated the actor on {} itself{}: RMS residual {:.1f} mm", o.in, o.skeleton.empty() ? "" : " on the bones of " + o.skeleton,
                  actor.rms_mm);
     return actor;

@@ -216,7 +216,7 @@ Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     const int count = seconds > 0 ? std::min(s.frames, static_cast<int>(seconds * test_.takes[k].rate_hz)) : -1;
     const std::vector<float> g = guides(info, layout_, slotted);
-    calibrated.add(fit::calibrate_take(info, layout_, slotted, 0, count, 60, nullptr, nullptr, g.empty() ? nullptr : &g).body, s);
+    calibrated.add(fit::calibrate_take(info, layout_, slotted, 0, count, 60, nullptr, nullptr, &g).body, s);
     templ.add(template_body, s);
     ++e.takes;
   }
@@ -239,7 +239,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, const std::vector<float>& g, int count,
                        Score& score) -> std::optional<fit::Actor> {
     try {
-      return fit::calibrate_take(solver.info(), prior, slotted, 0, count, 60, nullptr, nullptr, g.empty() ? nullptr : &g);
+      return fit::calibrate_take(solver.info(), prior, slotted, 0, count, 60, nullptr, nullptr, &g);
     } catch (const BadInputError&) {
       ++score.refused;
       return std::nullopt;
@@ -346,7 +346,7 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     const fit::KinematicBody oracle = fit::body_for(r.oracle, info.joints, info.parents, info.markers, templ, fit::actor_label(r.oracle));
     const std::vector<float> streamed = guides(info, r.held_out, r.slotted), on_bones_streamed = guides(info, r.held_out, r.slotted, &oracle.bone_mm);
     auto calibrate = [&](const std::vector<float>* g, const std::vector<Vec3>* bones = nullptr) {
-      return fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, bones, g && !g->empty() ? g : nullptr);
+      return fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, bones, g);
     };
     const fit::Actor calibrated = calibrate(&streamed);
     const fit::RestPose want = fit::centred_rest_pose(oracle), got = fit::centred_rest_pose(calibrated.body),

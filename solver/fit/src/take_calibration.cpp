@@ -40,7 +40,7 @@ Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout&
   CalibrationOptions options;
   options.max_frames = picks;
   options.fixed_bones = skeleton_bones_mm != nullptr;
-  if (guide_joints_mm) {
+  if (guide_joints_mm && !guide_joints_mm->empty()) {
     if (guide_joints_mm->size() != static_cast<std::size_t>(slotted.frame_count) * info.joints.size() * 3)
       throw BadInputError("calibration: the guides hold " + std::to_string(guide_joints_mm->size()) + " floats, expected " +
                           std::to_string(slotted.frame_count) + " frames of " + std::to_string(info.joints.size()) + " joints * 3");

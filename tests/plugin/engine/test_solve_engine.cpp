@@ -415,3 +415,79 @@ TEST(SolveEngine, EveryPublishedPoseIsForwardKinematicsOnThePublishedSkeleton) {
   EXPECT_LT(worst_fk_miss(p, s), 0.1);
   EXPECT_NEAR(p.joints[1].local_translation.z, 330.f, 0.01f);
 }
+
+namespace {
+
+// A window solver like a network that misplaces the body: a straight three-joint chain up from
+// the first marker, 30 mm off along X.
+class OffsetChainSolver final : public PoseSolver {
+ public:
+  OffsetChainSolver() : info_{"offset-chain", "test double", "test double"} {
+    skeleton_.joint_names = {"root", "a", "b"};
+    skeleton_.parents = {-1, 0, 1};
+    skeleton_.rest_offsets = {{0, 0, 0}, {0, 0, 300}, {0, 0, 250}};
+  }
+  const SolverInfo& info() const override { return info_; }
+  const std::vector<std::string>& marker_slots() const override { return slots_; }
+  int window_frames() const override { return 4; }
+  const SkeletonDefinition& skeleton() const override { return skeleton_; }
+  bool solve(const MarkerWindow& w, int target, PoseFrame& out) noexcept override {
+    const float* root = w.position(target, 0);
+    out.joints.assign(3, JointPose{});
+    for (int j = 0; j < 3; ++j) out.joints[j].global_translation = {root[0] + 30, root[1], root[2] + (j > 0 ? 300.f : 0.f) + (j > 1 ? 250.f : 0.f)};
+    return true;
+  }
+
+ private:
+  SolverInfo info_;
+  std::vector<std::string> slots_{"R0", "R1", "A0", "A1", "B0", "B1"};
+  SkeletonDefinition skeleton_;
+};
+
+// Two markers 50 mm to either side of each joint of the chain standing at x.
+MarkerFrame chain_frame(std::int64_t n, float x) {
+  MarkerFrame f;
+  f.subject = "Bastian";
+  f.frame_number = n;
+  f.capture_time_ns = 1000 + static_cast<std::uint64_t>(n);
+  for (const char* j : {"R", "A", "B"})
+    for (const char* side : {"0", "1"}) f.names.push_back(std::string("Bastian:") + j + side);
+  for (float z : {1000.f, 1300.f, 1550.f}) f.positions_mm.insert(f.positions_mm.end(), {{x, 50, z}, {x, -50, z}});
+  f.validity.assign(6, MarkerValidity::valid);
+  return f;
+}
+
+}  // namespace
+
+// Issue 28, item 5: once a subject has an actor, a network's pose is refined onto each frame's
+// markers on the actor's body before it is published (as usolver-solve's default); before, and
+// with refine_with_actor off, it is only made rigid where the network put it.
+TEST(SolveEngine, WithAnActorANetworksPoseIsRefinedOntoTheFramesMarkers) {
+  fit::Actor actor;
+  actor.joints = {"root", "a", "b"};
+  actor.markers = {"R0", "R1", "A0", "A1", "B0", "B1"};
+  actor.body.parents = {-1, 0, 1};
+  actor.body.bone_mm = {{0, 0, 0}, {0, 0, 300}, {0, 0, 250}};
+  for (int j = 0; j < 3; ++j)
+    for (const double side : {50.0, -50.0}) {
+      actor.body.marker_joint.push_back(j);
+      actor.body.marker_mm.emplace_back(0, side, 0);
+      actor.body.marker_sigma_mm.push_back(fit::Vec3::Constant(10));
+    }
+  for (const bool refine : {true, false}) {
+    EngineOptions o = options();
+    o.online_calibration = false;
+    o.refine_with_actor = refine;
+    SolveEngine engine(std::make_unique<OffsetChainSolver>(), o);
+    PoseFrame p;
+    engine.push(chain_frame(1, 100), 1);
+    ASSERT_TRUE(engine.take_next(p, 2000ms));
+    EXPECT_NEAR(p.joints[2].global_translation.x, 130.f, 1.f);  // no actor yet: where the network put it
+    engine.set_actor("Bastian", actor);
+    for (int n = 2; n <= 6; ++n) {
+      engine.push(chain_frame(n, 100 + n), 1);
+      ASSERT_TRUE(engine.take_next(p, 2000ms));
+    }
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(p.joints[j].global_translation.x, refine ? 106.f : 136.f, 1.f) << "refine " << refine << " joint " << j;
+  }
+}

@@ -33,7 +33,7 @@ std::vector<float> streamed_take_guides(const network::StreamingModel& model, co
 /// `skeleton_bones_mm` (the profile's bones, J of them, as motion::profile_bones_of_file gives a
 /// stage's own skeleton): those bones are the actor's, and only its markers are calibrated.
 /// `guide_joints_mm` (slotted's frames * J * 3, mm world; CalibrationOptions::guide_joints_mm):
-/// another solver's joints guide the calibration. Throws BadInputError saying why when the
+/// another solver's joints guide the calibration (empty: none, the markers alone). Throws BadInputError saying why when the
 /// markers give no plausible actor (actor_plausibility.hpp).
 Actor calibrate_take(const network::ModelInfo& info, const motion::MarkerLayout& layout, const motion::MarkerTrajectories& slotted,
                     int first = 0, int count = -1, int picks = 60, BodyCalibration* report = nullptr,
