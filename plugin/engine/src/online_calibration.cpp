@@ -79,7 +79,7 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
   }
   if (s.last_kept_ns && t_ns < s.last_kept_ns + static_cast<std::uint64_t>(1e9 / options_.sample_hz)) return;
   s.last_kept_ns = t_ns;
-  const std::size_t kept = s.seen.size() / M, capacity = static_cast<std::size_t>(options_.max_frames), Y = pose_values();
+  const std::size_t kept = s.seen.size() / M, capacity = static_cast<std::size_t>(options_.max_frames), Y = pose_floats();
   if (kept < capacity) {
     s.xyz.insert(s.xyz.end(), xyz, xyz + M * 3);
     s.seen.insert(s.seen.end(), observed, observed + M);
@@ -96,7 +96,7 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
 }
 
 void OnlineCalibration::guide(const std::string& name, std::uint64_t t_ns, const std::vector<float>& pose) {
-  const std::size_t Y = pose_values();
+  const std::size_t Y = pose_floats();
   if (pose.size() != Y) return;
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
   if (!lock) return;  // the worker is copying a ring: this frame calibrates unguided
@@ -185,7 +185,7 @@ void OnlineCalibration::work() {
     std::vector<float> poses = s.poses;
     std::rotate(xyz.begin(), xyz.begin() + static_cast<std::ptrdiff_t>(s.oldest * M * 3), xyz.end());
     std::rotate(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(s.oldest * M), seen.end());
-    std::rotate(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(s.oldest * pose_values()), poses.end());
+    std::rotate(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(s.oldest * pose_floats()), poses.end());
     const std::string name = s.status.subject;
     const std::uint64_t until_ns = s.last_kept_ns;  // the stream time this calibration covers
     const double seconds = static_cast<double>(until_ns - s.first_ns) / 1e9;
@@ -195,7 +195,7 @@ void OnlineCalibration::work() {
     const int held = options_.hold_back && kept >= 25 ? std::clamp(kept / 5, 5, 60) : 0;
     fit::CalibrationOptions options;
     options.max_frames = options_.picks;
-    poses.resize(static_cast<std::size_t>(kept - held) * pose_values());  // the frames calibrated on
+    poses.resize(static_cast<std::size_t>(kept - held) * pose_floats());  // the frames calibrated on
     std::vector<float> guides;
     if (std::any_of(poses.begin(), poses.end(), [](float v) { return std::isfinite(v); })) {
       guides = fit::guide_joints_of_poses(template_, kept - held, poses);

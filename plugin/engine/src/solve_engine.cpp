@@ -388,7 +388,7 @@ struct SolveEngine::Impl {
         }
         auto it = subjects.find(f->subject);
         if (it == subjects.end()) {
-          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, rigid_output(solver->skeleton())}).first;
+          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, rigid_output(solver->skeleton()), {}}).first;
           if (auto given = options.actors.find(f->subject); given != options.actors.end()) {
             apply_actor(f->subject, it->second, given->second);
             if (calibration) calibration->give(f->subject);

@@ -87,7 +87,7 @@ class OnlineCalibration {
     std::optional<fit::Actor> result;
   };
   void work();
-  std::size_t pose_values() const { return static_cast<std::size_t>(template_.joints()) * 9; }  // floats of one guiding pose
+  std::size_t pose_floats() const { return static_cast<std::size_t>(template_.joints()) * 9; }  // floats of one guiding pose
 
   const fit::KinematicBody template_;
   const std::vector<std::string> joints_;
