@@ -2,6 +2,7 @@
 
 #include "usolver/fit/calibration_schedule.hpp"
 #include "usolver/fit/functional_joints.hpp"
+#include "usolver/fit/guide_joints.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
 #include "usolver/fit/oracle_actor.hpp"
 #include "usolver/fit/rigid_pose.hpp"
@@ -143,9 +144,9 @@ void Evaluation::check(const TakeSolver& solver) const {
 }
 
 std::vector<float> Evaluation::guides(const ModelInfo& info, const MarkerLayout& prior, const MarkerTrajectories& slotted,
-                                      const std::vector<Vec3>* skeleton_bones_mm, int count) const {
+                                      int count) const {
   if (markers_only_) return {};
-  return fit::streamed_take_guides(guide_, info, prior, slotted, 0, count, skeleton_bones_mm);
+  return fit::streamed_take_guides(guide_, info, prior, slotted, 0, count);
 }
 
 namespace {
@@ -260,7 +261,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     const fit::CalibrationSchedule live_schedule;
     for (double at_s = live_schedule.first_s; at_s * rate_hz < slotted.frame_count; at_s += live_schedule.every_s) {
       const int frame = static_cast<int>(at_s * rate_hz);
-      if (auto a = calibrate(prior, slotted, guides(solver.info(), prior, slotted, nullptr, frame), frame, live))
+      if (auto a = calibrate(prior, slotted, guides(solver.info(), prior, slotted, frame), frame, live))
         schedule.emplace_back(frame, std::move(*a));
     }
     solver.use_layout(prior);  // the template again, as a stream starts
@@ -344,7 +345,13 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.oracle_rms_mm = r.oracle.rms_mm;
     const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, r.held_out);
     const fit::KinematicBody oracle = fit::body_for(r.oracle, info.joints, info.parents, info.markers, templ, fit::actor_label(r.oracle));
-    const std::vector<float> streamed = guides(info, r.held_out, r.slotted), on_bones_streamed = guides(info, r.held_out, r.slotted, &oracle.bone_mm);
+    // The streaming model's poses of the take once, made rigid on the template's bones and on the
+    // oracle's (--skeleton): usolver-calibrate's guides for each, whatever calibrate_markers_only says.
+    std::vector<float> poses = fit::streamed_poses(guide_, r.slotted.positions_mm.data(), r.slotted.valid.data(), r.slotted.frame_count),
+                       poses_copy = poses;
+    const std::vector<float> streamed = fit::guide_joints_of_poses(templ, r.slotted.frame_count, poses),
+                             on_bones_streamed = fit::guide_joints_of_poses(fit::calibration_template(info, r.held_out, &oracle.bone_mm),
+                                                                            r.slotted.frame_count, poses_copy);
     auto calibrate = [&](const std::vector<float>* g, const std::vector<Vec3>* bones = nullptr) {
       return fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, bones, g);
     };

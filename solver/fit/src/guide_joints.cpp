@@ -26,13 +26,8 @@ std::vector<float> guide_joints_of_poses(const KinematicBody& templ, int frames,
   return joints;
 }
 
-std::vector<float> streamed_guide_joints(const network::StreamingModel& model, const KinematicBody& templ, const float* xyz_mm,
-                                         const std::uint8_t* observed, int frames) {
-  const network::ModelInfo& info = model.info();
-  if (static_cast<int>(info.markers.size()) != templ.markers() || static_cast<int>(info.joints.size()) != templ.joints())
-    throw BadInputError("guides: the model has " + std::to_string(info.markers.size()) + " markers and " + std::to_string(info.joints.size()) +
-                        " joints, expected the template's " + std::to_string(templ.markers()) + " and " + std::to_string(templ.joints()));
-  const std::size_t M = info.markers.size(), Y = info.joints.size() * motion::kJointValues;
+std::vector<float> streamed_poses(const network::StreamingModel& model, const float* xyz_mm, const std::uint8_t* observed, int frames) {
+  const std::size_t M = model.info().markers.size(), Y = model.info().joints.size() * motion::kJointValues;
   network::StreamState stream(model);
   std::vector<float> poses(static_cast<std::size_t>(frames) * Y), back(Y);
   for (std::size_t f = 0; f < static_cast<std::size_t>(frames); ++f)
@@ -46,6 +41,16 @@ std::vector<float> streamed_guide_joints(const network::StreamingModel& model, c
     network::solve_next_frame(model, reverse, xyz_mm + f * M * 3, observed + f * M, back.data());
     for (std::size_t i = 0; i < Y; ++i) poses[f * Y + i] = 0.5f * (poses[f * Y + i] + back[i]);
   }
+  return poses;
+}
+
+std::vector<float> streamed_guide_joints(const network::StreamingModel& model, const KinematicBody& templ, const float* xyz_mm,
+                                         const std::uint8_t* observed, int frames) {
+  const network::ModelInfo& info = model.info();
+  if (static_cast<int>(info.markers.size()) != templ.markers() || static_cast<int>(info.joints.size()) != templ.joints())
+    throw BadInputError("guides: the model has " + std::to_string(info.markers.size()) + " markers and " + std::to_string(info.joints.size()) +
+                        " joints, expected the template's " + std::to_string(templ.markers()) + " and " + std::to_string(templ.joints()));
+  std::vector<float> poses = streamed_poses(model, xyz_mm, observed, frames);
   return guide_joints_of_poses(templ, frames, poses);
 }
 

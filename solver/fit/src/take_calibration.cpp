@@ -1,8 +1,8 @@
 #include "usolver/fit/take_calibration.hpp"
 
-#include "usolver/core/errors.hpp"
 #include <limits>
 
+#include "usolver/core/errors.hpp"
 #include "usolver/fit/actor_calibration.hpp"
 #include "usolver/fit/guide_joints.hpp"
 

@@ -129,7 +129,7 @@ class Evaluation {
   /// What guides usolver-calibrate's calibration of `slotted`'s first `count` frames (-1: all;
   /// fit::streamed_take_guides); empty with calibrate_markers_only.
   std::vector<float> guides(const ModelInfo& info, const motion::MarkerLayout& prior, const motion::MarkerTrajectories& slotted,
-                            const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr, int count = -1) const;
+                            int count = -1) const;
 
   struct RealTake {
     std::string name;                  ///< e.g. cmu-01_01
