@@ -14,6 +14,7 @@
 #include "usolver/fit/actor_calibration.hpp"
 #include "usolver/fit/guide_joints.hpp"
 #include "usolver/fit/kinematic_fit.hpp"
+#include "usolver/plugin/rigid_output.hpp"
 
 namespace usolver {
 namespace {
@@ -95,14 +96,13 @@ void OnlineCalibration::offer(const std::string& name, std::uint64_t t_ns, const
   if (t_ns >= s.due_ns && !s.busy) wake_.notify_one();
 }
 
-void OnlineCalibration::guide(const std::string& name, std::uint64_t t_ns, const std::vector<float>& pose) {
-  const std::size_t Y = pose_floats();
-  if (pose.size() != Y) return;
+void OnlineCalibration::guide(const std::string& name, std::uint64_t t_ns, const PoseFrame& raw) {
+  if (static_cast<int>(raw.joints.size()) != template_.joints()) return;
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
   if (!lock) return;  // the worker is copying a ring: this frame calibrates unguided
   auto it = subjects_.find(name);
   if (it == subjects_.end() || it->second.seen.empty() || it->second.last_kept_ns != t_ns) return;  // not a kept frame
-  std::copy(pose.begin(), pose.end(), it->second.poses.begin() + static_cast<std::ptrdiff_t>(it->second.newest * Y));
+  pose_values(raw, it->second.poses.data() + it->second.newest * pose_floats());
 }
 
 std::optional<fit::Actor> OnlineCalibration::take(const std::string& name) {

@@ -13,7 +13,6 @@
 #include <utility>
 
 #include "usolver/fit/actor_plausibility.hpp"
-#include "usolver/motion/joint_values.hpp"
 #include "usolver/plugin/marker_mapper.hpp"
 #include "usolver/plugin/rigid_output.hpp"
 #include "usolver/plugin/skeleton_bones.hpp"
@@ -59,7 +58,6 @@ struct SubjectState {
   std::unique_ptr<SolverStream> stream;  // streaming solvers: fed every frame
   std::uint64_t skeleton_version = 0;   // of the skeleton its poses index into
   std::unique_ptr<RigidOutput> rigid;   // its poses made FK on that skeleton's bones (null: the solver's are)
-  std::vector<float> guide;             // its raw pose in the window Y layout, for the online calibration
 };
 
 }  // namespace
@@ -294,13 +292,10 @@ struct SolveEngine::Impl {
 
   // Stamps a solved pose with its own frame's identity (and the newest frame's arrival) and
   // hands it to the takers.
-  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, SubjectState& state, const FrameStamp& own,
+  void finish(std::unique_ptr<PoseFrame> pose, const std::string& name, const SubjectState& state, const FrameStamp& own,
               const FrameStamp& newest, int k, const float* positions_mm, const std::uint8_t* observed) {
-    if (state.rigid && calibration && options.online_calibration) {  // a network's own pose guides its calibration
-      state.guide.resize(pose->joints.size() * motion::kJointValues);
-      pose_values(*pose, state.guide.data());
-      calibration->guide(name, own.receive_time_ns, state.guide);
-    }
+    if (state.rigid && calibration && options.online_calibration)  // a network's own pose guides its calibration
+      calibration->guide(name, own.receive_time_ns, *pose);
     if (state.rigid) state.rigid->apply(*pose, positions_mm, observed);
     converter.convert(*pose);
     pose->subject = name;
@@ -388,7 +383,7 @@ struct SolveEngine::Impl {
         }
         auto it = subjects.find(f->subject);
         if (it == subjects.end()) {
-          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, rigid_output(solver->skeleton()), {}}).first;
+          it = subjects.emplace(f->subject, SubjectState{WindowRing(t, m), 0, nullptr, default_skeleton(f->subject).version, rigid_output(solver->skeleton())}).first;
           if (auto given = options.actors.find(f->subject); given != options.actors.end()) {
             apply_actor(f->subject, it->second, given->second);
             if (calibration) calibration->give(f->subject);

@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "toy_body.hpp"
-#include "usolver/motion/joint_values.hpp"
 #include "usolver/plugin/online_calibration.hpp"
 
 using namespace usolver;
@@ -227,7 +226,8 @@ TEST(OnlineCalibration, TheSolversPosesOfTheKeptFramesGuideTheCalibration) {
   OnlineCalibrationOptions o;
   o.first_s = 2;
   const std::vector<std::uint8_t> seen(static_cast<std::size_t>(toy.actor.markers()), 1);
-  std::vector<float> pose(static_cast<std::size_t>(toy.actor.joints()) * motion::kJointValues);
+  PoseFrame pose;  // the solver's raw pose: global rotations and positions, mm
+  pose.joints.resize(static_cast<std::size_t>(toy.actor.joints()));
   std::vector<std::optional<fit::Actor>> actors;
   std::string refused;
   for (int guide : {0, 1, 2}) {  // none, the actor's joints, joints 40 mm off
@@ -236,12 +236,16 @@ TEST(OnlineCalibration, TheSolversPosesOfTheKeptFramesGuideTheCalibration) {
       const std::uint64_t t_ns = static_cast<std::uint64_t>(t) * 10'000'000;
       const toy::Pose p = toy::pose(toy.actor, t);
       c.offer("A", t_ns, toy::markers(toy.actor, p).data(), seen.data());
-      for (int j = 0; j < toy.actor.joints(); ++j)
-        motion::write_joint_values(p.R_WJ[j], p.p_WJ[j] + motion::Vec3(guide == 2 ? 40 : 0, 0, 0), &pose[j * motion::kJointValues]);
+      for (int j = 0; j < toy.actor.joints(); ++j) {
+        const motion::Quat q(p.R_WJ[j]);
+        const motion::Vec3 at = p.p_WJ[j] + motion::Vec3(guide == 2 ? 40 : 0, 0, 0);
+        pose.joints[j].global_rotation = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+        pose.joints[j].global_translation = {static_cast<float>(at.x()), static_cast<float>(at.y()), static_cast<float>(at.z())};
+      }
       if (guide) c.guide("A", t_ns, pose);
     }
     c.guide("A", 1, pose);                               // no frame kept at that time: ignored
-    c.guide("A", 2'490'000'000, std::vector<float>(9));  // a pose of another size: ignored
+    c.guide("A", 2'490'000'000, PoseFrame{});             // a pose of another size: ignored
     if (guide < 2) {
       actors.push_back(wait_for(c, "A"));
       ASSERT_TRUE(actors.back()) << "guide " << guide << ": " << c.state("A").reason;

@@ -17,6 +17,7 @@
 #include "usolver/fit/actor.hpp"
 #include "usolver/fit/calibration_schedule.hpp"
 #include "usolver/plugin/subject_calibration.hpp"
+#include "usolver/wire/pose_frame.hpp"
 
 namespace usolver {
 
@@ -50,11 +51,11 @@ class OnlineCalibration {
   /// time t_ns. Keeps a copy sample_hz times a second and wakes the worker when one is due; a
   /// frame that would wait for the worker's lock is not kept (the next one is).
   void offer(const std::string& subject, std::uint64_t t_ns, const float* positions_mm, const std::uint8_t* observed);
-  /// The solver's own pose of `subject`'s frame at stream time t_ns (joints * 9, the window Y
-  /// layout: 6D of R_WJ, p_WJ mm, world; a network's, before the rigid output): it guides the
-  /// calibration when that frame was kept (fit::guide_joints_of_poses, on the template's bones).
-  /// Never waits, as offer; a pose of another size is ignored.
-  void guide(const std::string& subject, std::uint64_t t_ns, const std::vector<float>& pose);
+  /// The solver's own pose of `subject`'s frame at stream time t_ns (raw: mm, world; a network's,
+  /// before the rigid output): it guides the calibration when that frame was kept
+  /// (fit::guide_joints_of_poses, on the template's bones), and is read only then. Never waits,
+  /// as offer; a pose of another size is ignored.
+  void guide(const std::string& subject, std::uint64_t t_ns, const PoseFrame& raw);
   /// The actor calibrated for `subject` since the last call, if any (the solve thread; never
   /// waits: while the worker holds its lock, the actor waits for the next call).
   std::optional<fit::Actor> take(const std::string& subject);
