@@ -13,6 +13,7 @@
 #include "process.hpp"
 #include "test_paths.hpp"
 #include "usolver/fit/actor.hpp"
+#include "usolver/fit/proportions.hpp"
 #include "usolver/network/shipped_models.hpp"
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
@@ -599,10 +600,17 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
     EXPECT_NE(std::find(placed.begin(), placed.end(), "lfemur"), placed.end()) << r["take"];
     EXPECT_NE(std::find(placed.begin(), placed.end(), "rfemur"), placed.end()) << r["take"];
   }
-  // Guided by the streaming model's joints (usolver-calibrate's default), cmu-01_01's actor lands
-  // within 12 mm of the oracle (10.3; 44.0 from the markers alone), and ik with it beats ik with
-  // the markers-only actor on the two takes the guide helps most (17.7 vs 43.0, 45.9 vs 54.1 mm).
-  EXPECT_LT(j["actor_error"][0]["mean_joint_mm"].get<double>(), 12.0);
+  // Guided by the streaming model's joints (usolver-calibrate's default) on the bones the
+  // skeletons' proportions predict without the take's subject: cmu-01_01's actor lands within 20 mm
+  // of the oracle (17.8; 44.0 from the markers alone). On the template's bones, which are subject
+  // 01's own, it lands within 12 (10.3), but on the two other actors the proportions' bones land
+  // nearer (32.5 vs 40.6, 20.9 vs 25.0 mm). ik with the guided actor beats ik with the markers-only
+  // one on the two takes the guide helps most (19.2 vs 43.0, 45.4 vs 54.1 mm).
+  EXPECT_LT(j["actor_error"][0]["mean_joint_mm"].get<double>(), 20.0);
+  EXPECT_LT(j["actor_error"][0]["template_bones_mean_joint_mm"].get<double>(), 12.0);
+  for (int take : {1, 2})
+    EXPECT_LT(j["actor_error"][take]["mean_joint_mm"].get<double>(), j["actor_error"][take]["template_bones_mean_joint_mm"].get<double>())
+        << j["actor_error"][take]["take"];
   EXPECT_GT(j["actor_error"][0]["markers_only_mean_joint_mm"].get<double>(), 30.0);
   for (int take : {0, 1})
     EXPECT_LT(j["actor_error"][take]["ik_calibrated_mpjpe_mm"].get<double>(), j["actor_error"][take]["ik_markers_only_mpjpe_mm"].get<double>())
@@ -610,6 +618,27 @@ TEST(Tools, EvalActorErrorScoresTheCalibrationAgainstTheOracle) {
   EXPECT_NEAR(j["actor_error"][0]["ik_oracle_mpjpe_mm"].get<double>(), 13.9, 1.5);  // cmu-01_01
   EXPECT_NEAR(j["actor_error"][1]["ik_oracle_mpjpe_mm"].get<double>(), 25.4, 2.5);  // cmu-05_13
   EXPECT_NEAR(j["actor_error"][2]["ik_oracle_mpjpe_mm"].get<double>(), 9.6, 1.5);   // cmu-02_01
+}
+
+// The shipped skeletons the calibration's proportions learn from are every ASF of ../shared,
+// remade by usolver-data skeletons to the same bones; its leave-one-out table beats the template.
+TEST(Tools, DataSkeletonsRemakesTheShippedSkeletons) {
+  USOLVER_REQUIRE_SHARED();
+  test::ScratchDir dir;
+  const auto made = run(dir, "data", {"skeletons", "--data", test::shared_dir() / "data", "-o", dir / "skeletons.json"});
+  ASSERT_EQ(made.rc, 0) << made.err;
+  EXPECT_NE(made.out.find("27 skeletons of 23 people"), std::string::npos) << made.out;
+  EXPECT_NE(made.out.find("| **mean** |"), std::string::npos) << made.out;
+  const usolver::fit::SkeletonSamples remade = usolver::fit::load_skeleton_samples(dir / "skeletons.json"),
+                                      shipped = usolver::fit::load_skeleton_samples(usolver::fit::default_skeleton_samples_path());
+  ASSERT_EQ(remade.samples.size(), shipped.samples.size());
+  EXPECT_EQ(remade.joints, shipped.joints);
+  for (std::size_t i = 0; i < shipped.samples.size(); ++i) {
+    EXPECT_EQ(remade.samples[i].subject, shipped.samples[i].subject);
+    EXPECT_EQ(remade.samples[i].source, shipped.samples[i].source);
+    for (std::size_t j = 0; j < shipped.joints.size(); ++j)
+      EXPECT_LT((remade.samples[i].bones_mm[j] - shipped.samples[i].bones_mm[j]).norm(), 0.01) << shipped.samples[i].source;
+  }
 }
 
 // Issue 28 item 3: skeleton given. The stage's own skeleton (the take's ASF, or a BVH of the

@@ -49,7 +49,7 @@ int calibrate(const Options& o, const std::string& command) {
   if (!o.skeleton.empty()) bones = profile_bones_of_file(o.skeleton, load_skeleton_profile(default_skeleton_profile_path()));
   const std::vector<Vec3>* given = o.skeleton.empty() ? nullptr : &bones;
   const int from = static_cast<int>(start - first), count = static_cast<int>(end - start + 1);
-  const std::vector<float> guides = calibration_guides(o.guide, info, layout, slotted, from, count, given);
+  const fit::TakeGuides guides = calibration_guides(o.guide, info, layout, slotted, from, count, given);
   fit::Actor actor = fit::calibrate_take(info, layout, slotted, from, count, o.frames, &report, given, &guides);
   if (!o.skeleton.empty()) spdlog::info("bones from {} (the stage's skeleton); only the markers were calibrated", o.skeleton);
   if (report.frames.empty()) throw BadInputError(o.in + ": no frame in " + std::to_string(start) + ".." + std::to_string(end) + " sees enough markers to calibrate on");

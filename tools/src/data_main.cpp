@@ -1,10 +1,12 @@
-// usolver-data: the training-data factory's command line (summary, synth, calibrate, layout-stats,
-// crosscheck).
+// usolver-data: the training-data factory's command line (summary, synth, calibrate, oracle-actor,
+// layout-stats, skeletons, crosscheck).
 #include <cstdio>
 #include <filesystem>
 
 #include "usolver/core/data_dir.hpp"
 #include "usolver/fit/oracle_actor.hpp"
+#include "usolver/fit/proportions.hpp"
+#include "usolver/motion/skeleton_file.hpp"
 #include "usolver/motion/asf_amc.hpp"
 #include "usolver/motion/bvh.hpp"
 #include "usolver/motion/layout_calibration.hpp"
@@ -164,6 +166,70 @@ int layout_stats(const std::vector<std::string>& calibration_paths, const std::s
   return exit_ok;
 }
 
+// Who an ASF under the data folder belongs to, as motion/manifest.csv names subjects:
+// motion/hdm05/HDM_bd.asf is hdm05-bd, motion/cmu/05/05_11.asf and real/cmu-05_13/05.asf are 05
+// (leave-one-out drops a person's every file).
+std::string subject_of(const std::filesystem::path& asf) {
+  const std::string dir = asf.parent_path().filename().string(), stem = asf.stem().string();
+  if (dir == "hdm05") return "hdm05-" + (stem.rfind("HDM_", 0) == 0 ? stem.substr(4) : stem);
+  if (dir.rfind("cmu-", 0) == 0) return dir.substr(4, dir.find('_') - 4);
+  return dir;
+}
+
+// Every ASF under data_dir reduced to the profile: what fit::learn_proportions learns from.
+int skeletons(const std::string& data_dir, const std::string& out_path, double ridge, const std::string& command) {
+  const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(data_dir))
+    if (e.is_regular_file() && e.path().extension() == ".asf") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  fit::SkeletonSamples out;
+  out.joints = profile.joints;
+  for (const auto& f : files)
+    out.samples.push_back({subject_of(f), std::filesystem::relative(f, data_dir).string(), profile_bones_of_file(f.string(), profile)});
+  if (out.samples.empty()) throw BadInputError(data_dir + ": no ASF files under it");
+  fit::save_skeleton_samples(out, "`" + command + "`: every ASF of ../shared/data (CMU: mocap.cs.cmu.edu, created with funding from NSF "
+                             "EIA-0196217; HDM05: Mueller et al., Documentation Mocap Database HDM05, CG-2007-2, CC BY-SA 3.0) reduced to the profile",
+                             out_path);
+  std::size_t people = 0;
+  for (std::size_t i = 0; i < out.samples.size(); ++i) {
+    bool first = true;
+    for (std::size_t k = 0; k < i; ++k) first = first && out.samples[k].subject != out.samples[i].subject;
+    people += first;
+  }
+  // Leave-one-out: each person's bones predicted from their limbs by the model learnt without them,
+  // against the template (subject 01's bones scaled by the limbs' total).
+  std::vector<double> predicted(profile.joints.size(), 0), scaled(profile.joints.size(), 0);
+  const std::vector<Vec3>* templ = nullptr;
+  for (const auto& s : out.samples)
+    if (s.subject == "01") templ = &s.bones_mm;
+  int n = 0;
+  for (const auto& s : out.samples) {
+    if (!templ || s.subject == "01") continue;
+    const fit::ProportionModel model = fit::learn_proportions(out, s.subject, ridge);
+    const Eigen::VectorXd lengths = fit::limb_lengths_mm(model, s.bones_mm);
+    const std::vector<Vec3> bones = fit::predict_bones(model, lengths);
+    const double scale = lengths.sum() / fit::limb_lengths_mm(model, *templ).sum();
+    for (std::size_t j = 1; j < bones.size(); ++j)
+      predicted[j] += (bones[j] - s.bones_mm[j]).norm(), scaled[j] += ((*templ)[j] * scale - s.bones_mm[j]).norm();
+    ++n;
+  }
+  std::printf("%zu skeletons of %zu people, from %s\n\n", out.samples.size(), people, data_dir.c_str());
+  std::printf("Leave-one-out over the %d skeletons not subject 01's: each bone's distance (mm) from its person's, predicted from\n"
+              "the four limb lengths by the model learnt without that person (ridge %g mm^2), and as subject 01's bones scaled by\n"
+              "the limbs' total.\n\n", n, ridge);
+  std::printf("| bone (to joint) | predicted mm | subject 01 scaled mm |\n|---|---:|---:|\n");
+  double sp = 0, ss = 0;
+  for (std::size_t j = 1; j < profile.joints.size(); ++j) {
+    if (n == 0) break;
+    std::printf("| %s | %.1f | %.1f |\n", profile.joints[j].c_str(), predicted[j] / n, scaled[j] / n);
+    sp += predicted[j] / n, ss += scaled[j] / n;
+  }
+  if (n > 0) std::printf("| **mean** | **%.1f** | **%.1f** |\n", sp / (profile.joints.size() - 1), ss / (profile.joints.size() - 1));
+  spdlog::info("wrote {}: {} skeletons of {} people", out_path, out.samples.size(), people);
+  return exit_ok;
+}
+
 int crosscheck(const std::string& asf_path, const std::string& amc_path, const std::string& bvh_path, double bvh_mm,
                int shift) {
   const AsfSkeleton asf = read_asf(asf_path);
@@ -305,6 +371,15 @@ int main(int argc, char** argv) {
   sum->add_option("--frames", frames, "window length T")->check(CLI::Range(2, 100000));
   sum->add_option("--stride", stride, "window stride")->check(CLI::Range(1, 100000));
 
+  auto* skel = app.add_subcommand("skeletons", "every ASF under the data folder reduced to the profile (what the calibration's "
+                                  "proportions learn from); prints the proportions' leave-one-out error");
+  std::string skeletons_out;
+  skel->add_option("--data", data_dir, kSharedDataHelp)->check(CLI::ExistingDirectory);
+  skel->add_option("-o,--output", skeletons_out, "SKELETONS.json to write")->required();
+  double ridge = 200;
+  skel->add_option("--ridge", ridge, "the printed leave-one-out table's shrinkage (fit::learn_proportions, mm^2 per skeleton; 20 predicts "
+                   "exact limbs best, 200 is the calibration's)")->check(CLI::Range(0.0, 1e9));
+
   auto* syn = app.add_subcommand("synth", "write a take's synthetic markers as a C3D (41 CMU labels, mm)");
   std::string out, noise;
   std::uint64_t seed = 1;
@@ -327,6 +402,7 @@ int main(int argc, char** argv) {
   return tool_main(app, argc, argv, [&] {
     if (*sum) return summary(data_dir, split_path, frames, stride);
     if (*syn) return synth(asf, amc, out, noise, seed, randomize);
+    if (*skel) return skeletons(data_dir, skeletons_out, ridge, command_line);
     if (*stats) return layout_stats(calibrations, population, model_name, layout_out, draws, stats_seed, command_line);
     if (*oracle) return oracle_actor(c3d, asf, amc, amc_first_c3d_frame, layout_in, oracle_out, command_line);
     if (*cal) return calibrate(c3d, asf, amc, amc_first_c3d_frame, layout_in, layout_out, command_line);

@@ -20,7 +20,7 @@ struct Options {
   std::string solver = "usolver", model, data = shared_data_dir(), json;
   std::uint64_t seed = 7;
   int max_takes = 0, batch = 16, threads = 2;
-  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false, free_joints = false, markers_only = false;
+  bool per_joint = false, no_hold_out = false, refine = false, actor_error = false, free_joints = false, markers_only = false, template_bones = false;
   int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
   double limb_rotation = 0;    // degrees, RandomizationConfig::limb_rotation_deg
 };
@@ -30,7 +30,7 @@ struct Options {
 int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   const auto rows = eval.actor_error(ik);
   const ModelInfo& info = ik.info();
-  std::printf("usolver-calibrate's actor (whole take, the layout model fitted without it, guided by the streaming model's joints) against the actor the take's Vicon solve "
+  std::printf("usolver-calibrate's actor (whole take, the layout model fitted without it, guided by the streaming model's joints on the bones the skeletons' proportions, learnt without the take's subject, predict from them) against the actor the take's Vicon solve "
               "implies (usolver-data oracle-actor), at rest with the marker centroids aligned; ik's MPJPE against the Vicon solve with "
               "each actor\n\n");
   std::printf("| take | joints mean mm | markers mean mm | template's joints mean mm | --skeleton markers mean mm | "
@@ -54,13 +54,15 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
   };
   per("Per joint", info.joints, [](const Evaluation::ActorError& r) { return r.joint_mm; });
   per("Per marker", info.markers, [](const Evaluation::ActorError& r) { return r.marker_mm; });
-  std::printf("\nFor comparison: usolver-calibrate --markers-only (no network guiding the joints), and guided by the shipped window "
-              "model's joints instead of the streaming model's\n\n| take | markers only: joints mean mm | ik --calibrate --markers-only "
-              "MPJPE mm | ik --calibrate --skeleton --markers-only MPJPE mm | window-guided: joints mean mm | ik, window-guided actor MPJPE mm |"
-              "\n|---|---:|---:|---:|---:|---:|\n");
+  std::printf("\nFor comparison: usolver-calibrate --markers-only (no network guiding the joints), guided on the template's bones "
+              "instead of the proportions' (--template-bones), and guided by the shipped window model's joints instead of the streaming "
+              "model's\n\n| take | markers only: joints mean mm | ik --calibrate --markers-only MPJPE mm | ik --calibrate --skeleton "
+              "--markers-only MPJPE mm | template bones: joints mean mm | ik, template-bones actor MPJPE mm | window-guided: joints mean mm | "
+              "ik, window-guided actor MPJPE mm |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& r : rows)
-    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.markers_only_mean_joint_mm, r.ik_markers_only_mpjpe_mm,
-                r.ik_markers_only_skeleton_mpjpe_mm, r.window_guided_mean_joint_mm, r.ik_window_guided_mpjpe_mm);
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.take.c_str(), r.markers_only_mean_joint_mm, r.ik_markers_only_mpjpe_mm,
+                r.ik_markers_only_skeleton_mpjpe_mm, r.template_bones_mean_joint_mm, r.ik_template_bones_mpjpe_mm,
+                r.window_guided_mean_joint_mm, r.ik_window_guided_mpjpe_mm);
   std::printf("\nHow well each actor explains the markers: median marker residual of ik's fit of the whole take, mm\n\n"
               "| take | usolver-calibrate's actor | markers-only actor | oracle actor |\n|---|---:|---:|---:|\n");
   for (const auto& r : rows)
@@ -98,7 +100,8 @@ int actor_error(const Options& o, const Evaluation& eval, TakeSolver& ik) {
                      {"markers_only_marker_median_mm", r.markers_only_marker_median_mm}, {"oracle_marker_median_mm", r.oracle_marker_median_mm},
                      {"markers_only_mean_joint_mm", r.markers_only_mean_joint_mm}, {"ik_markers_only_mpjpe_mm", r.ik_markers_only_mpjpe_mm},
                      {"ik_markers_only_skeleton_mpjpe_mm", r.ik_markers_only_skeleton_mpjpe_mm},
-                     {"window_guided_mean_joint_mm", r.window_guided_mean_joint_mm}, {"ik_window_guided_mpjpe_mm", r.ik_window_guided_mpjpe_mm}});
+                     {"window_guided_mean_joint_mm", r.window_guided_mean_joint_mm}, {"ik_window_guided_mpjpe_mm", r.ik_window_guided_mpjpe_mm},
+                     {"template_bones_mean_joint_mm", r.template_bones_mean_joint_mm}, {"ik_template_bones_mpjpe_mm", r.ik_template_bones_mpjpe_mm}});
     for (std::size_t i = 0; i < rows.size(); ++i)
       for (const auto& f : rows[i].functional)
         out[i]["functional_joints"].push_back({{"joint", f.joint}, {"pinned_axes", f.pinned_axes}, {"mean_mm", f.mean_mm}});
@@ -139,6 +142,7 @@ int evaluate(const Options& o) {
   Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   eval.turn_limbs(o.limb_rotation);
   eval.calibrate_markers_only(o.markers_only);
+  eval.use_proportions(!o.template_bones);
   if (o.calibration_error >= 0) return calibration_error(o, eval, solver->info());
   if (o.actor_error) return actor_error(o, eval, *solver);
   std::vector<EvalResult> results = eval.synthetic(*solver, "clean", clean_noise());
@@ -209,6 +213,8 @@ int main(int argc, char** argv) {
                "usolver-calibrate's actor against the oracle (per joint, per marker) and ik's MPJPE with each (use --solver ik)");
   app.add_flag("--no-hold-out", o.no_hold_out, "real takes with the shipped layout model, fitted with their own calibrations too "
                "(default: each with the model fitted without it, a cross-actor figure)");
+  app.add_flag("--template-bones", o.template_bones, "the guided calibration starts from the template's bones, not those the "
+               "skeletons' proportions predict from the take's limbs (docs/calibration.md \"Proportions\"), for comparison");
   app.add_flag("--markers-only", o.markers_only, "the calibrated protocol and --calibration-error calibrate from the markers alone "
                "(usolver-calibrate --markers-only) instead of guided by the streaming model, for comparison");
   app.add_option("--batch", o.batch, "windows per forward pass")->check(CLI::Range(1, 1024));

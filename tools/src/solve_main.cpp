@@ -123,7 +123,7 @@ std::optional<fit::Actor> actor_of(const Options& o, const ModelInfo& info, cons
   if (!o.skeleton.empty()) bones = profile_bones_of_file(o.skeleton, load_skeleton_profile(default_skeleton_profile_path()));
   const std::vector<Vec3>* given = o.skeleton.empty() ? nullptr : &bones;
   try {
-    const std::vector<float> guides = calibration_guides(o.guide, info, layout, slotted, 0, -1, given);
+    const fit::TakeGuides guides = calibration_guides(o.guide, info, layout, slotted, 0, -1, given);
     fit::Actor actor = fit::calibrate_take(info, layout, slotted, 0, -1, 60, nullptr, given, &guides);
     spdlog::info("calibrated the actor on {} itself{}: RMS residual {:.1f} mm", o.in, o.skeleton.empty() ? "" : " on the bones of " + o.skeleton,
                  actor.rms_mm);

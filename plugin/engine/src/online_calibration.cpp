@@ -49,7 +49,7 @@ OnlineCalibration::OnlineCalibration(fit::KinematicBody templ, std::vector<std::
       joints_(std::move(joints)),
       skeleton_(std::move(skeleton)),
       layout_(std::move(layout)),
-      options_(options),
+      options_(std::move(options)),
       worker_([this] { work(); }) {}
 
 OnlineCalibration::~OnlineCalibration() {
@@ -197,12 +197,17 @@ void OnlineCalibration::work() {
     options.max_frames = options_.picks;
     poses.resize(static_cast<std::size_t>(kept - held) * pose_floats());  // the frames calibrated on
     std::vector<float> guides;
+    fit::KinematicBody start = template_;  // guided: on the bones the proportions predict from the poses' limbs
     if (std::any_of(poses.begin(), poses.end(), [](float v) { return std::isfinite(v); })) {
-      guides = fit::guide_joints_of_poses(template_, kept - held, poses);
+      if (options_.proportions && options_.proportions->joints() == start.joints()) {
+        const Eigen::VectorXd limbs = fit::limb_lengths_of_poses(*options_.proportions, start.parents, poses.data(), kept - held);
+        if (limbs.allFinite()) start.bone_mm = fit::predict_bones(*options_.proportions, limbs);
+      }
+      guides = fit::guide_joints_of_poses(start, kept - held, poses);
       options.guide_joints_mm = guides.data();
     }
     fit::BodyCalibration report;
-    fit::Actor actor = fit::calibrate_actor(template_, joints_, skeleton_, layout_, xyz.data(), seen.data(), kept - held, options, &report);
+    fit::Actor actor = fit::calibrate_actor(start, joints_, skeleton_, layout_, xyz.data(), seen.data(), kept - held, options, &report);
     std::string worse;  // why the new actor explains the held-back frames no better than the current one
     if (held > 0 && !report.frames.empty() && report.implausible.empty()) {
       const std::size_t from = static_cast<std::size_t>(kept - held);

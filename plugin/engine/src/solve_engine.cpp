@@ -160,8 +160,13 @@ struct SolveEngine::Impl {
         return;
       }
       const SkeletonDefinition& raw = solver->skeleton();
+      OnlineCalibrationOptions calibration_options = options.calibration;
+      if (!calibration_options.proportions) {
+        const fit::SkeletonSamples skeletons = fit::load_skeleton_samples(fit::default_skeleton_samples_path());
+        if (skeletons.joints == raw.joint_names) calibration_options.proportions = fit::learn_proportions(skeletons);
+      }
       calibration = std::make_unique<OnlineCalibration>(fit::template_body(raw.joint_names, parents_of(raw), fit::flattened(bones_of(raw)), layout), raw.joint_names,
-                                                        layout.skeleton, layout, options.calibration);
+                                                        layout.skeleton, layout, std::move(calibration_options));
     } catch (const std::exception& e) {
       spdlog::warn("online calibration off: {}", e.what());
     }

@@ -100,7 +100,10 @@ CorruptionConfig clean_noise() {
 }
 
 Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t seed, bool hold_out)
-    : seed_(seed), guide_(StreamingModel::load(shipped_model(kStreamingModel))), layout_(load_marker_layout(default_marker_layout_path())) {
+    : seed_(seed),
+      guide_(StreamingModel::load(shipped_model(kStreamingModel))),
+      skeletons_(fit::load_skeleton_samples(fit::default_skeleton_samples_path())),
+      layout_(load_marker_layout(default_marker_layout_path())) {
   const SkeletonProfile profile = load_skeleton_profile(default_skeleton_profile_path());
   bound_ = bind_layout(layout_, profile.joints);
   test_ = MotionLibrary::load(data_dir, profile, load_data_split(default_data_split_path()), {Split::test}, 2);
@@ -109,18 +112,19 @@ Evaluation::Evaluation(const std::string& data_dir, int max_takes, std::uint64_t
   // them, and whether the shipped layout model was fitted with the take's calibration (then a
   // cross-actor figure takes profiles/layouts/cmu41-without-<take>.json; cmu-02_01's never was).
   struct Source {
-    const char *name, *c3d, *asf, *amc;
+    const char *name, *subject, *c3d, *asf, *amc;
     int solve_start;
     bool in_layout_model;
   };
-  for (const Source& s : {Source{"cmu-01_01", "real/cmu-01_01/01_01.c3d", "real/cmu-01_01/01.asf", "real/cmu-01_01/01_01.amc", 40, true},
-                          Source{"cmu-05_13", "real/cmu-05_13/05_13.c3d", "real/cmu-05_13/05.asf", "real/cmu-05_13/05_13.amc", 20, true},
-                          Source{"cmu-02_01", "real/cmu-02_01/02_01.c3d", "motion/cmu/02/02.asf", "motion/cmu/02/02_01.amc", 50, false}}) {
+  for (const Source& s : {Source{"cmu-01_01", "01", "real/cmu-01_01/01_01.c3d", "real/cmu-01_01/01.asf", "real/cmu-01_01/01_01.amc", 40, true},
+                          Source{"cmu-05_13", "05", "real/cmu-05_13/05_13.c3d", "real/cmu-05_13/05.asf", "real/cmu-05_13/05_13.amc", 20, true},
+                          Source{"cmu-02_01", "02", "real/cmu-02_01/02_01.c3d", "motion/cmu/02/02.asf", "motion/cmu/02/02_01.amc", 50, false}}) {
     const std::string dir = data_dir + "/";
     const C3dTake c3d = read_c3d(dir + s.c3d);
     const Take solve = read_amc(read_asf(dir + s.asf), dir + s.amc);
     RealTake r;
     r.name = s.name;
+    r.subject = s.subject;
     r.paired = pair_capture_with_solve({c3d.labels, static_cast<int>(c3d.frame_count), c3d.positions_mm, c3d.valid}, c3d.first_frame,
                                        solve, profile, s.solve_start);
     std::vector<std::string> missing;
@@ -143,10 +147,12 @@ void Evaluation::check(const TakeSolver& solver) const {
   if (solver.info().joints != test_.profile.joints) throw BadInputError("evaluation: the solver's joints are not the skeleton profile's");
 }
 
-std::vector<float> Evaluation::guides(const ModelInfo& info, const MarkerLayout& prior, const MarkerTrajectories& slotted,
-                                      int count) const {
+fit::TakeGuides Evaluation::guides(const ModelInfo& info, const MarkerLayout& prior, const MarkerTrajectories& slotted,
+                                   const std::string& subject, int count) const {
   if (markers_only_) return {};
-  return fit::streamed_take_guides(guide_, info, prior, slotted, 0, count);
+  if (!proportions_) return fit::streamed_take_guides(guide_, info, prior, slotted, 0, count);
+  const fit::ProportionModel proportions = fit::learn_proportions(skeletons_, subject);
+  return fit::streamed_take_guides(guide_, info, prior, slotted, 0, count, nullptr, &proportions);
 }
 
 namespace {
@@ -216,7 +222,7 @@ Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
     const int count = seconds > 0 ? std::min(s.frames, static_cast<int>(seconds * test_.takes[k].rate_hz)) : -1;
-    const std::vector<float> g = guides(info, layout_, slotted);
+    const fit::TakeGuides g = guides(info, layout_, slotted, test_.takes[k].subject);
     calibrated.add(fit::calibrate_take(info, layout_, slotted, 0, count, 60, nullptr, nullptr, &g).body, s);
     templ.add(template_body, s);
     ++e.takes;
@@ -237,7 +243,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   // A calibration the plausibility gate refuses (actor_plausibility.hpp) leaves the take to the
   // template, as usolver-live keeps a subject's current actor; it is counted.
   // Guided as usolver-calibrate is (the streaming model's joints over the stretch calibrated on).
-  auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, const std::vector<float>& g, int count,
+  auto calibrate = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, const fit::TakeGuides& g, int count,
                        Score& score) -> std::optional<fit::Actor> {
     try {
       return fit::calibrate_take(solver.info(), prior, slotted, 0, count, 60, nullptr, nullptr, &g);
@@ -246,9 +252,9 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
       return std::nullopt;
     }
   };
-  auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, double rate_hz, Score& score, Score& live,
-                   const std::function<void(Score&, const std::vector<float>&)>& add) {
-    const std::vector<float> g = guides(solver.info(), prior, slotted);
+  auto solve = [&](const MarkerLayout& prior, const MarkerTrajectories& slotted, const std::string& subject, double rate_hz, Score& score,
+                   Score& live, const std::function<void(Score&, const std::vector<float>&)>& add) {
+    const fit::TakeGuides g = guides(solver.info(), prior, slotted, subject);
     const std::optional<fit::Actor> actor = calibrate(prior, slotted, g, -1, score);
     solver.use_layout(prior);  // the template, unless the actor below replaces it
     if (actor && !solver.use_actor(*actor)) return false;
@@ -261,7 +267,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     const fit::CalibrationSchedule live_schedule;
     for (double at_s = live_schedule.first_s; at_s * rate_hz < slotted.frame_count; at_s += live_schedule.every_s) {
       const int frame = static_cast<int>(at_s * rate_hz);
-      if (auto a = calibrate(prior, slotted, guides(solver.info(), prior, slotted, frame), frame, live))
+      if (auto a = calibrate(prior, slotted, guides(solver.info(), prior, slotted, subject, frame), frame, live))
         schedule.emplace_back(frame, std::move(*a));
     }
     solver.use_layout(prior);  // the template again, as a stream starts
@@ -274,7 +280,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   for (std::size_t k = 0; k < take_count(test_.takes.size(), takes); ++k) {
     const WindowSample s = synthesize_take(test_.takes[k], test_.profile, layout_, seed_ + k, true, noise, limb_rotation_deg_);
     const MarkerTrajectories slotted{layout_.names(), s.frames, s.x, s.observed};
-    if (!solve(layout_, slotted, test_.takes[k].rate_hz, synthetic, synthetic_live, [&](Score& sc, const std::vector<float>& y) {
+    if (!solve(layout_, slotted, test_.takes[k].subject, test_.takes[k].rate_hz, synthetic, synthetic_live, [&](Score& sc, const std::vector<float>& y) {
           sc.add(y, s.y, s.frames, test_.profile.parents, bound_, s.marker_offsets_mm.data());
         }))
       return {};
@@ -285,7 +291,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
   const std::vector<float> offsets = flat_offsets_mm(bound_);
   for (const RealTake& r : real_) {
     Score score, live;
-    solve(r.held_out, r.slotted, r.rate_hz, score, live, [&](Score& sc, const std::vector<float>& y) {
+    solve(r.held_out, r.slotted, r.subject, r.rate_hz, score, live, [&](Score& sc, const std::vector<float>& y) {
       sc.add(y, r.paired.truth, r.paired.frames(), test_.profile.parents, bound_, offsets.data());
     });
     out.push_back(score.result(r.label(), "real", "calibrated"));
@@ -345,14 +351,15 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.oracle_rms_mm = r.oracle.rms_mm;
     const fit::KinematicBody templ = fit::template_body(info.joints, info.parents, info.rest_offsets_mm, r.held_out);
     const fit::KinematicBody oracle = fit::body_for(r.oracle, info.joints, info.parents, info.markers, templ, fit::actor_label(r.oracle));
-    // The streaming model's poses of the take once, made rigid on the template's bones and on the
-    // oracle's (--skeleton): usolver-calibrate's guides for each, whatever calibrate_markers_only says.
-    std::vector<float> poses = fit::streamed_poses(guide_, r.slotted.positions_mm.data(), r.slotted.valid.data(), r.slotted.frame_count),
-                       poses_copy = poses;
-    const std::vector<float> streamed = fit::guide_joints_of_poses(templ, r.slotted.frame_count, poses),
-                             on_bones_streamed = fit::guide_joints_of_poses(fit::calibration_template(info, r.held_out, &oracle.bone_mm),
-                                                                            r.slotted.frame_count, poses_copy);
-    auto calibrate = [&](const std::vector<float>* g, const std::vector<Vec3>* bones = nullptr) {
+    // The streaming model's poses of the take once, made rigid on the bones the proportions
+    // predict and on the oracle's (--skeleton): usolver-calibrate's guides for each, whatever
+    // calibrate_markers_only says.
+    const std::vector<float> poses = fit::streamed_poses(guide_, r.slotted.positions_mm.data(), r.slotted.valid.data(), r.slotted.frame_count);
+    const fit::ProportionModel proportions = fit::learn_proportions(skeletons_, r.subject);
+    const fit::TakeGuides streamed = fit::take_guides_of_poses(info, r.held_out, poses, r.slotted.frame_count, nullptr, proportions_ ? &proportions : nullptr),
+                          on_bones_streamed = fit::take_guides_of_poses(info, r.held_out, poses, r.slotted.frame_count, &oracle.bone_mm),
+                          on_template = fit::take_guides_of_poses(info, r.held_out, poses, r.slotted.frame_count);
+    auto calibrate = [&](const fit::TakeGuides* g, const std::vector<Vec3>* bones = nullptr) {
       return fit::calibrate_take(info, r.held_out, r.slotted, 0, -1, 60, nullptr, bones, g);
     };
     const fit::Actor calibrated = calibrate(&streamed);
@@ -377,11 +384,15 @@ std::vector<Evaluation::ActorError> Evaluation::actor_error(TakeSolver& ik) cons
     e.ik_markers_only_mpjpe_mm = mpjpe(r);
     ik.use_actor(calibrate(nullptr, &oracle.bone_mm));
     e.ik_markers_only_skeleton_mpjpe_mm = mpjpe(r);
-    const std::vector<float> window = guide_joints(*window_model, r.held_out, r.slotted, r.rate_hz);
+    const fit::TakeGuides window{guide_joints(*window_model, r.held_out, r.slotted, r.rate_hz), templ.bone_mm};  // on the template, as it publishes
     const fit::Actor window_guided = calibrate(&window);
     e.window_guided_mean_joint_mm = distances(fit::centred_rest_pose(window_guided.body).joints, want.joints, nullptr);
     ik.use_actor(window_guided);
     e.ik_window_guided_mpjpe_mm = mpjpe(r);
+    const fit::Actor template_bones = calibrate(&on_template);
+    e.template_bones_mean_joint_mm = distances(fit::centred_rest_pose(template_bones.body).joints, want.joints, nullptr);
+    ik.use_actor(template_bones);
+    e.ik_template_bones_mpjpe_mm = mpjpe(r);
     e.calibrated_marker_median_mm = median_marker_residual_mm(calibrated.body, r.slotted);
     e.markers_only_marker_median_mm = median_marker_residual_mm(markers_only.body, r.slotted);
     e.oracle_marker_median_mm = median_marker_residual_mm(oracle, r.slotted);

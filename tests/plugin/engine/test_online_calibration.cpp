@@ -260,3 +260,45 @@ TEST(OnlineCalibration, TheSolversPosesOfTheKeptFramesGuideTheCalibration) {
   EXPECT_LT(moved / toy.actor.markers(), 2.0);
   EXPECT_NE(refused.find("explains the newest"), std::string::npos) << refused;
 }
+
+// The skeletons' proportions (OnlineCalibrationOptions::proportions) give the bones a guided
+// calibration starts from and the guides are made rigid on: predicted from the limb lengths of the
+// solver's poses. Guided by the actor's own joints, an actor 6 % longer than the template comes
+// out on its own bones with proportions that predict them; on the template's it is pulled back.
+TEST(OnlineCalibration, TheProportionsGiveTheGuidedCalibrationsBones) {
+  Toy toy;
+  fit::ProportionModel predicts_the_actor;  // one limb (the thigh, joint 4's bone): every bone the actor's
+  predicts_the_actor.limbs = {{4, 4}};
+  predicts_the_actor.mean_lengths_mm = Eigen::VectorXd::Constant(1, toy.actor.bone_mm[4].norm());
+  for (int j = 0; j < toy.actor.joints(); ++j) {
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(3, 2);
+    c.col(0) = toy.actor.bone_mm[j];
+    predicts_the_actor.coefficients.push_back(c);
+  }
+  const std::vector<std::uint8_t> seen(static_cast<std::size_t>(toy.actor.markers()), 1);
+  PoseFrame pose;
+  pose.joints.resize(static_cast<std::size_t>(toy.actor.joints()));
+  double bone_error_mm[2] = {0, 0};  // mean over bones: on the template's, then with the proportions
+  for (int with : {0, 1}) {
+    OnlineCalibrationOptions o;
+    o.first_s = 2;
+    if (with) o.proportions = predicts_the_actor;
+    OnlineCalibration c(toy.templ, toy.joints, "toy-7", toy.layout, o);
+    for (int t = 0; t < 250; ++t) {
+      const std::uint64_t t_ns = static_cast<std::uint64_t>(t) * 10'000'000;
+      const toy::Pose p = toy::pose(toy.actor, t);
+      c.offer("A", t_ns, toy::markers(toy.actor, p).data(), seen.data());
+      for (int j = 0; j < toy.actor.joints(); ++j) {
+        const motion::Quat q(p.R_WJ[j]);
+        pose.joints[j].global_rotation = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+        pose.joints[j].global_translation = {static_cast<float>(p.p_WJ[j].x()), static_cast<float>(p.p_WJ[j].y()), static_cast<float>(p.p_WJ[j].z())};
+      }
+      c.guide("A", t_ns, pose);
+    }
+    const auto actor = wait_for(c, "A");
+    ASSERT_TRUE(actor) << with << ": " << c.state("A").reason;
+    for (int j = 1; j < toy.actor.joints(); ++j) bone_error_mm[with] += (actor->body.bone_mm[j] - toy.actor.bone_mm[j]).norm() / (toy.actor.joints() - 1);
+  }
+  EXPECT_LT(bone_error_mm[1], 2.0);
+  EXPECT_LT(bone_error_mm[1], 0.5 * bone_error_mm[0]) << bone_error_mm[0];  // 0.0 against 9.6 mm
+}

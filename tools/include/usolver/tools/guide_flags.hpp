@@ -25,15 +25,17 @@ inline void add_guide_flags(CLI::App& app, GuideFlags& flags) {
                  "model; runs without LibTorch)")->check(CLI::ExistingFile)->excludes(only);
 }
 
-/// What guides calibrate_take on frames [first, first + count) of `slotted` (fit::streamed_take_guides);
+/// What guides calibrate_take on frames [first, first + count) of `slotted` (fit::streamed_take_guides,
+/// on the bones the shipped skeletons' proportions predict unless `skeleton_bones_mm` is given);
 /// empty with --markers-only.
-inline std::vector<float> calibration_guides(const GuideFlags& flags, const network::ModelInfo& info, const motion::MarkerLayout& layout,
+inline fit::TakeGuides calibration_guides(const GuideFlags& flags, const network::ModelInfo& info, const motion::MarkerLayout& layout,
                                              const motion::MarkerTrajectories& slotted, int first = 0, int count = -1,
                                              const std::vector<motion::Vec3>* skeleton_bones_mm = nullptr) {
   if (flags.markers_only) return {};
   const std::string path = flags.model.empty() ? network::shipped_model(network::kStreamingModel) : flags.model;
   spdlog::info("the joints {} streams guide the calibration (docs/calibration.md)", path);
-  return fit::streamed_take_guides(network::StreamingModel::load(path), info, layout, slotted, first, count, skeleton_bones_mm);
+  const fit::ProportionModel proportions = fit::learn_proportions(fit::load_skeleton_samples(fit::default_skeleton_samples_path()));
+  return fit::streamed_take_guides(network::StreamingModel::load(path), info, layout, slotted, first, count, skeleton_bones_mm, &proportions);
 }
 
 }  // namespace usolver

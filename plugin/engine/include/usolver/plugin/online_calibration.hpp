@@ -16,6 +16,7 @@
 
 #include "usolver/fit/actor.hpp"
 #include "usolver/fit/calibration_schedule.hpp"
+#include "usolver/fit/proportions.hpp"
 #include "usolver/plugin/subject_calibration.hpp"
 #include "usolver/wire/pose_frame.hpp"
 
@@ -36,6 +37,10 @@ struct OnlineCalibrationOptions : fit::CalibrationSchedule {
   /// two busy processes it still gives the first actor within about 5 s, where 19 gave none in a
   /// 23-s take, and no solve latency or skipped frame was measured to move between 19 and 0.
   int nice = 5;
+  /// The skeletons' proportions (fit::ProportionModel; the engine learns them from the shipped
+  /// skeletons): a guided calibration starts from the bones they predict from the limb lengths of
+  /// the solver's poses, and the guides are made rigid on those. Unset: the template's bones.
+  std::optional<fit::ProportionModel> proportions;
 };
 
 class OnlineCalibration {
@@ -53,7 +58,8 @@ class OnlineCalibration {
   void offer(const std::string& subject, std::uint64_t t_ns, const float* positions_mm, const std::uint8_t* observed);
   /// The solver's own pose of `subject`'s frame at stream time t_ns (raw: mm, world; a network's,
   /// before the rigid output): it guides the calibration when that frame was kept
-  /// (fit::guide_joints_of_poses, on the template's bones), and is read only then. Never waits,
+  /// (fit::guide_joints_of_poses, on the bones OnlineCalibrationOptions::proportions predicts, or
+  /// the template's), and is read only then. Never waits,
   /// as offer; a pose of another size is ignored.
   void guide(const std::string& subject, std::uint64_t t_ns, const PoseFrame& raw);
   /// The actor calibrated for `subject` since the last call, if any (the solve thread; never

@@ -12,6 +12,7 @@
 #include "usolver/motion/motion_library.hpp"
 #include "usolver/motion/paired_take.hpp"
 #include "usolver/fit/actor.hpp"
+#include "usolver/fit/take_calibration.hpp"
 #include "usolver/network/streaming_model.hpp"
 #include "usolver/network/take_solvers.hpp"
 
@@ -96,6 +97,9 @@ class Evaluation {
     /// Guided by the shipped window model's published joints instead (usolver-calibrate cannot:
     /// it runs without LibTorch): the actor's mean joint distance to the oracle and ik's MPJPE.
     double window_guided_mean_joint_mm = 0, ik_window_guided_mpjpe_mm = 0;
+    /// Guided on the template's bones instead of the proportions' (usolver-eval --template-bones):
+    /// the actor's mean joint distance to the oracle and ik's MPJPE with it.
+    double template_bones_mean_joint_mm = 0, ik_template_bones_mpjpe_mm = 0;
     /// How well each actor explains the markers: the median marker residual of ik's fit of the
     /// whole take with usolver-calibrate's actor, with the markers-only one and with the oracle, mm.
     double calibrated_marker_median_mm = 0, markers_only_marker_median_mm = 0, oracle_marker_median_mm = 0;
@@ -117,6 +121,9 @@ class Evaluation {
   /// The calibrated protocol and calibration_error calibrate from the markers alone
   /// (usolver-calibrate --markers-only) instead of guided, for comparison; the scoreboard shows both.
   void calibrate_markers_only(bool on) { markers_only_ = on; }
+  /// The guided calibration's bones: predicted from the limbs by the skeletons' proportions
+  /// (fit::ProportionModel, leave-one-out; the default), or the template's.
+  void use_proportions(bool on) { proportions_ = on; }
 
   int synthetic_takes() const { return static_cast<int>(test_.takes.size()); }
   /// "synthetic test (N takes, subjects ...)", N = `takes` when positive and fewer than loaded.
@@ -128,11 +135,14 @@ class Evaluation {
   void check(const TakeSolver& solver) const;
   /// What guides usolver-calibrate's calibration of `slotted`'s first `count` frames (-1: all;
   /// fit::streamed_take_guides); empty with calibrate_markers_only.
-  std::vector<float> guides(const ModelInfo& info, const motion::MarkerLayout& prior, const motion::MarkerTrajectories& slotted,
-                            int count = -1) const;
+  /// The guides' bones come from the shipped skeletons' proportions learnt without `subject`'s
+  /// (as motion/manifest.csv names them), unless use_proportions(false).
+  fit::TakeGuides guides(const ModelInfo& info, const motion::MarkerLayout& prior, const motion::MarkerTrajectories& slotted,
+                         const std::string& subject, int count = -1) const;
 
   struct RealTake {
     std::string name;                  ///< e.g. cmu-01_01
+    std::string subject;               ///< as motion/manifest.csv names them: 01
     motion::PairedTake paired;
     motion::MarkerTrajectories slotted;
     double rate_hz = 120;
@@ -144,7 +154,8 @@ class Evaluation {
   std::uint64_t seed_;
   StreamingModel guide_;  ///< the shipped streaming model: usolver-calibrate's guide
   double limb_rotation_deg_ = 0;
-  bool markers_only_ = false;
+  bool markers_only_ = false, proportions_ = true;
+  fit::SkeletonSamples skeletons_;  ///< the shipped skeletons (solver/profiles/cmu_skeletons.json)
   motion::MarkerLayout layout_;
   motion::BoundLayout bound_;
   motion::MotionLibrary test_;
