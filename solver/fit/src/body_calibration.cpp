@@ -19,6 +19,8 @@ struct Problem {
   double robust_mm, data_weight;
   std::vector<Mat3> bone_prior;      // inverse covariance of b_j - template b_j
   std::vector<Vec3> marker_weight;  // per axis, 1 / sigma^2 of o_m - template o_m
+  int real_markers;     // markers from here on are guides (calibrate_body), weighed by guide_weight
+  double guide_weight;
 
   int nb() const { return 3 * (templ.joints() - 1); }
   int body_parameters() const { return nb() + 3 * templ.markers(); }
@@ -36,7 +38,7 @@ struct Problem {
     for (std::size_t f = 0; f < frames.size(); ++f)
       for (int m = 0; m < templ.markers(); ++m)
         if (seen(static_cast<int>(f), m, x))
-          sum += data_weight * detail::robust_cost((x - poses[f].marker(body, m)).squaredNorm(), robust_mm);
+          sum += data_weight * (m >= real_markers ? guide_weight : 1.0) * detail::robust_cost((x - poses[f].marker(body, m)).squaredNorm(), robust_mm);
     for (int j = 1; j < templ.joints(); ++j) {
       const Vec3 d = body.bone_mm[j] - templ.bone_mm[j];
       sum += d.dot(bone_prior[j] * d);
@@ -73,7 +75,7 @@ void linearize(const Problem& pr, const KinematicBody& body, const std::vector<B
       if (!pr.seen(f, m, x)) continue;
       const int Jm = templ.marker_joint[m];
       const Vec3 q = poses[f].marker(body, m), r = x - q;
-      const double w = pr.data_weight * detail::robust_weight(r.squaredNorm(), pr.robust_mm);
+      const double w = pr.data_weight * (m >= pr.real_markers ? pr.guide_weight : 1.0) * detail::robust_weight(r.squaredNorm(), pr.robust_mm);
       jp.clear(), jb.clear();
       jp.emplace_back(0, Mat3::Identity());
       for (int a : chains[Jm]) jp.emplace_back(3 + 3 * a, -detail::skew(q - poses[f].p[a]));
@@ -246,7 +248,7 @@ std::vector<int> pick_varied_frames(const Problem& pr, const FitOptions& fit, in
 BodyCalibration calibrate(const KinematicBody& templ, const float* xyz_mm, const std::uint8_t* observed, int frames,
                           const FitOptions& fit, const CalibrationOptions& options, int real) {
   const int J = templ.joints(), M = templ.markers();
-  Problem pr{templ, xyz_mm, observed, {}, fit.robust_mm, 1.0 / (options.residual_mm * options.residual_mm), {}, {}};
+  Problem pr{templ, xyz_mm, observed, {}, fit.robust_mm, 1.0 / (options.residual_mm * options.residual_mm), {}, {}, real, options.guide_weight};
   BodyCalibration out;
   out.body = templ;
   out.residuals.assign(M, {});

@@ -28,6 +28,11 @@ struct CalibrationOptions {
   /// but the root then rides its own marker at offset 0, observed there: where the markers alone
   /// leave a joint free (a knee along its axis), the guide decides (docs/calibration.md).
   const float* guide_joints_mm = nullptr;
+  /// What one guide weighs against one marker. Half: on the real takes ik with the actor was
+  /// 19.6 / 44.4 / 24.9 mm against 19.2 / 45.4 / 25.0 at 1, and the synthetic actors' bones 12.8
+  /// against 13.7 mm (usolver-eval --actor-error and --calibration-error 0 --max-takes 8; 0.25:
+  /// 20.1 / 45.7 / 24.8 and 12.2; 2: 19.3 / 45.4 / 25.3 and 14.0; docs/calibration.md).
+  double guide_weight = 0.5;
 };
 
 /// How well the take pinned down one marker offset or bone.
