@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
       });
   bool no_calibration = false;
   app.add_flag("--no-online-calibration", no_calibration, "do not calibrate subjects' actors from their streams");
+  bool no_refine = false;
+  app.add_flag("--no-refine", no_refine, "publish a network's pose made rigid on the subject's actor where the network put it, "
+               "instead of refined onto each frame's markers (the default once a subject has an actor)");
   app.add_option("--freeze-calibration-after", engine.calibration_freeze_s,
                  "stop refining each subject's calibration after this many seconds of its stream (0 = never)")
       ->check(CLI::Range(0.0, 1e6));
@@ -138,6 +141,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "at the end, print the run's summary (counters, latency, memory) as one JSON object on stdout");
   return tool_main(app, argc, argv, [&] {
     engine.online_calibration = !no_calibration;
+    engine.refine_with_actor = !no_refine;
     parse_shard(shard, options.shard, options.shards);
     if (options.shards > 1) options.status_name = "live-" + std::to_string(options.shard);
     if (!name.empty()) options.status_name = name;

@@ -89,6 +89,9 @@ typedef struct usolver_options {
   int32_t reserved;              /* not read: keeps the fields below clear of that padding */
   int32_t calibration_nice;      /* the online calibration thread's nice value, 0..19: its share of a
                                     busy core; default 5 (docs/stage-network.md) */
+  int32_t refine_with_actor;     /* 1 (default): once a subject has an actor (calibrated or set), a
+                                    network's pose is refined onto each frame's markers on that actor;
+                                    0: only made rigid on its bones where the network put it */
 } usolver_options;
 
 /* SMPTE timecode of a frame; rate_num / rate_den frames per second (e.g. 30000/1001); subframe

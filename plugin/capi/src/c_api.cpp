@@ -121,6 +121,7 @@ usolver_result create(const char* model_path, const char* output_profile, const 
     eo.online_calibration = o.online_calibration != 0;
     eo.calibration.freeze_after_s = o.calibration_freeze_s;
     eo.calibration.nice = o.calibration_nice;
+    eo.refine_with_actor = o.refine_with_actor != 0;
     eo.subject_timeout_s = o.subject_timeout_s;
     eo.max_marker_distance_mm = o.max_marker_distance_mm;
     auto e = std::make_unique<usolver_engine>();
@@ -437,7 +438,8 @@ std::string usolver::c_abi::options_problem(const usolver_options& o) {
   // Sane maxima: each thread, frame and pose slot and subject costs memory up front.
   for (auto problem : {out_of_range("threads", o.threads, 1, 64), out_of_range("frames_in_flight", o.frames_in_flight, 1, 65536),
                        out_of_range("poses_queued", o.poses_queued, 1, 65536), out_of_range("max_subjects", o.max_subjects, 1, 1024),
-                       out_of_range("calibration_nice", o.calibration_nice, 0, 19)})
+                       out_of_range("calibration_nice", o.calibration_nice, 0, 19),
+                       out_of_range("refine_with_actor", o.refine_with_actor, 0, 1)})
     if (!problem.empty()) return problem;
   if (!(o.calibration_freeze_s >= 0 && o.calibration_freeze_s <= 1e6))
     return "options.calibration_freeze_s is " + std::to_string(o.calibration_freeze_s) + ", expected 0..1e6 seconds";

@@ -22,6 +22,7 @@ void default_options(usolver_options* out) {
   out->subject_timeout_s = 5;
   out->max_marker_distance_mm = 20000;
   out->calibration_nice = 5;
+  out->refine_with_actor = 1;
 }
 
 namespace {

@@ -51,6 +51,7 @@ PluginEngine::PluginEngine(const PluginEngineOptions& o) : impl_(std::make_uniqu
   co.online_calibration = o.online_calibration ? 1 : 0;
   co.calibration_freeze_s = static_cast<float>(o.calibration_freeze_s);
   co.calibration_nice = o.calibration_nice;
+  co.refine_with_actor = o.refine_with_actor ? 1 : 0;
   co.subject_timeout_s = static_cast<float>(o.subject_timeout_s);
   co.max_marker_distance_mm = static_cast<float>(o.max_marker_distance_m * 1000);
   const auto r = i.c.create(o.model_path.empty() ? nullptr : o.model_path.c_str(), o.output_profile.c_str(), &co, &i.handle);

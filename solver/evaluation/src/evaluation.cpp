@@ -236,9 +236,9 @@ Evaluation::CalibrationError Evaluation::calibration_error(const ModelInfo& info
 std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::string& noise_name, const CorruptionConfig& noise,
                                                int takes) const {
   check(solver);
-  // Calibrates on the take's own markers, then solves it with that actor; a solver that streams
-  // an actor (an actor model) also as usolver-live would: the template, then the actor
-  // calibrated on the stream so far after 3 s and every 10 s (OnlineCalibrationOptions' defaults).
+  // Calibrates on the take's own markers, then solves it with that actor; a streaming model also
+  // as usolver-live would: the template, then the actor calibrated on the stream so far after 3 s
+  // and every 10 s (OnlineCalibrationOptions' defaults).
   bool scheduled = false;
   // A calibration the plausibility gate refuses (actor_plausibility.hpp) leaves the take to the
   // template, as usolver-live keeps a subject's current actor; it is counted.
@@ -262,7 +262,7 @@ std::vector<EvalResult> Evaluation::calibrated(TakeSolver& solver, const std::st
     const std::vector<float> y = solver.solve(slotted, Protocol::offline, rate_hz);
     score.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     add(score, y);
-    if (!solver.conditioned_on_actor()) return true;
+    if (!solver.solves_actor_schedule()) return true;
     std::vector<std::pair<int, fit::Actor>> schedule;  // usolver-live's: the first actor after first_s, then every every_s
     const fit::CalibrationSchedule live_schedule;
     for (double at_s = live_schedule.first_s; at_s * rate_hz < slotted.frame_count; at_s += live_schedule.every_s) {

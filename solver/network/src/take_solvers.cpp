@@ -92,32 +92,33 @@ class NetworkTakeSolver final : public TakeSolver {
   }
   std::vector<float> solve_with_actor_schedule(const motion::MarkerTrajectories& s,
                                                const std::vector<std::pair<int, fit::Actor>>& schedule) override {
-    const StreamingModel* stream = model_.streaming();
-    if (!model_.info().config.actor || !stream) return {};
+    if (!solves_actor_schedule()) return {};
+    const StreamingModel& stream = *model_.streaming();
     const ModelInfo& i = model_.info();
     const int M = s.marker_count(), J = i.config.joints, F = s.frame_count;
     std::vector<float> y(static_cast<std::size_t>(F) * J * 9, 0.f);
-    StreamState state(*stream);
+    StreamState state(stream);
     fit::KinematicBody body = template_;
     std::size_t next = 0;
     int stretch = 0;  // first frame solved with `body`
     auto finish_stretch = [&](int end) {
-      make_rigid(body, s, stretch, end, y);
+      make_rigid(body, s, stretch, end, y, next > 0);
       stretch = end;
     };
-    set_stream_actor(*stream, state, fit::actor_offsets(body));
+    if (i.config.actor) set_stream_actor(stream, state, fit::actor_offsets(body));
     for (int t = 0; t < F; ++t) {
       for (; next < schedule.size() && schedule[next].first <= t; ++next) {
         finish_stretch(t);
         body = fit::body_for(schedule[next].second, i.joints, i.parents, i.markers, template_, fit::actor_label(schedule[next].second));
-        set_stream_actor(*stream, state, fit::actor_offsets(body));
+        if (i.config.actor) set_stream_actor(stream, state, fit::actor_offsets(body));
       }
-      solve_next_frame(*stream, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
+      solve_next_frame(stream, state, &s.positions_mm[static_cast<std::size_t>(t) * M * 3], &s.valid[static_cast<std::size_t>(t) * M],
                        &y[static_cast<std::size_t>(t) * J * 9]);
     }
     finish_stretch(F);
     return y;
   }
+  bool solves_actor_schedule() const override { return model_.streaming() && template_.markers() > 0; }
   bool publish_free_joints() override {
     free_joints_ = true;
     return true;
@@ -139,13 +140,14 @@ class NetworkTakeSolver final : public TakeSolver {
 
  private:
   // Frames [first, end) of y made one rigid skeleton on `body`'s bones: refined against the
-  // markers when refine_with_markers is on (already forward kinematics), else fitted to the
-  // network's own joints (fit::rigid_take).
-  void make_rigid(const fit::KinematicBody& body, const motion::MarkerTrajectories& s, int first, int end, std::vector<float>& y) const {
+  // markers when refine_with_markers is on and `refine` (already forward kinematics), else fitted
+  // to the network's own joints (fit::rigid_take).
+  void make_rigid(const fit::KinematicBody& body, const motion::MarkerTrajectories& s, int first, int end, std::vector<float>& y,
+                  bool refine = true) const {
     if (end <= first) return;
     const std::size_t M = static_cast<std::size_t>(s.marker_count()), J = body.parents.size(), t = static_cast<std::size_t>(first);
     float* frames = &y[t * J * motion::kJointValues];
-    if (refine_) fit::refine_take(body, &s.positions_mm[t * M * 3], &s.valid[t * M], end - first, frames, *refine_);
+    if (refine_ && refine) fit::refine_take(body, &s.positions_mm[t * M * 3], &s.valid[t * M], end - first, frames, *refine_);
     else if (!free_joints_) fit::rigid_take(body.parents, body.bone_mm, end - first, frames);
   }
 

@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
   CHECK(strstr(api->last_error(), "not_a_model.safetensors") != NULL);
   api->default_options(&options);
   CHECK(options.calibration_nice == 5); /* online calibration's share of a busy core */
+  CHECK(options.refine_with_actor == 1); /* a network's pose refined onto the markers on the actor */
   options.solver = "magic";
   CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
   options.struct_size = 4;
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
   {
     const int32_t too_big[3] = {2000, 2147483647, 2147483647};
     int k;
-    for (k = 0; k < 6; ++k) {
+    for (k = 0; k < 7; ++k) {
       api->default_options(&options);
       options.solver = "cluster";
       if (k == 0) options.threads = too_big[0];
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
       if (k == 3) options.max_subjects = 0;
       if (k == 4) options.calibration_nice = -1; /* a negative nice would need privileges */
       if (k == 5) options.calibration_nice = 20;
+      if (k == 6) options.refine_with_actor = 2;
       CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_ERROR_ARGUMENT);
       CHECK(strstr(api->last_error(), "expected") != NULL);
       CHECK(engine == NULL);
@@ -125,6 +127,21 @@ int main(int argc, char** argv) {
   options.struct_size = (uint32_t)offsetof(usolver_options, calibration_nice);
   options.reserved = -1;
   options.calibration_nice = -1; /* would be refused, were it read */
+  options.refine_with_actor = -1;
+  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
+  if (engine) api->destroy(engine);
+  engine = NULL;
+  /* ... and one built before refine_with_actor: its nice value is read, the switch keeps its default. */
+  api->default_options(&options);
+  options.solver = "cluster";
+  options.struct_size = (uint32_t)offsetof(usolver_options, refine_with_actor);
+  options.refine_with_actor = -1;
+  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
+  if (engine) api->destroy(engine);
+  engine = NULL;
+  api->default_options(&options);
+  options.solver = "cluster";
+  options.refine_with_actor = 0;
   CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
   if (engine) api->destroy(engine);
   engine = NULL;

@@ -100,7 +100,7 @@ TEST(TakeSolvers, EveryAblationHasANameThatChecksItsFile) {
 
 // The live form of an actor model's solve: an actor scheduled from frame 0 is that actor's
 // whole-take solve, an empty schedule the template's, and switching halfway gives each half its
-// own actor (the stream's history carries over). Solvers without actor input decline.
+// own actor (the stream's history carries over). Solvers that do not stream decline.
 TEST(TakeSolvers, AnActorScheduleSolvesAsUsolverLiveWould) {
   const auto solver = make_take_solver("usolver-actor", {}, 16, 1);
   const ModelInfo& info = solver->info();
@@ -117,7 +117,32 @@ TEST(TakeSolvers, AnActorScheduleSolvesAsUsolverLiveWould) {
   const std::size_t half = static_cast<std::size_t>(20) * 23 * 9;
   EXPECT_TRUE(std::equal(switched.begin(), switched.begin() + half, templ.begin()));
   EXPECT_FALSE(std::equal(switched.begin() + half, switched.end(), templ.begin() + half));
-  EXPECT_TRUE(make_take_solver("usolver-stream")->solve_with_actor_schedule(take, {{0, tall}}).empty());
+  EXPECT_FALSE(make_take_solver("usolver", {}, 16, 1)->solves_actor_schedule());
+  EXPECT_TRUE(make_take_solver("usolver", {}, 16, 1)->solve_with_actor_schedule(take, {{0, tall}}).empty());
+  EXPECT_TRUE(make_take_solver("ik")->solve_with_actor_schedule(take, {{0, tall}}).empty());
+}
+
+// usolver-live's default: the streaming model, its poses only made rigid on the template until
+// the subject's first actor, then refined onto each frame's markers on that actor.
+TEST(TakeSolvers, AStreamingModelIsRefinedOnlyOnceTheScheduleHasAnActor) {
+  const auto plain = make_take_solver("usolver-stream", {}, 16, 1);
+  const auto refined = make_take_solver("usolver-stream", {}, 16, 1);
+  ASSERT_TRUE(refined->solves_actor_schedule());
+  ASSERT_TRUE(refined->refine_with_markers({}));
+  const ModelInfo& info = plain->info();
+  const motion::MarkerTrajectories take = drifting_take(info.markers, 40);
+  const fit::Actor tall = tall_actor(info);
+  const std::vector<float> templ = plain->solve(take, Protocol::live, 120);
+  ASSERT_TRUE(refined->use_actor(tall));
+  const std::vector<float> told = refined->solve(take, Protocol::live, 120);
+  refined->use_layout(motion::load_marker_layout(motion::default_marker_layout_path()));  // the template again
+  EXPECT_EQ(refined->solve_with_actor_schedule(take, {}), templ);
+  const auto switched = refined->solve_with_actor_schedule(take, {{20, tall}});
+  const std::size_t half = static_cast<std::size_t>(20) * 23 * 9;
+  ASSERT_EQ(switched.size(), told.size());
+  EXPECT_TRUE(std::equal(switched.begin(), switched.begin() + half, templ.begin()));
+  EXPECT_TRUE(std::equal(switched.begin() + half, switched.end(), told.begin() + half));
+  EXPECT_FALSE(std::equal(told.begin() + half, told.end(), templ.begin() + half));
 }
 
 // Issue 28, item 4: what every solver publishes is one rigid skeleton, the reference one until

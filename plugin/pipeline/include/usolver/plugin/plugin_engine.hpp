@@ -20,6 +20,7 @@ struct PluginEngineOptions {
   bool online_calibration = true; ///< calibrate each subject's actor from its stream
   double calibration_freeze_s = 0; ///< > 0: stop refining after this many stream seconds
   int calibration_nice = 5;        ///< the calibration thread's nice value, 0..19
+  bool refine_with_actor = true;   ///< refine a network's pose onto the frame's markers on the subject's actor
   double subject_timeout_s = 5;   ///< a subject silent this long is dropped, its slot given back; 0 = never
   double max_marker_distance_m = 20; ///< markers farther from the origin are treated as missing; 0 = no limit
   /// (subject, ACTOR.json): those subjects are solved with that actor (set_actor).

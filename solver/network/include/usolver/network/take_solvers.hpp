@@ -38,14 +38,18 @@ class TakeSolver {
   /// networks on the shipped layout (false: the others, and ik). The network's rotations are
   /// held, so what the markers do not show stays the network's.
   virtual bool refine_with_markers(const fit::RefineOptions&) { return false; }
-  /// As usolver-live solves an actor model's stream: the template until schedule[0]'s frame,
+  /// As usolver-live solves a streaming model's stream: the template until schedule[0]'s frame,
   /// then each actor from its frame on (the online calibration's estimates as they arrive), in one
-  /// stream; refined per stretch with that stretch's body when refine_with_markers is on. Empty
-  /// for the solvers that cannot (everything but a causal actor model).
+  /// stream. Each stretch is made rigid on its actor's bones (an actor model is told that actor)
+  /// and, when refine_with_markers is on, refined onto the markers with its body; the template's
+  /// stretch only made rigid, as live refines only once a subject has an actor. Empty for the
+  /// solvers that cannot (see solves_actor_schedule).
   virtual std::vector<float> solve_with_actor_schedule(const motion::MarkerTrajectories&,
                                                        const std::vector<std::pair<int, fit::Actor>>&) {
     return {};
   }
+  /// True where solve_with_actor_schedule solves (a streaming network on the shipped layout).
+  virtual bool solves_actor_schedule() const { return false; }
   /// For comparison only: a network's own joints (free points whose bones stretch from frame to
   /// frame, what usolver published before one rigid skeleton out) instead of the rigid pose;
   /// false where the solver has no such joints (ik). --refine's pose stays rigid.
