@@ -23,6 +23,7 @@ struct Options {
   bool per_joint = false, no_hold_out = false, refine = false, actor_error = false, free_joints = false, markers_only = false, template_bones = false;
   int calibration_error = -1;  // seconds to calibrate on (0: whole takes); -1: score the solver instead
   double limb_rotation = 0;    // degrees, RandomizationConfig::limb_rotation_deg
+  fit::RefineOptions refine_options;
 };
 
 // The calibration's scoreboard: usolver-calibrate's actor against the oracle on every real paired
@@ -137,7 +138,7 @@ int evaluate(const Options& o) {
   const std::string model = o.model.empty() ? default_take_solver_model(o.solver) : o.model;
   const std::unique_ptr<TakeSolver> solver = make_take_solver(o.solver, model, o.batch, o.threads);
   if (o.free_joints && !solver->publish_free_joints()) throw BadInputError("--free-joints: the " + o.solver + " solver's pose is a fit: it has no free joints");
-  if (o.refine && !solver->refine_with_markers(fit::RefineOptions{}))
+  if (o.refine && !solver->refine_with_markers(o.refine_options))
     throw BadInputError("--refine: the " + o.solver + " solver has no marker refinement (networks on the shipped layout do)");
   Evaluation eval(o.data, o.max_takes, o.seed, !o.no_hold_out);
   eval.turn_limbs(o.limb_rotation);
@@ -206,6 +207,9 @@ int main(int argc, char** argv) {
                  "rotation of up to DEG degrees and its hips by half of it")->check(CLI::Range(0.0, 180.0));
   add_free_joints_flag(app, o.free_joints);
   add_refine_flag(app, o.refine);
+  app.add_option("--refine-hold", o.refine_options.hold, "--refine: how hard each joint is held to the network's rotation, "
+                 "mm^2 per rad^2 (fit::RefineOptions::hold; 0: the markers alone decide, as ik)")
+      ->check(CLI::Range(0.0, 1e9))->capture_default_str();
   app.add_option("--calibration-error", o.calibration_error,
                  "instead of scoring: how far usolver-calibrate's actor lies from the drawn one on synthetic takes, calibrated "
                  "on their first S s (0: the whole take)")->check(CLI::NonNegativeNumber);

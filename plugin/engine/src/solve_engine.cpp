@@ -162,8 +162,12 @@ struct SolveEngine::Impl {
       const SkeletonDefinition& raw = solver->skeleton();
       OnlineCalibrationOptions calibration_options = options.calibration;
       if (!calibration_options.proportions) {
-        const fit::SkeletonSamples skeletons = fit::load_skeleton_samples(fit::default_skeleton_samples_path());
-        if (skeletons.joints == raw.joint_names) calibration_options.proportions = fit::learn_proportions(skeletons);
+        try {  // without them it calibrates on the template's bones, as before the proportions
+          const fit::SkeletonSamples skeletons = fit::load_skeleton_samples(fit::default_skeleton_samples_path());
+          if (skeletons.joints == raw.joint_names) calibration_options.proportions = fit::learn_proportions(skeletons);
+        } catch (const BadInputError& e) {
+          spdlog::warn("online calibration on the template's bones: {}", e.what());
+        }
       }
       calibration = std::make_unique<OnlineCalibration>(fit::template_body(raw.joint_names, parents_of(raw), fit::flattened(bones_of(raw)), layout), raw.joint_names,
                                                         layout.skeleton, layout, std::move(calibration_options));

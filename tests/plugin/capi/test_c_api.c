@@ -33,6 +33,14 @@ static void fill_positions(uint32_t markers, int frame) {
   }
 }
 
+/* create with these options, and destroy what it made: its result. */
+static usolver_result create_and_destroy(const usolver_api* api, const usolver_options* options) {
+  usolver_engine* engine = NULL;
+  const usolver_result r = api->create(NULL, "raw", options, &engine);
+  if (engine) api->destroy(engine);
+  return r;
+}
+
 static usolver_marker_frame slot_frame(uint32_t markers, int frame) {
   usolver_marker_frame f;
   memset(&f, 0, sizeof f);
@@ -128,23 +136,14 @@ int main(int argc, char** argv) {
   options.reserved = -1;
   options.calibration_nice = -1; /* would be refused, were it read */
   options.refine_with_actor = -1;
-  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
-  if (engine) api->destroy(engine);
-  engine = NULL;
+  CHECK(create_and_destroy(api, &options) == USOLVER_OK);
   /* ... and one built before refine_with_actor: its nice value is read, the switch keeps its default. */
-  api->default_options(&options);
-  options.solver = "cluster";
   options.struct_size = (uint32_t)offsetof(usolver_options, refine_with_actor);
-  options.refine_with_actor = -1;
-  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
-  if (engine) api->destroy(engine);
-  engine = NULL;
-  api->default_options(&options);
-  options.solver = "cluster";
+  options.calibration_nice = 5;
+  CHECK(create_and_destroy(api, &options) == USOLVER_OK);
+  options.struct_size = sizeof(usolver_options);
   options.refine_with_actor = 0;
-  CHECK(api->create(NULL, "raw", &options, &engine) == USOLVER_OK);
-  if (engine) api->destroy(engine);
-  engine = NULL;
+  CHECK(create_and_destroy(api, &options) == USOLVER_OK);
 
   /* A host built against ABI 1 is still served: its options end before max_subjects and its
      counters have no struct_size (11 totals); nothing past them is written. */

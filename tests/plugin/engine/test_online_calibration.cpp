@@ -40,6 +40,17 @@ struct Toy {
   }
 };
 
+// `pose` (the solver's raw PoseFrame: global rotations and positions, mm) of the toy pose `p`,
+// every joint moved `off_x_mm` along X.
+void set_pose(PoseFrame& pose, const toy::Pose& p, double off_x_mm = 0) {
+  for (std::size_t j = 0; j < pose.joints.size(); ++j) {
+    const motion::Quat q(p.R_WJ[j]);
+    const motion::Vec3 at = p.p_WJ[j] + motion::Vec3(off_x_mm, 0, 0);
+    pose.joints[j].global_rotation = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+    pose.joints[j].global_translation = {static_cast<float>(at.x()), static_cast<float>(at.y()), static_cast<float>(at.z())};
+  }
+}
+
 std::optional<fit::Actor> wait_for(OnlineCalibration& c, const std::string& subject) {
   for (int i = 0; i < 300; ++i) {
     if (auto a = c.take(subject)) return a;
@@ -236,12 +247,7 @@ TEST(OnlineCalibration, TheSolversPosesOfTheKeptFramesGuideTheCalibration) {
       const std::uint64_t t_ns = static_cast<std::uint64_t>(t) * 10'000'000;
       const toy::Pose p = toy::pose(toy.actor, t);
       c.offer("A", t_ns, toy::markers(toy.actor, p).data(), seen.data());
-      for (int j = 0; j < toy.actor.joints(); ++j) {
-        const motion::Quat q(p.R_WJ[j]);
-        const motion::Vec3 at = p.p_WJ[j] + motion::Vec3(guide == 2 ? 40 : 0, 0, 0);
-        pose.joints[j].global_rotation = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
-        pose.joints[j].global_translation = {static_cast<float>(at.x()), static_cast<float>(at.y()), static_cast<float>(at.z())};
-      }
+      set_pose(pose, p, guide == 2 ? 40 : 0);
       if (guide) c.guide("A", t_ns, pose);
     }
     c.guide("A", 1, pose);                               // no frame kept at that time: ignored
@@ -288,11 +294,7 @@ TEST(OnlineCalibration, TheProportionsGiveTheGuidedCalibrationsBones) {
       const std::uint64_t t_ns = static_cast<std::uint64_t>(t) * 10'000'000;
       const toy::Pose p = toy::pose(toy.actor, t);
       c.offer("A", t_ns, toy::markers(toy.actor, p).data(), seen.data());
-      for (int j = 0; j < toy.actor.joints(); ++j) {
-        const motion::Quat q(p.R_WJ[j]);
-        pose.joints[j].global_rotation = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
-        pose.joints[j].global_translation = {static_cast<float>(p.p_WJ[j].x()), static_cast<float>(p.p_WJ[j].y()), static_cast<float>(p.p_WJ[j].z())};
-      }
+      set_pose(pose, p);
       c.guide("A", t_ns, pose);
     }
     const auto actor = wait_for(c, "A");
