@@ -23,7 +23,10 @@ struct FitOptions {
 /// refine_pose's settings: a few iterations from another solver's pose, each joint held to it.
 struct RefineOptions {
   int iterations = 4;
-  double hold = 1e4;           ///< mm^2 per rad^2 to the given rotation: 0.1 rad costs what a 10 mm marker residual does
+  /// mm^2 per rad^2 to the given rotation: 0.1 rad costs what a 5.5 mm marker residual does. 3e3 of
+  /// 0, 1e3, 3e3, 1e4 and 1e5 (docs/calibration.md, "The default solve"): within 1 mm of the best
+  /// positions on every take, and the best rotations on synthetic actors.
+  double hold = 3e3;
 };
 
 /// Fits one frame after another. Holds the pose and a preallocated workspace; no allocation per frame.
