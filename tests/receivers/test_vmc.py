@@ -2,13 +2,18 @@
 every message of the bundles, and python3-liblo's server receives them, whose bone chain must
 compose back to the pose usolver-live published (read at the same time with import usolver)."""
 import os
+import shutil
 import socket
 import subprocess
 import time
 import unittest
 
-import liblo
 import numpy as np
+
+try:
+    import liblo
+except ImportError:  # Debian's python3-liblo; the test then skips, as the other peers' do
+    liblo = None
 
 import usolver
 from stream_fixture import main, BIN, LiveStream, free_port
@@ -43,6 +48,7 @@ class Vmc(unittest.TestCase):
         return subprocess.Popen([os.path.join(BIN, "usolver-vmc"), "--from", stream.out, "--to", "127.0.0.1:%d" % port, "--json", *args],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
+    @unittest.skipIf(shutil.which("oscdump") is None, "needs liblo's oscdump (Debian's liblo-tools; CI installs it: .ci/run)")
     def test_oscdump_reads_every_bone_of_every_pose(self):
         port = free_port(socket.SOCK_DGRAM)
         with LiveStream() as s:
@@ -76,6 +82,7 @@ class Vmc(unittest.TestCase):
         self.assertAlmostEqual(sum(q * q for q in hips[3:]), 1.0, places=4)  # a unit quaternion, x y z w
         self.assertTrue(0.5 < hips[1] < 1.5, hips)  # the hips about a metre up Unity's Y
 
+    @unittest.skipIf(liblo is None, "needs python3-liblo (Debian's; CI installs it: .ci/run)")
     def test_the_bone_chain_composes_back_to_the_published_pose(self):
         port = free_port(socket.SOCK_DGRAM)
         bundles = []
