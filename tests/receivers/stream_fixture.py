@@ -83,8 +83,14 @@ def drain(receiver, seconds, until=None):
 
 
 def main():
-    """unittest's main, with ctest's skip code (77) when every test skipped (a peer not installed)."""
+    """unittest's main, with ctest's skip code (77) when every test skipped (a peer not installed).
+    With USOLVER_REQUIRE_PEERS=1 (CI, .ci/run, which installs every peer) any skip fails instead:
+    there the test against the real peer is what is asked for, not its absence."""
     result = unittest.main(exit=False, verbosity=2).result
     if result.failures or result.errors:
+        sys.exit(1)
+    if result.skipped and os.environ.get("USOLVER_REQUIRE_PEERS") == "1":
+        for test, why in result.skipped:
+            print("USOLVER_REQUIRE_PEERS=1, but %s skipped: %s" % (test.id(), why), file=sys.stderr)
         sys.exit(1)
     sys.exit(77 if result.testsRun and len(result.skipped) == result.testsRun else 0)
